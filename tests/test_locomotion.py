@@ -224,6 +224,33 @@ def test_fall_termination_conditions():
         assert env._fallen() == fallen
 
 
+def test_training_height_shaping_charges_only_a_raised_torso():
+    """The fine-tuning stage's ``height`` term costs ``height · (z − height_soft)`` per step above
+    ``height_soft`` and nothing below; the benchmark reward in ``info`` is not changed."""
+    from xdio_bench.experts.locomotion import TrainingEnv
+
+    def step_reward(z, height):
+        env = TrainingEnv(make("Ant4"), (1.0, 6.5), 0.0, {"height": height, "height_soft": 0.85})
+        env.reset(seed=0)
+        qpos = env.unwrapped.data.qpos.copy()
+        qpos[2] = z
+        env.unwrapped.set_state(qpos, np.zeros(env.unwrapped.model.nv))
+        _, reward, _, _, info = env.step(np.zeros(8, dtype=np.float32))
+        return reward, info["reward_progress"], float(env.unwrapped.data.qpos[2])
+
+    assert step_reward(0.6, 10.0)[0] == pytest.approx(step_reward(0.6, 0.0)[0])
+    (high, prog, z), (high0, prog0, _) = step_reward(0.97, 10.0), step_reward(0.97, 0.0)
+    assert prog == pytest.approx(prog0) and z > 0.85
+    assert high == pytest.approx(high0 - 10.0 * (z - 0.85))
+
+
+def test_training_rejects_an_unknown_shaping_key(tmp_path):
+    from xdio_bench.experts.locomotion import train
+
+    with pytest.raises(ValueError, match="unknown shaping keys \\['hieght'\\]"):
+        train("HalfCheetah", out_dir=tmp_path, total_steps=1, shaping={"hieght": 1.0})
+
+
 # -- experts and datasets --------------------------------------------------------------------
 def _shipped_weights(domain):
     from xdio_bench.experts.locomotion import weights_path

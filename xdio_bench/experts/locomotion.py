@@ -42,11 +42,15 @@ import torch
 from torch import nn
 
 from xdio_bench._io import atomic_write_json, read_json
+from xdio_bench.envs.locomotion import AntEnv, HalfCheetahEnv
 from xdio_bench.experts import DEMO_NOISE_STD
 
 WEIGHTS_DIR = Path(__file__).parent / "weights"
 FEATURES_VERSION = 1
 EVAL_SEED = 2_000_000  # evaluation episode i of every task is reset with seed EVAL_SEED + i
+# Candidates are ranked on other seeds than the bar's, so that the reported bar is not biased
+# by the selection (a candidate chosen on the bar's own episodes looks a few points too good).
+SELECT_SEED = 3_000_000
 OBS_CLIP = 10.0
 OBS_EPS = 1e-8
 
@@ -64,14 +68,15 @@ PPO_CONFIG: dict[str, Any] = {
     # learning rate has decayed; earlier policies are not worth the evaluation time)
     "candidates_from": 0.5,
 }
-SHAPING = {"success": 20.0, "fall": -20.0, "ctrl": 0.25}
+# ``height`` charges, per step, each metre the torso rises above ``height_soft``: the ants' falls
+# are mostly bounces out of the top of SPEC §3's [0.2, 1.0] band while galloping, and the −20 of
+# a fall alone did not teach them to keep low (0 disables it; see docs/experts_locomotion.md).
+SHAPING: dict[str, float] = {"success": 20.0, "fall": -20.0, "ctrl": 0.25, "height": 0.0, "height_soft": 0.85}
 
 
 # -- what the expert observes ----------------------------------------------------------------
 def features(env: Any) -> np.ndarray:
     """The expert's egocentric observation of the unwrapped locomotion ``env``."""
-    from xdio_bench.envs.locomotion import AntEnv, HalfCheetahEnv
-
     data = env.data
     if isinstance(env, AntEnv):
         rot = data.xmat[1].reshape(3, 3)  # torso frame -> world
@@ -94,10 +99,12 @@ def features(env: Any) -> np.ndarray:
 class TrainingEnv(gymnasium.Wrapper):
     """A benchmark env with wider starts, the expert's features and a shaped reward."""
 
-    def __init__(self, env: gymnasium.Env, radius: tuple[float, float], wide_yaw_prob: float):
+    def __init__(self, env: gymnasium.Env, radius: tuple[float, float], wide_yaw_prob: float,
+                 shaping: dict[str, float] | None = None):
         super().__init__(env)
         self.radius = radius
         self.wide_yaw_prob = float(wide_yaw_prob)
+        self.shaping = {**SHAPING, **(shaping or {})}
         dim = features(env.unwrapped).shape[0]
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (dim,), np.float64)
 
@@ -114,9 +121,12 @@ class TrainingEnv(gymnasium.Wrapper):
     def step(self, action):
         _, _, terminated, truncated, info = self.env.step(action)
         a = np.clip(action, -1.0, 1.0)
-        reward = (info["reward_progress"] - SHAPING["ctrl"] * float(np.mean(np.square(a)))
-                  + (SHAPING["success"] if info["is_success"] else 0.0)
-                  + (SHAPING["fall"] if info["fallen"] else 0.0))
+        k = self.shaping
+        reward = (info["reward_progress"] - k["ctrl"] * float(np.mean(np.square(a)))
+                  + (k["success"] if info["is_success"] else 0.0)
+                  + (k["fall"] if info["fallen"] else 0.0))
+        if k["height"] and isinstance(self.env.unwrapped, AntEnv):
+            reward -= k["height"] * max(0.0, float(self.env.unwrapped.data.qpos[2]) - k["height_soft"])
         return features(self.env.unwrapped), reward, terminated, truncated, info
 
 
@@ -246,9 +256,9 @@ def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD) -> Loc
 
 # -- evaluation ------------------------------------------------------------------------------
 def evaluate_policy(expert: LocomotionExpert, domain: str, n_episodes: int = 100,
-                    tasks: tuple[str, ...] | None = None) -> dict[str, dict[str, float]]:
+                    tasks: tuple[str, ...] | None = None, seed_base: int = EVAL_SEED) -> dict[str, dict[str, float]]:
     """Per task: success rate, mean return and mean steps to goal (over successes) of
-    ``n_episodes`` episodes reset with seeds ``EVAL_SEED + i`` (action noise from the same seed)."""
+    ``n_episodes`` episodes reset with seeds ``seed_base + i`` (action noise from the same seed)."""
     from xdio_bench.rollout import run_episode
     from xdio_bench.tasks import get_domain
 
@@ -258,7 +268,7 @@ def evaluate_policy(expert: LocomotionExpert, domain: str, n_episodes: int = 100
         env = spec.make(task)
         returns, steps, successes = [], [], []
         for i in range(n_episodes):
-            seed = EVAL_SEED + i
+            seed = seed_base + i
             noise = np.random.default_rng(seed)
             ep = run_episode(env, lambda obs, noise=noise: expert.act(env, noise), seed)
             returns.append(ep.episode_return)
@@ -290,11 +300,11 @@ def random_returns(domain: str, n_episodes: int = 100) -> dict[str, dict[str, fl
 
 
 def evaluate(domain: str, n_episodes: int = 100, noise_std: float = DEMO_NOISE_STD,
-             path: Path | None = None) -> dict[str, dict[str, float]]:
+             path: Path | None = None, seed_base: int = EVAL_SEED) -> dict[str, dict[str, float]]:
     """Evaluate the shipped (or given) weights of ``domain`` on its 8 tasks, with the
     demonstrators' action noise by default (what the datasets and references use)."""
     expert = load_expert(path or weights_path(domain), domain, noise_std)
-    return evaluate_policy(expert, domain, n_episodes)
+    return evaluate_policy(expert, domain, n_episodes, seed_base=seed_base)
 
 
 def evaluate_expert(domain: str, n_episodes: int = 100) -> dict:
@@ -311,9 +321,13 @@ def _score(table: dict[str, dict[str, float]]) -> tuple[float, float]:
 
 def train(domain: str, out_dir: str | Path | None = None, total_steps: int | None = None,
           resume: bool = True, seed: int = 0, quick_episodes: int = 5, final_candidates: int = 2,
-          final_episodes: int = 100, install: bool = True, log=print) -> dict[str, Any]:
+          final_episodes: int = 100, install: bool = True, shaping: dict[str, float] | None = None,
+          log=print) -> dict[str, Any]:
     """Train (or resume training) the PPO expert of ``domain``; return the chosen candidate's
-    summary. Checkpoints and candidates live under ``out_dir`` (default ``runs/<domain>``)."""
+    summary. Checkpoints and candidates live under ``out_dir`` (default ``runs/<domain>``).
+
+    ``shaping`` overrides entries of :data:`SHAPING` from now on (a fine-tuning stage); it is
+    kept in ``out_dir/shaping.json`` so that resuming the stage without it keeps it."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.utils import set_random_seed
@@ -329,10 +343,18 @@ def train(domain: str, out_dir: str | Path | None = None, total_steps: int | Non
     cand_dir.mkdir(parents=True, exist_ok=True)
     ppo = PPO_CONFIG
     spec = get_domain(domain)
+    shaping_path = out / "shaping.json"
+    if shaping:
+        unknown = set(shaping) - set(SHAPING)
+        if unknown:
+            raise ValueError(f"unknown shaping keys {sorted(unknown)}; valid: {', '.join(SHAPING)}")
+        atomic_write_json(shaping_path, {**(read_json(shaping_path) if shaping_path.exists() else {}), **shaping})
+    shaping = {**SHAPING, **(read_json(shaping_path) if shaping_path.exists() else {})}
+    log(f"[{domain}] shaping {shaping}")
 
     def make_env(rank: int):
         def thunk():
-            env = TrainingEnv(spec.make(next(iter(spec.tasks))), cfg["radius"], cfg["wide_yaw_prob"])
+            env = TrainingEnv(spec.make(next(iter(spec.tasks))), cfg["radius"], cfg["wide_yaw_prob"], shaping)
             env.reset(seed=seed * 1000 + rank)
             return env
         return thunk
@@ -358,7 +380,7 @@ def train(domain: str, out_dir: str | Path | None = None, total_steps: int | Non
                     policy_kwargs={"net_arch": {"pi": ppo["net_arch"], "vf": ppo["net_arch"]},
                                    "activation_fn": nn.Tanh},
                     seed=seed, device="cpu", verbose=0)
-    meta = {"domain": domain, "seed": seed, "train_config": cfg, "ppo_config": ppo, "shaping": SHAPING,
+    meta = {"domain": domain, "seed": seed, "train_config": cfg, "ppo_config": ppo, "shaping": shaping,
             "total_steps": total_steps, "sb3_algo": "PPO"}
     evals_path = out / "evals.jsonl"
 
@@ -374,7 +396,8 @@ def train(domain: str, out_dir: str | Path | None = None, total_steps: int | Non
         path = cand_dir / f"step_{steps:08d}.safetensors"
         export_policy(model, venv, path, {**meta, "training_steps": steps})
         t = time.time()
-        table = evaluate_policy(load_expert(path, domain, DEMO_NOISE_STD), domain, quick_episodes)
+        table = evaluate_policy(load_expert(path, domain, DEMO_NOISE_STD), domain, quick_episodes,
+                                seed_base=SELECT_SEED)
         score = _score(table)
         with open(evals_path, "a") as f:
             f.write(json.dumps({"steps": steps, "path": path.name, "min_success": score[0],
@@ -422,7 +445,8 @@ def snapshot(domain: str, out_dir: str | Path | None = None, quick_episodes: int
             "ppo_config": PPO_CONFIG, "shaping": SHAPING, "sb3_algo": "PPO", "training_steps": steps,
             "note": "snapshot of an unfinished run"}
     export_policy(model, vecnorm, path, meta)
-    table = evaluate_policy(load_expert(path, domain, DEMO_NOISE_STD), domain, quick_episodes)
+    table = evaluate_policy(load_expert(path, domain, DEMO_NOISE_STD), domain, quick_episodes,
+                            seed_base=SELECT_SEED)
     score = _score(table)
     with open(out / "evals.jsonl", "a") as f:
         f.write(json.dumps({"steps": steps, "path": path.name, "min_success": score[0], "mean_success": score[1],
@@ -433,7 +457,8 @@ def snapshot(domain: str, out_dir: str | Path | None = None, quick_episodes: int
 
 def select(domain: str, out_dir: str | Path | None = None, n_candidates: int = 2, n_episodes: int = 100,
            install: bool = True, log=print) -> dict[str, Any]:
-    """Evaluate the best ``n_candidates`` by quick score in full; install the best in weights/."""
+    """Evaluate the best ``n_candidates`` by quick score in full (on the selection seeds,
+    ``SELECT_SEED + i``); evaluate the winner on the bar's seeds and install it in weights/."""
     out = Path(out_dir or Path("runs") / domain)
     rows = [json.loads(line) for line in open(out / "evals.jsonl")]
     rows.sort(key=lambda r: (r["min_success"], r["mean_success"], r["steps"]), reverse=True)
@@ -443,14 +468,19 @@ def select(domain: str, out_dir: str | Path | None = None, n_candidates: int = 2
             continue
         seen.add(row["path"])
         path = out / "candidates" / row["path"]
-        table = evaluate(domain, n_episodes, path=path)
+        table = evaluate(domain, n_episodes, path=path, seed_base=SELECT_SEED)
         score = _score(table)
         log(f"[{domain}] full eval {row['path']}: min {score[0]:.2f} mean {score[1]:.3f}")
         if best is None or score > best[0]:
             best = (score, path, table)
     assert best is not None
-    score, path, table = best
-    summary = {"candidate": path.name, "min_success": score[0], "mean_success": score[1], "per_task": table}
+    score, path, selection_table = best
+    table = evaluate(domain, n_episodes, path=path)  # the bar's seeds, untouched by the selection
+    bar = _score(table)
+    log(f"[{domain}] {path.name} on the bar's seeds: min {bar[0]:.2f} mean {bar[1]:.3f}")
+    summary = {"candidate": path.name, "min_success": bar[0], "mean_success": bar[1], "per_task": table,
+               "selection": {"seed": SELECT_SEED, "min_success": score[0], "mean_success": score[1],
+                             "per_task": selection_table}}
     atomic_write_json(out / "selected.json", summary)
     if install:
         WEIGHTS_DIR.mkdir(parents=True, exist_ok=True)
@@ -479,6 +509,10 @@ def main(argv: list[str] | None = None) -> None:
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--out", default=None)
     t.add_argument("--no-resume", action="store_true")
+    t.add_argument("--shaping", action="append", default=[], metavar="KEY=VALUE",
+                   help=f"override a training-reward shaping weight from now on ({', '.join(SHAPING)})")
+    t.add_argument("--quick-episodes", type=int, default=5, help="episodes per task of each candidate's quick eval")
+    t.add_argument("--candidates", type=int, default=2, help="candidates evaluated in full at the end")
     s = sub.add_parser("select")
     s.add_argument("domain")
     s.add_argument("--out", default=None)
@@ -496,8 +530,15 @@ def main(argv: list[str] | None = None) -> None:
         print(time.strftime("%H:%M:%S"), msg, flush=True)
 
     if args.cmd == "train":
+        shaping = {}
+        for item in args.shaping:
+            key, sep, value = item.partition("=")
+            if not sep:
+                parser.error(f"--shaping {item!r}: expected KEY=VALUE")
+            shaping[key] = float(value)
         train_expert(args.domain, out_dir=args.out, total_steps=args.steps, seed=args.seed,
-                     resume=not args.no_resume, log=log)
+                     resume=not args.no_resume, shaping=shaping or None, quick_episodes=args.quick_episodes,
+                     final_candidates=args.candidates, log=log)
     elif args.cmd == "snapshot":
         snapshot(args.domain, args.out, log=log)
     elif args.cmd == "select":
