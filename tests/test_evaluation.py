@@ -200,6 +200,23 @@ def test_resume_skips_finished_runs(tmp_path):
     assert [r["seed"] for r in runs] == [0, 1] and runs[0] == first
 
 
+def test_resume_reruns_a_run_whose_dataset_was_rebuilt(tmp_path):
+    (tmp_path / "tiny.yaml").write_text(TINY_YAML)
+    out = tmp_path / "r.json"
+    args = ["eval", "identity", "--task", "D-R2R", "--config", str(tmp_path / "tiny.yaml"), "--out", str(out),
+            "--seeds", "1"]
+    assert runner.invoke(app, args).exit_code == 0
+    results = json.loads(out.read_text())
+    key = next(iter(results["runs"][0]["dataset_hashes"]))
+    results["runs"][0]["dataset_hashes"][key] = "0" * 64  # as if built from an older version of the file
+    results["runs"][0]["score"] = -123.0
+    out.write_text(json.dumps(results))
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0 and "since rebuilt" in result.output
+    runs = json.loads(out.read_text())["runs"]
+    assert len(runs) == 1 and runs[0]["score"] != -123.0 and runs[0]["dataset_hashes"][key] != "0" * 64
+
+
 def test_bco_alpha_rounds_run_and_extend_the_inverse_models_data():
     from dataclasses import replace
 

@@ -281,7 +281,13 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
         results = results_io.new_results(entry.name, method, {"settings": settings, "bco": {}})
     for t in tasks:
         results["config"]["bco"][t.env_id] = configs[t.name].to_dict()
-    done = results_io.finished(results)
+    from xdio_bench.data.store import load_manifest
+
+    current = {key: entry["sha256"] for key, entry in load_manifest()["files"].items()}
+    done = results_io.finished(results, current)
+    stale = {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"} - done
+    if stale:
+        err_console.print(f"{len(stale)} run(s) in {out} were built from datasets since rebuilt; rerunning them")
     todo = [(t, s) for t in tasks for s in range(seed_start, seed_start + seeds) if (t.env_id, s) not in done]
 
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())

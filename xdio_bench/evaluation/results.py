@@ -87,6 +87,12 @@ def add_run(results: dict[str, Any], run: RunResult, path: Path) -> None:
     atomic_write_json(path, results)
 
 
-def finished(results: dict[str, Any]) -> set[tuple[str, int]]:
-    """(task id, seed) of the runs that completed (failed runs are retried on resume)."""
-    return {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"}
+def finished(results: dict[str, Any], current_hashes: dict[str, str] | None = None) -> set[tuple[str, int]]:
+    """(task id, seed) of the runs that completed (failed runs are retried on resume).
+
+    With ``current_hashes`` (file key -> sha256 of the data now installed), a run built from a
+    file whose hash has changed since (a rebuilt dataset) is stale and is not counted: resuming
+    reruns it instead of mixing old-data and new-data runs in one file."""
+    return {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"
+            and (current_hashes is None
+                 or all(current_hashes.get(k) == v for k, v in r.get("dataset_hashes", {}).items()))}
