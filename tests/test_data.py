@@ -102,3 +102,31 @@ def test_references_exist_for_every_inference_task_with_a_gap():
             row = refs[task.env_id][split]
             assert row["agent_domain"] == task.agent and row["n_episodes"] == 100
             assert row["expert"]["mean_return"] > row["random"]["mean_return"]
+
+
+def _add_entries(path: str, prefix: str, n: int, go) -> None:
+    from pathlib import Path
+
+    go.wait()  # both workers start writing together
+    for i in range(n):
+        builder._update_json(Path(path), lambda m, i=i: m["files"].__setitem__(f"{prefix}{i}", i),
+                             {"format": "test", "files": {}})
+
+
+def test_concurrent_builds_keep_each_others_manifest_entries(tmp_path):
+    """Two domains rebuilt side by side update one manifest: no entry may be lost."""
+    import multiprocessing
+
+    from xdio_bench._io import read_json
+
+    path = str(tmp_path / "manifest.json")
+    ctx = multiprocessing.get_context("spawn")
+    go = ctx.Event()
+    workers = [ctx.Process(target=_add_entries, args=(path, p, 300, go)) for p in ("a", "b")]
+    for w in workers:
+        w.start()
+    go.set()
+    for w in workers:
+        w.join()
+    assert all(w.exitcode == 0 for w in workers)
+    assert len(read_json(path)["files"]) == 600

@@ -7,6 +7,7 @@ for byte on the same platform (same numpy, MuJoCo and zlib): episodes are seeded
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 from pathlib import Path
 from typing import Any, Callable, Iterable
@@ -92,10 +93,28 @@ def generate(domain: str, task: str, seed: int, n_trajectories: int = N_TRAJECTO
     return payload, entry
 
 
+@contextlib.contextmanager
+def _locked(path: Path):
+    """An exclusive lock beside ``path``: two builds of different domains may run side by side,
+    and each read-modify-write of the shared manifest must see the other's entries."""
+    try:
+        import fcntl
+    except ImportError:  # no fcntl (Windows): run one build at a time
+        yield
+        return
+    with open(path.with_name(f".{path.name}.lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
 def _update_json(path: Path, update: Callable[[dict], None], default: dict) -> None:
-    table = read_json(path) if path.exists() else default
-    update(table)
-    atomic_write_json(path, table)
+    with _locked(path):
+        table = read_json(path) if path.exists() else default
+        update(table)
+        atomic_write_json(path, table)
 
 
 def build_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
