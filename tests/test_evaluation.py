@@ -217,6 +217,21 @@ def test_resume_reruns_a_run_whose_dataset_was_rebuilt(tmp_path):
     assert len(runs) == 1 and runs[0]["score"] != -123.0 and runs[0]["dataset_hashes"][key] != "0" * 64
 
 
+def test_merge_joins_the_runs_of_parallel_processes_and_refuses_other_settings(tmp_path):
+    (tmp_path / "tiny.yaml").write_text(TINY_YAML)
+    base = ["eval", "identity", "--task", "D-R2R", "--config", str(tmp_path / "tiny.yaml"), "--seeds", "1"]
+    a, b, c, merged = (tmp_path / f"{n}.json" for n in "abcm")
+    assert runner.invoke(app, base + ["--out", str(a)]).exit_code == 0
+    assert runner.invoke(app, base + ["--seed-start", "1", "--out", str(b)]).exit_code == 0
+    result = runner.invoke(app, ["merge", str(a), str(b), "--out", str(merged)])
+    assert result.exit_code == 0, result.output
+    m = json.loads(merged.read_text())
+    assert [r["seed"] for r in m["runs"]] == [0, 1] and m["summary"]["xDIO/D-R2R-v0"]["n_seeds"] == 2
+    assert runner.invoke(app, base + ["--num-demos", "5", "--out", str(c)]).exit_code == 0
+    result = runner.invoke(app, ["merge", str(a), str(c), "--out", str(merged)])
+    assert result.exit_code != 0 and "c.json: settings" in result.output
+
+
 def test_bco_alpha_rounds_run_and_extend_the_inverse_models_data():
     from dataclasses import replace
 

@@ -314,6 +314,22 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
 BOARD = Path("leaderboard") / "results"
 
 
+@app.command("merge")
+@user_errors
+def merge(parts: list[Path] = typer.Argument(..., help="results files of one method and settings"),
+          out: Path = typer.Option(..., help="the merged results file")) -> None:
+    """Merge results files of the same method and settings (tasks or seeds run by parallel
+    processes, which must not share one --out) into one."""
+    from xdio_bench.evaluation import results as results_io
+
+    try:
+        merged = results_io.merge_results(parts)
+    except results_io.ResultsError as e:
+        raise UserError(str(e)) from None
+    results_io.atomic_write_json(out, merged)
+    console.print(f"{len(merged['runs'])} runs from {len(parts)} files: {out}")
+
+
 @app.command("submit")
 @user_errors
 def submit_results(results_file: Path, name: Optional[str] = typer.Option(None, help="entry name"),

@@ -96,3 +96,36 @@ def finished(results: dict[str, Any], current_hashes: dict[str, str] | None = No
     return {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"
             and (current_hashes is None
                  or all(current_hashes.get(k) == v for k, v in r.get("dataset_hashes", {}).items()))}
+
+
+def merge_results(paths: list[Path]) -> dict[str, Any]:
+    """One results file from several runs of the same method and settings (e.g. tasks or seeds
+    evaluated by parallel processes). Runs are keyed by (task, seed); a key held twice must hold
+    the same run. The provenance of each part is kept under ``merged_from``."""
+    if not paths:
+        raise ResultsError("nothing to merge")
+    parts = [load_results(p) for p in paths]
+    first = parts[0]
+    merged = new_results(first["method"], first["method_spec"], {"settings": first["config"].get("settings"),
+                                                                 "bco": {}})
+    runs: dict[tuple[str, int], dict[str, Any]] = {}
+    for path, part in zip(paths, parts):
+        for key in ("method", "method_spec"):
+            if part[key] != first[key]:
+                raise ResultsError(f"{path}: {key} {part[key]!r} differs from {paths[0]}'s {first[key]!r}")
+        if part["config"].get("settings") != first["config"].get("settings"):
+            raise ResultsError(f"{path}: settings {part['config'].get('settings')} differ from {paths[0]}'s")
+        for task, bco in part["config"].get("bco", {}).items():
+            if merged["config"]["bco"].setdefault(task, bco) != bco:
+                raise ResultsError(f"{path}: BCO config of {task} differs from an earlier part's")
+        for run in part["runs"]:
+            key = (run["task"], run["seed"])
+            if key in runs and runs[key] != run:
+                raise ResultsError(f"{path}: {run['task']} seed {run['seed']} differs from an earlier part's run")
+            runs[key] = run
+        merged["dataset_hashes"].update(part["dataset_hashes"])
+    merged["runs"] = sorted(runs.values(), key=lambda r: (r["task"], r["seed"]))
+    merged["summary"] = summarise_runs(merged["runs"])
+    merged["merged_from"] = [{"file": str(p), "provenance": part["provenance"]} for p, part in zip(paths, parts)]
+    merged["updated"] = merged["created"]
+    return merged
