@@ -244,6 +244,27 @@ def test_training_height_shaping_charges_only_a_raised_torso():
     assert high == pytest.approx(high0 - 10.0 * (z - 0.85))
 
 
+def test_training_band_ends_an_episode_inside_the_benchmark_band():
+    """``z_max`` / ``up_min`` make a torso at z = 0.97 a (training) fall though the benchmark
+    calls it upright; with the defaults it is not."""
+    from xdio_bench.experts.locomotion import SHAPING, TrainingEnv
+
+    def step_at(z, shaping):
+        env = TrainingEnv(make("Ant4"), (1.0, 6.5), 0.0, shaping)
+        env.reset(seed=0)
+        qpos = env.unwrapped.data.qpos.copy()
+        qpos[2] = z
+        env.unwrapped.set_state(qpos, np.zeros(env.unwrapped.model.nv))
+        _, reward, terminated, _, info = env.step(np.zeros(8, dtype=np.float32))
+        return reward, terminated, info["fallen"]
+
+    r_default, term_default, fallen_default = step_at(0.97, {})
+    r_band, term_band, fallen_band = step_at(0.97, {"z_max": 0.95})
+    assert not term_default and not fallen_default
+    assert term_band and not fallen_band  # the benchmark's own verdict is unchanged
+    assert r_band == pytest.approx(r_default + SHAPING["fall"])
+
+
 def test_training_rejects_an_unknown_shaping_key(tmp_path):
     from xdio_bench.experts.locomotion import train
 

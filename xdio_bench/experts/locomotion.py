@@ -71,7 +71,11 @@ PPO_CONFIG: dict[str, Any] = {
 # ``height`` charges, per step, each metre the torso rises above ``height_soft``: the ants' falls
 # are mostly bounces out of the top of SPEC §3's [0.2, 1.0] band while galloping, and the −20 of
 # a fall alone did not teach them to keep low (0 disables it; see docs/experts_locomotion.md).
-SHAPING: dict[str, float] = {"success": 20.0, "fall": -20.0, "ctrl": 0.25, "height": 0.0, "height_soft": 0.85}
+# ``z_max`` and ``up_min`` end a training episode as a fall inside the benchmark's band (torso
+# above ``z_max``, or its up-vector's z below ``up_min``), which leaves the policy a margin
+# (defaults: the benchmark's own 1.0 and 0.0).
+SHAPING: dict[str, float] = {"success": 20.0, "fall": -20.0, "ctrl": 0.25, "height": 0.0, "height_soft": 0.85,
+                             "z_max": 1.0, "up_min": 0.0}
 
 
 # -- what the expert observes ----------------------------------------------------------------
@@ -122,11 +126,18 @@ class TrainingEnv(gymnasium.Wrapper):
         _, _, terminated, truncated, info = self.env.step(action)
         a = np.clip(action, -1.0, 1.0)
         k = self.shaping
+        ant = self.env.unwrapped if isinstance(self.env.unwrapped, AntEnv) else None
+        fallen = info["fallen"]
+        if ant is not None and not info["is_success"] and not fallen:
+            z = float(ant.data.qpos[2])
+            if z > k["z_max"] or ant.up_z() < k["up_min"]:  # a fall of the training band only
+                fallen = terminated = True
+                truncated = False
         reward = (info["reward_progress"] - k["ctrl"] * float(np.mean(np.square(a)))
                   + (k["success"] if info["is_success"] else 0.0)
-                  + (k["fall"] if info["fallen"] else 0.0))
-        if k["height"] and isinstance(self.env.unwrapped, AntEnv):
-            reward -= k["height"] * max(0.0, float(self.env.unwrapped.data.qpos[2]) - k["height_soft"])
+                  + (k["fall"] if fallen else 0.0))
+        if k["height"] and ant is not None:
+            reward -= k["height"] * max(0.0, float(ant.data.qpos[2]) - k["height_soft"])
         return features(self.env.unwrapped), reward, terminated, truncated, info
 
 
