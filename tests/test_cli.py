@@ -70,7 +70,8 @@ def test_submit_rejects_a_tampered_results_file(tmp_path):
     import json
 
     out = _tiny_results(tmp_path)
-    results = json.loads(out.read_text())
+    original = out.read_text()
+    results = json.loads(original)
     results["summary"]["xDIO/V-R2R-v0"]["mean"] += 0.5  # a claimed score the runs do not support
     out.write_text(json.dumps(results))
     result = runner.invoke(app, ["submit", str(out), "--board", str(tmp_path / "b")], env={"COLUMNS": "300"})
@@ -80,6 +81,12 @@ def test_submit_rejects_a_tampered_results_file(tmp_path):
     out.write_text(json.dumps(results))
     result = runner.invoke(app, ["submit", str(out), "--board", str(tmp_path / "b")], env={"COLUMNS": "300"})
     assert result.exit_code == 2 and "Reacher2/wall-E.npz is not the one" in result.output
+    results = json.loads(original)
+    key = next(iter(results["runs"][1]["dataset_hashes"]))
+    results["runs"][1]["dataset_hashes"][key] = "0" * 64  # one stale run; the file's own list is right
+    out.write_text(json.dumps(results))
+    result = runner.invoke(app, ["submit", str(out), "--board", str(tmp_path / "b")], env={"COLUMNS": "300"})
+    assert result.exit_code == 2 and f"run xDIO/V-R2R-v0 seed 1 was built from a {key}" in result.output
 
 
 def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):

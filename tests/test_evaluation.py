@@ -230,6 +230,12 @@ def test_merge_joins_the_runs_of_parallel_processes_and_refuses_other_settings(t
     assert runner.invoke(app, base + ["--num-demos", "5", "--out", str(c)]).exit_code == 0
     result = runner.invoke(app, ["merge", str(a), str(c), "--out", str(merged)])
     assert result.exit_code != 0 and "c.json: settings" in result.output
+    rerun = json.loads(b.read_text())
+    rerun["runs"][0]["score"] = 0.5  # a rerun of seed 1 that came out differently
+    b.write_text(json.dumps(rerun))
+    assert runner.invoke(app, ["merge", str(merged), str(b), "--out", str(merged)]).exit_code != 0
+    assert runner.invoke(app, ["merge", str(merged), str(b), "--later-wins", "--out", str(merged)]).exit_code == 0
+    assert [r["score"] for r in json.loads(merged.read_text())["runs"] if r["seed"] == 1] == [0.5]
 
 
 def test_bco_alpha_rounds_run_and_extend_the_inverse_models_data():

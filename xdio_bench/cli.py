@@ -317,13 +317,15 @@ BOARD = Path("leaderboard") / "results"
 @app.command("merge")
 @user_errors
 def merge(parts: list[Path] = typer.Argument(..., help="results files of one method and settings"),
-          out: Path = typer.Option(..., help="the merged results file")) -> None:
+          out: Path = typer.Option(..., help="the merged results file"),
+          later_wins: bool = typer.Option(False, help="a (task, seed) held by several files: keep "
+                                                      "the last file's run instead of refusing")) -> None:
     """Merge results files of the same method and settings (tasks or seeds run by parallel
     processes, which must not share one --out) into one."""
     from xdio_bench.evaluation import results as results_io
 
     try:
-        merged = results_io.merge_results(parts)
+        merged = results_io.merge_results(parts, later_wins)
     except results_io.ResultsError as e:
         raise UserError(str(e)) from None
     results_io.atomic_write_json(out, merged)

@@ -35,6 +35,10 @@ def validate(path: Path) -> dict[str, Any]:
         if key not in manifest or manifest[key]["sha256"] != digest:
             raise ResultsError(f"{path}: dataset {key} is not the one this benchmark ships")
     for run in results["runs"]:
+        for key, digest in run.get("dataset_hashes", {}).items():
+            if key not in manifest or manifest[key]["sha256"] != digest:
+                raise ResultsError(f"{path}: run {run['task']} seed {run['seed']} was built from a "
+                                   f"{key} that is not the one this benchmark ships (rerun it)")
         for split, row in run.get("inference", {}).items():
             if not row.get("returns") or not all(math.isfinite(r) for r in row["returns"]):
                 raise ResultsError(f"{path}: run {run['task']} seed {run['seed']} {split} has no "

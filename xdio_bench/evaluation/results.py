@@ -98,10 +98,11 @@ def finished(results: dict[str, Any], current_hashes: dict[str, str] | None = No
                  or all(current_hashes.get(k) == v for k, v in r.get("dataset_hashes", {}).items()))}
 
 
-def merge_results(paths: list[Path]) -> dict[str, Any]:
+def merge_results(paths: list[Path], later_wins: bool = False) -> dict[str, Any]:
     """One results file from several runs of the same method and settings (e.g. tasks or seeds
     evaluated by parallel processes). Runs are keyed by (task, seed); a key held twice must hold
-    the same run. The provenance of each part is kept under ``merged_from``."""
+    the same run, unless ``later_wins`` (a rerun part updates an older file). The provenance of
+    each part is kept under ``merged_from``."""
     if not paths:
         raise ResultsError("nothing to merge")
     parts = [load_results(p) for p in paths]
@@ -120,7 +121,7 @@ def merge_results(paths: list[Path]) -> dict[str, Any]:
                 raise ResultsError(f"{path}: BCO config of {task} differs from an earlier part's")
         for run in part["runs"]:
             key = (run["task"], run["seed"])
-            if key in runs and runs[key] != run:
+            if key in runs and runs[key] != run and not later_wins:
                 raise ResultsError(f"{path}: {run['task']} seed {run['seed']} differs from an earlier part's run")
             runs[key] = run
         merged["dataset_hashes"].update(part["dataset_hashes"])
