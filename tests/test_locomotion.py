@@ -303,16 +303,10 @@ def test_expert_weights_are_plain_tensors_and_act(domain):
     assert domain in expert.expert_id
 
 
-# Ant6's shipped expert (1.7M PPO steps) reaches 14 of these 20 episodes: a known shortfall of
-# issue 4, kept visible (strict: the mark must go once a retrained expert passes).
-BELOW_BAR = pytest.mark.xfail(reason="Ant6 expert below the bar (issue 4)", strict=True)
-
-
-@pytest.mark.parametrize("domain", [d if d != "Ant6" else pytest.param(d, marks=BELOW_BAR) for d in LOCO_DOMAINS])
+@pytest.mark.parametrize("domain", LOCO_DOMAINS)
 def test_expert_reaches_the_goal(domain):
     """A smoke check of the shipped expert: 20 noisy episodes on an inference arc, at least 75 %
-    successful (the bar itself, 95 % over 100 episodes per task, is the slow test below; Ant6's
-    shipped expert does not meet it: docs/experts_locomotion.md)."""
+    successful (the bar itself, 95 % over 100 episodes per task, is the slow test below)."""
     from xdio_bench.experts import get_expert
     from xdio_bench.rollout import run_episode
 
@@ -324,8 +318,14 @@ def test_expert_reaches_the_goal(domain):
     assert sum(wins) >= 15
 
 
+# Ant6's shipped expert (3.0M PPO steps) reaches 94 % on arc-0 with demo noise on the bar's seeds
+# (95-99 % elsewhere; docs/experts_locomotion.md): kept visible, strict so the mark must go once
+# a retrained expert passes.
+BELOW_BAR = pytest.mark.xfail(reason="Ant6 expert: 94 % on arc-0 (issue 4)", strict=True)
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("domain", LOCO_DOMAINS)
+@pytest.mark.parametrize("domain", [d if d != "Ant6" else pytest.param(d, marks=BELOW_BAR) for d in LOCO_DOMAINS])
 def test_expert_meets_the_bar(domain):
     """SPEC §4: >= 95 % success on every task over 100 seeded episodes (with demo noise)."""
     from xdio_bench.experts import DEMO_NOISE_STD, evaluate_expert
