@@ -61,6 +61,22 @@ def table(title: str, rows: list[tuple[str, dict | None]], what: str, paper: boo
     return "\n".join(out) + "\n"
 
 
+def settings_table(task: str, methods: list[str]) -> str:
+    """Score on ``task`` vs inference demos K and proxy tasks M (the two figures' numbers); the
+    full setting (K = 200, M = 4) is the method's main entry."""
+    columns = [("K=5", "-k5"), ("K=20", "-k20"), ("K=200", ""), ("M=1", "-m1"), ("M=2", "-m2"),
+               ("M=3", "-m3"), ("M=4", "")]
+    out = [f"### {task}: score vs inference demos K and proxy tasks M", "",
+           "| entry | " + " | ".join(c for c, _ in columns) + " |", "|---|" + "---|" * len(columns)]
+    for method in methods:
+        cells = []
+        for _, suffix in columns:
+            name = method + suffix if suffix or method != "self-demo" else "self-demo-k200"
+            cells.append(cell(load(name), task))
+        out.append(f"| {method} | " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n"
+
+
 def main() -> None:
     entries = ["self-demo", "identity", "moment-matching", "random", "xdio", "cca", "if", "cyclegan",
                "xdio-no-adaptation", "xdio-no-mi", "xdio-no-temporal"]
@@ -71,6 +87,7 @@ def main() -> None:
     print(table("Success rate", rows, "success"))
     print(table("Map error (cm; fingertip for the arms, torso for the ants)", rows, "map"))
     print(table("Fit time per task-seed (s)", rows, "fit"))
+    print(settings_table("M-R2R", ["self-demo", "xdio", "cca", "if"]))
     demos = [(f"self-demo K={k}", load(f"self-demo-k{k}")) for k in (200, 20, 5)]
     print(table("self-demo vs number of inference demos K", [d for d in demos if d[1]], "score"))
     print(table("self-demo success vs K", [d for d in demos if d[1]], "success"))
