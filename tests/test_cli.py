@@ -117,3 +117,18 @@ def test_leaderboard_marks_tasks_a_no_learning_reference_solves():
     entries["self-demo-k200"]["summary"]["xDIO/M-R2R-v0"]["mean"] = 1.0
     assert trivial_tasks(entries) == {"xDIO/V-R2R-v0": "moment-matching"}
     assert "V-R2R-v0 †" in render_markdown(entries) and "M-R2R-v0 †" not in render_markdown(entries)
+
+
+def test_leaderboard_ranks_only_the_protocols_own_setting():
+    from xdio_bench.leaderboard import render_markdown
+
+    def entry(method, **settings):
+        return {"method": method, "config": {"settings": {"num_demos": None, "num_proxy": None,
+                                                          "alpha_iterations": 0, "overrides": {}, **settings}},
+                "summary": {"xDIO/M-R2R-v0": {"mean": 0.5, "std": 0.0, "success_rate": 0.5, "n_seeds": 1}}}
+
+    table = render_markdown({"cca": entry("cca"), "cca-m1": entry("cca", num_proxy=1),
+                             "xdio-k5": entry("xdio", num_demos=5), "xdio-alpha2": entry("xdio", alpha_iterations=2)})
+    main, other = table.split("Other settings")
+    assert "| cca |" in main and "M=1" not in main and "xdio" not in main
+    assert "| cca (M=1) |" in other and "| xdio (K=5) |" in other and "| xdio (BCO(α)=2) |" in other

@@ -84,9 +84,36 @@ def trivial_tasks(entries: dict[str, dict[str, Any]]) -> dict[str, str]:
     return out
 
 
+def is_default_setting(entry: dict[str, Any]) -> bool:
+    """Whether an entry ran the protocol's own setting (every demo, every proxy task, plain BCO,
+    no overrides): only those are ranked together; the others are the figures' variations."""
+    settings = entry["config"].get("settings", {})
+    return (settings.get("num_demos") in (None, 200) and settings.get("num_proxy") in (None, 4)
+            and not settings.get("alpha_iterations") and not settings.get("overrides"))
+
+
+def _variation(entry: dict[str, Any]) -> str:
+    settings = entry["config"].get("settings", {})
+    parts = [f"{label}={settings[key]}" for key, label in
+             (("num_demos", "K"), ("num_proxy", "M"), ("alpha_iterations", "BCO(α)"))
+             if settings.get(key) not in (None, 0, 200) and not (key == "num_proxy" and settings[key] == 4)]
+    if settings.get("overrides"):
+        parts.append("overrides " + ", ".join(f"{k}={v}" for k, v in sorted(settings["overrides"].items())))
+    return ", ".join(parts)
+
+
 def render_markdown(entries: dict[str, dict[str, Any]]) -> str:
+    main = {n: e for n, e in entries.items() if is_default_setting(e)}
+    other = {n: e for n, e in entries.items() if not is_default_setting(e)}
+    lines = _table(main, trivial_tasks(entries))
+    if other:
+        lines += ["", "Other settings (the figures' variations of K and M; not ranked with the table above):", ""]
+        lines += _table(other, {}, label=True)
+    return "\n".join(lines) + "\n"
+
+
+def _table(entries: dict[str, dict[str, Any]], trivial: dict[str, str], label: bool = False) -> list[str]:
     tasks = [t.env_id for t in TASKS.values()]
-    trivial = trivial_tasks(entries)
     lines = ["| entry | " + " | ".join(t.split("/")[1] + (" †" if t in trivial else "") for t in tasks) + " |",
              "|---|" + "---|" * len(tasks)]
     for name, entry in entries.items():
@@ -100,11 +127,14 @@ def render_markdown(entries: dict[str, dict[str, Any]]) -> str:
             if row.get("map_error") is not None:
                 cell += f", {100 * row['map_error']:.1f} cm"
             cells.append(cell)
-        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        title = f"{entry['method']} ({_variation(entry)})" if label else name
+        lines.append(f"| {title} | " + " | ".join(cells) + " |")
+    if label:
+        return lines
     lines.append("")
     lines.append("Cells: normalised score mean ± std over seeds (success rate, number of seeds), and the "
                  "map's ground-truth error where one exists (fingertip for the arms, torso for the ants).")
     for task, method in sorted(trivial.items()):
         lines.append(f"† {task.split('/')[1]}: `{method}` (no learning) scores within {TRIVIAL_MARGIN} of "
                      "self-demo — this task does not test correspondence learning.")
-    return "\n".join(lines) + "\n"
+    return lines
