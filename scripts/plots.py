@@ -38,6 +38,16 @@ def curves(letter: str, full_value: int) -> dict[tuple[str, str], list[tuple[int
     return {k: sorted(set(v)) for k, v in points.items() if len(set(v)) > 1}
 
 
+def self_demo_score(task: str) -> float | None:
+    for name in ("self-demo-k200", "self-demo-locomotion"):
+        path = BOARD / f"{name}.json"
+        if path.exists():
+            row = json.loads(path.read_text())["summary"].get(f"xDIO/{task}")
+            if row and "mean" in row:
+                return row["mean"]
+    return None
+
+
 def plot(letter: str, full_value: int, xlabel: str, name: str) -> Path | None:
     data = curves(letter, full_value)
     if not data:
@@ -52,6 +62,12 @@ def plot(letter: str, full_value: int, xlabel: str, name: str) -> Path | None:
             ax.errorbar(x, y, yerr=e, marker="o", capsize=3, label=method)
         lowest = min(y - e for pts in (v for (m, t), v in data.items() if t == task) for _, y, e in pts)
         ax.set_ylim(min(-0.1, lowest - 0.05), 1.1)  # the 0 (random) to 1 (expert) scale, always
+        if letter == "m":
+            # self-demo uses no proxy data, so M does not change it: drawn as a line, not a curve
+            oracle = self_demo_score(task)
+            if oracle is not None:
+                ax.axhline(oracle, color="black", ls="--", lw=1, label="self-demo")
+            ax.set_xticks(range(1, full_value + 1))
         ax.set_title(task)
         ax.set_xlabel(xlabel)
         ax.set_xscale("log" if letter == "k" else "linear")
