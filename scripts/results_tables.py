@@ -61,6 +61,22 @@ def table(title: str, rows: list[tuple[str, dict | None]], what: str, paper: boo
     return "\n".join(out) + "\n"
 
 
+def sweep_times() -> str:
+    """Wall time of every run in every results file (each run's total_seconds: data, fit, BCO,
+    evaluation), summed per file: what the sweeps cost on the machine that ran them."""
+    out = ["### Sweep time (sum of the runs' wall time per results file)", "",
+           "| results file | runs | hours | mean minutes per run |", "|---|---|---|---|"]
+    total = 0.0
+    for path in sorted(BOARD.glob("*.json")):
+        runs = [r for r in json.loads(path.read_text())["runs"] if r.get("total_seconds")]
+        seconds = sum(r["total_seconds"] for r in runs)
+        total += seconds
+        if runs:
+            out.append(f"| {path.name} | {len(runs)} | {seconds / 3600:.2f} | {seconds / 60 / len(runs):.1f} |")
+    out.append(f"| all | | {total / 3600:.2f} | |")
+    return "\n".join(out) + "\n"
+
+
 def settings_table(task: str, methods: list[str]) -> str:
     """Score on ``task`` vs inference demos K and proxy tasks M (the two figures' numbers); the
     full setting (K = 200, M = 4) is the method's main entry."""
@@ -87,6 +103,7 @@ def main() -> None:
     print(table("Success rate", rows, "success"))
     print(table("Map error (cm; fingertip for the arms, torso for the ants)", rows, "map"))
     print(table("Fit time per task-seed (s)", rows, "fit"))
+    print(sweep_times())
     print(settings_table("M-R2R", ["self-demo", "xdio", "cca", "if"]))
     demos = [(f"self-demo K={k}", load(f"self-demo-k{k}")) for k in (200, 20, 5)]
     print(table("self-demo vs number of inference demos K", [d for d in demos if d[1]], "score"))
