@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The self-demo tables of docs/results.md. K = 200 on every reacher task; K = 20 and 5 on V-R2R
 # and V-R2W (D-R2R and M-R2R share V-R2R's agent domain, hidden demos and seeds, so their
-# self-demo runs are identical by construction: checked at K = 200). Then M-A2C, 2 seeds.
+# self-demo runs are identical by construction: checked at K = 200). The locomotion self-demo
+# runs (self-demo-locomotion.json) come from scripts/locomotion_sweep.sh.
 # Resumable: rerunning skips finished runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,4 +12,3 @@ for k in 20 5; do
     xdio-bench eval self-demo --task V-R2R --task V-R2W --seeds 5 --num-demos "$k" \
         --out "leaderboard/results/self-demo-k$k.json"
 done
-xdio-bench eval self-demo --task M-A2C --seeds 2 --out leaderboard/results/self-demo-locomotion.json
