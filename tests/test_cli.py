@@ -63,7 +63,10 @@ def test_submit_and_leaderboard(tmp_path):
     assert runner.invoke(app, ["submit", str(out), "--board", str(board)]).exit_code == 0
     assert (board / "moment-matching.json").exists()
     table = runner.invoke(app, ["leaderboard", "--board", str(board)])
-    assert table.exit_code == 0 and "| moment-matching |" in table.output and "n=2" in table.output
+    # a run with BCO overrides (the tiny config) is not the protocol's setting: listed, not ranked
+    main, other = table.output.split("Other settings")
+    assert table.exit_code == 0 and "moment-matching" not in main
+    assert "| moment-matching (overrides eval_episodes=2" in other and "n=2" in other
 
 
 def test_submit_rejects_a_tampered_results_file(tmp_path):
