@@ -31,14 +31,17 @@ def validate(path: Path) -> dict[str, Any]:
         if key not in results["provenance"]:
             raise ResultsError(f"{path}: provenance lacks {key!r}")
     manifest = load_manifest()["files"]
-    for key, digest in results["dataset_hashes"].items():
-        if key not in manifest or manifest[key]["sha256"] != digest:
-            raise ResultsError(f"{path}: dataset {key} is not the one this benchmark ships")
+
+    def unshipped(hashes: dict[str, str]) -> str | None:
+        """The first file key whose sha256 is not the shipped one."""
+        return next((k for k, v in hashes.items() if k not in manifest or manifest[k]["sha256"] != v), None)
+
+    if (key := unshipped(results["dataset_hashes"])) is not None:
+        raise ResultsError(f"{path}: dataset {key} is not the one this benchmark ships")
     for run in results["runs"]:
-        for key, digest in run.get("dataset_hashes", {}).items():
-            if key not in manifest or manifest[key]["sha256"] != digest:
-                raise ResultsError(f"{path}: run {run['task']} seed {run['seed']} was built from a "
-                                   f"{key} that is not the one this benchmark ships (rerun it)")
+        if (key := unshipped(run.get("dataset_hashes", {}))) is not None:
+            raise ResultsError(f"{path}: run {run['task']} seed {run['seed']} was built from a "
+                               f"{key} that is not the one this benchmark ships (rerun it)")
         for split, row in run.get("inference", {}).items():
             if not row.get("returns") or not all(math.isfinite(r) for r in row["returns"]):
                 raise ResultsError(f"{path}: run {run['task']} seed {run['seed']} {split} has no "

@@ -128,8 +128,8 @@ class TrainingEnv(gymnasium.Wrapper):
         k = self.shaping
         ant = self.env.unwrapped if isinstance(self.env.unwrapped, AntEnv) else None
         fallen = info["fallen"]
+        z = float(ant.data.qpos[2]) if ant is not None else 0.0
         if ant is not None and not info["is_success"] and not fallen:
-            z = float(ant.data.qpos[2])
             if z > k["z_max"] or ant.up_z() < k["up_min"]:  # a fall of the training band only
                 fallen = terminated = True
                 truncated = False
@@ -137,7 +137,7 @@ class TrainingEnv(gymnasium.Wrapper):
                   + (k["success"] if info["is_success"] else 0.0)
                   + (k["fall"] if fallen else 0.0))
         if k["height"] and ant is not None:
-            reward -= k["height"] * max(0.0, float(ant.data.qpos[2]) - k["height_soft"])
+            reward -= k["height"] * max(0.0, z - k["height_soft"])
         return features(self.env.unwrapped), reward, terminated, truncated, info
 
 
@@ -330,6 +330,19 @@ def _score(table: dict[str, dict[str, float]]) -> tuple[float, float]:
     return (min(rates), float(np.mean(rates)))
 
 
+SHAPING_FILE = "shaping.json"  # a run's shaping overrides, kept beside its checkpoints
+
+
+def _stored_shaping(out: Path) -> dict[str, float]:
+    path = out / SHAPING_FILE
+    return read_json(path) if path.exists() else {}
+
+
+def run_shaping(out: Path) -> dict[str, float]:
+    """The training-reward shaping a run in ``out`` uses now: the defaults and its overrides."""
+    return {**SHAPING, **_stored_shaping(out)}
+
+
 def train(domain: str, out_dir: str | Path | None = None, total_steps: int | None = None,
           resume: bool = True, seed: int = 0, quick_episodes: int = 5, final_candidates: int = 2,
           final_episodes: int = 100, install: bool = True, shaping: dict[str, float] | None = None,
@@ -354,13 +367,12 @@ def train(domain: str, out_dir: str | Path | None = None, total_steps: int | Non
     cand_dir.mkdir(parents=True, exist_ok=True)
     ppo = PPO_CONFIG
     spec = get_domain(domain)
-    shaping_path = out / "shaping.json"
     if shaping:
         unknown = set(shaping) - set(SHAPING)
         if unknown:
             raise ValueError(f"unknown shaping keys {sorted(unknown)}; valid: {', '.join(SHAPING)}")
-        atomic_write_json(shaping_path, {**(read_json(shaping_path) if shaping_path.exists() else {}), **shaping})
-    shaping = {**SHAPING, **(read_json(shaping_path) if shaping_path.exists() else {})}
+        atomic_write_json(out / SHAPING_FILE, {**_stored_shaping(out), **shaping})
+    shaping = run_shaping(out)
     log(f"[{domain}] shaping {shaping}")
 
     def make_env(rank: int):
@@ -453,7 +465,7 @@ def snapshot(domain: str, out_dir: str | Path | None = None, quick_episodes: int
     steps = int(model.num_timesteps)
     path = out / "candidates" / f"step_{steps:08d}.safetensors"
     meta = {"domain": domain, "seed": int(model.seed or 0), "train_config": TRAIN_CONFIG[domain],
-            "ppo_config": PPO_CONFIG, "shaping": SHAPING, "sb3_algo": "PPO", "training_steps": steps,
+            "ppo_config": PPO_CONFIG, "shaping": run_shaping(out), "sb3_algo": "PPO", "training_steps": steps,
             "note": "snapshot of an unfinished run"}
     export_policy(model, vecnorm, path, meta)
     table = evaluate_policy(load_expert(path, domain, DEMO_NOISE_STD), domain, quick_episodes,
