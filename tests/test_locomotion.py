@@ -6,7 +6,9 @@ of tests/test_envs.py; step throughput beside Ant-v5 / HalfCheetah-v5 in tests/t
 
 from __future__ import annotations
 
+import json
 import math
+import shutil
 
 import numpy as np
 import pytest
@@ -301,6 +303,43 @@ def test_expert_weights_are_plain_tensors_and_act(domain):
     a = expert.act(env, np.random.default_rng(0))
     assert a.shape == env.action_space.shape and a.dtype == np.float32 and np.all(np.abs(a) <= 1)
     assert domain in expert.expert_id
+
+
+def test_a_corrupted_byte_in_shipped_weights_is_an_error_naming_the_file(tmp_path, monkeypatch):
+    """One flipped byte inside a tensor loads silently as another policy unless the weights are
+    checked against the sha256 in their sidecar; through the CLI it is a one-line error."""
+    from typer.testing import CliRunner
+
+    from xdio_bench.cli import app
+    from xdio_bench.experts import locomotion
+
+    src = _shipped_weights("HalfCheetah")
+    shutil.copy(src, tmp_path / src.name)
+    shutil.copy(src.with_suffix(".json"), tmp_path / src.with_suffix(".json").name)
+    monkeypatch.setattr(locomotion, "WEIGHTS_DIR", tmp_path)
+    locomotion.get_locomotion_expert("HalfCheetah")  # the intact copy loads
+    payload = bytearray(src.read_bytes())
+    payload[len(payload) - 100] ^= 0x01  # in the last tensor's data, not the header
+    (tmp_path / src.name).write_bytes(bytes(payload))
+    with pytest.raises(ValueError, match=r"HalfCheetah\.safetensors: sha256 does not match"):
+        locomotion.get_locomotion_expert("HalfCheetah")
+    result = CliRunner().invoke(app, ["experts", "evaluate", "HalfCheetah", "--episodes", "1"])
+    assert result.exit_code == 2
+    assert "HalfCheetah.safetensors: sha256 does not match" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_shipped_weights_without_a_recorded_sha256_are_refused(tmp_path, monkeypatch):
+    from xdio_bench.experts import locomotion
+
+    src = _shipped_weights("HalfCheetah")
+    shutil.copy(src, tmp_path / src.name)
+    meta = locomotion.read_json(src.with_suffix(".json"))
+    del meta["sha256"]
+    (tmp_path / src.with_suffix(".json").name).write_text(json.dumps(meta))
+    monkeypatch.setattr(locomotion, "WEIGHTS_DIR", tmp_path)
+    with pytest.raises(ValueError, match="HalfCheetah.json records no sha256"):
+        locomotion.get_locomotion_expert("HalfCheetah")
 
 
 @pytest.mark.parametrize("domain", LOCO_DOMAINS)

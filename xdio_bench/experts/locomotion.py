@@ -204,21 +204,33 @@ def export_policy(model: Any, vecnorm: Any, path: Path, meta: dict[str, Any]) ->
     tensors = {k: v.detach().clone().contiguous() for k, v in net.state_dict().items()}
     tmp = path.with_suffix(".tmp")
     save_file(tensors, str(tmp))
+    digest = hashlib.sha256(tmp.read_bytes()).hexdigest()
     tmp.replace(path)
     atomic_write_json(path.with_suffix(".json"), {
-        **meta, "in_dim": in_dim, "out_dim": out_dim, "hidden": hidden, "activation": "tanh",
+        **meta, "sha256": digest, "in_dim": in_dim, "out_dim": out_dim, "hidden": hidden, "activation": "tanh",
         "obs_clip": OBS_CLIP, "obs_eps": OBS_EPS, "features_version": FEATURES_VERSION,
     })
 
 
 def load_policy(path: Path) -> tuple[PolicyNet, dict[str, Any]]:
-    from safetensors.torch import load_file
+    """Load an exported policy. Its sidecar's ``sha256`` (written at export) is checked first: a
+    corrupted byte inside a tensor would otherwise load silently as a different policy."""
+    from safetensors import SafetensorError
+    from safetensors.torch import load
 
     meta = read_json(path.with_suffix(".json"))
     if meta.get("features_version") != FEATURES_VERSION:
         raise ValueError(f"{path}: features version {meta.get('features_version')} != {FEATURES_VERSION}")
+    payload = path.read_bytes()
+    meta.setdefault("sha256", hashlib.sha256(payload).hexdigest())  # candidates exported before sidecars recorded it
+    if hashlib.sha256(payload).hexdigest() != meta["sha256"]:
+        raise ValueError(f"{path}: sha256 does not match its sidecar {path.with_suffix('.json').name} "
+                         "(corrupted or replaced weights)")
     net = PolicyNet(meta["in_dim"], meta["out_dim"], meta["hidden"])
-    net.load_state_dict(load_file(str(path)))
+    try:
+        net.load_state_dict(load(payload))
+    except (SafetensorError, RuntimeError) as err:
+        raise ValueError(f"{path}: not the weights its sidecar describes ({err})") from None
     net.eval()
     net.cache_numpy()
     return net, meta
@@ -251,9 +263,8 @@ class LocomotionExpert:
 
 
 def load_expert(path: Path, domain: str, noise_std: float = 0.0) -> LocomotionExpert:
-    net, _ = load_policy(path)
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    return LocomotionExpert(domain, net, digest, noise_std)
+    net, meta = load_policy(path)
+    return LocomotionExpert(domain, net, meta["sha256"], noise_std)
 
 
 def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD) -> LocomotionExpert:
@@ -262,6 +273,8 @@ def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD) -> Loc
     if not path.exists():
         raise FileNotFoundError(f"{path}: no weights for {domain} (train them with "
                                 f"`python -m xdio_bench.experts.locomotion train {domain}`)")
+    if "sha256" not in read_json(path.with_suffix(".json")):
+        raise ValueError(f"{path}: its sidecar {path.with_suffix('.json').name} records no sha256")
     return load_expert(path, domain, noise_std)
 
 
@@ -508,6 +521,7 @@ def select(domain: str, out_dir: str | Path | None = None, n_candidates: int = 2
     if install:
         WEIGHTS_DIR.mkdir(parents=True, exist_ok=True)
         meta = read_json(path.with_suffix(".json"))
+        meta["sha256"] = hashlib.sha256(path.read_bytes()).hexdigest()
         meta["evaluation"] = {"n_episodes": n_episodes, "noise_std": DEMO_NOISE_STD, "seed": EVAL_SEED,
                               "per_task": table}
         shutil.copyfile(path, weights_path(domain))
