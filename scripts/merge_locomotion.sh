@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 B=leaderboard/results
 parts() { ls runs/loco-*/"$1".json 2>/dev/null || true; }
 xdio-bench merge $(parts self-demo) --out "$B/self-demo-locomotion.json"
-for m in cca xdio; do
+for m in cca xdio if cyclegan; do
     p=$(parts "$m")
     [ -n "$p" ] && xdio-bench merge "$B/$m.json" $p --later-wins --out "$B/$m.json"
 done
