@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Table 1 on the locomotion tasks: self-demo (SEEDS_SELF, default 5), then CCA, xDIO, IF and
 # CycleGAN (SEEDS, default 2). One process per task, side by side (each shares its agent
-# domain's inverse models between methods); each writes its own folder under runs/, and the parts are then merged into
-# the leaderboard entries. Resumable: rerun to continue; finished runs are skipped.
+# domain's inverse models between methods); each writes its own folder under runs/, and the
+# parts are then merged into the leaderboard entries. Resumable: rerun to continue; finished runs are skipped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SEEDS=${SEEDS:-2}
