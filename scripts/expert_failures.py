@@ -3,17 +3,19 @@
 a fall above the band (torso z > 1.0), below it (z < 0.2), a flip (up-vector z < 0), or a timeout.
 
     python scripts/expert_failures.py Ant6 --task arc-0 --task arc-45 --task arc-90
+    python scripts/expert_failures.py Ant6 --weights runs/Ant6/candidates/step_03200000.safetensors
 """
 
 from __future__ import annotations
 
 import argparse
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 
 from xdio_bench.experts import DEMO_NOISE_STD
-from xdio_bench.experts.locomotion import EVAL_SEED, get_locomotion_expert
+from xdio_bench.experts.locomotion import EVAL_SEED, get_locomotion_expert, load_expert
 from xdio_bench.tasks import get_domain
 
 
@@ -23,8 +25,10 @@ def main() -> None:
     parser.add_argument("--task", action="append", default=None)
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--noise", type=float, default=DEMO_NOISE_STD)
+    parser.add_argument("--weights", type=Path, default=None, help="a candidate instead of the shipped expert")
     args = parser.parse_args()
-    expert = get_locomotion_expert(args.domain, args.noise)
+    expert = (load_expert(args.weights, args.domain, args.noise) if args.weights
+              else get_locomotion_expert(args.domain, args.noise))
     spec = get_domain(args.domain)
     kinds: Counter[str] = Counter()
     for task in args.task or list(spec.tasks):
