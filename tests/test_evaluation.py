@@ -76,7 +76,7 @@ def test_iqm_and_bootstrap_interval():
 
 
 def test_reference_methods_resolve_and_satisfy_the_protocol():
-    for name in ("identity", "moment-matching", "random", "self-demo"):
+    for name in ("identity", "moment-matching", "shared-parts", "random", "self-demo"):
         assert isinstance(resolve_method(name), CorrespondenceMethod)
     with pytest.raises(MethodError, match="unknown method 'nope'"):
         resolve_method("nope")
@@ -89,6 +89,22 @@ def test_moment_matching_recovers_the_viewpoint_shift():
     expected = states.copy()
     expected[:, 0] -= np.pi
     assert np.abs(state_map(states) - expected)[:, 0].mean() < 0.05
+
+
+def test_shared_parts_copies_the_torso_and_the_four_common_legs_on_m_a2a():
+    problem, _ = build_problem("M-A2A", seed=0)
+    states = np.concatenate(problem.expert_inference["inference-0"])[:, problem.expert_structure.body]
+    mapped = resolve_method("shared-parts").fit(problem, seed=0)(states)
+    a, e = problem.agent_structure, problem.expert_structure
+    assert mapped.shape == (len(states), a.body_dim)
+    for j, name in enumerate(a.names[a.body]):
+        assert np.array_equal(mapped[:, j], states[:, e.names.index(name)]), name
+    assert "hip_5" not in a.names and "hip_5" in e.names  # Ant6's extra legs are dropped
+
+
+def test_shared_parts_is_not_applicable_where_no_dimension_names_match():
+    result = run(resolve_method("shared-parts"), "M-A2C", 0, config=TINY)
+    assert result.status == "not-applicable" and "no dimension named rootx" in result.error
 
 
 class _Bad:

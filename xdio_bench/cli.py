@@ -197,7 +197,7 @@ def main() -> None:  # pragma: no cover
     app()
 
 
-METHOD_HELP = ("reference name (self-demo, identity, moment-matching, random, xdio, cca, if, cyclegan), "
+METHOD_HELP = ("reference name (self-demo, identity, moment-matching, shared-parts, random, xdio, cca, if, cyclegan), "
                "package.module:Class, or an entry point of group xdio_bench.methods")
 
 

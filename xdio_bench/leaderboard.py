@@ -19,6 +19,9 @@ from xdio_bench.tasks import TASKS
 # Where a no-learning reference scores within this much of self-demo, the task does not test
 # correspondence learning (SPEC §6), and the table says so beside it.
 TRIVIAL_MARGIN = 0.05
+# The references that learn nothing (xdio_bench/references.py): where one of them comes within
+# TRIVIAL_MARGIN of self-demo, the task does not test correspondence learning.
+NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts")
 
 
 def validate(path: Path) -> dict[str, Any]:
@@ -71,14 +74,14 @@ def collect(board: Path) -> dict[str, dict[str, Any]]:
 
 
 def trivial_tasks(entries: dict[str, dict[str, Any]]) -> dict[str, str]:
-    """Tasks where identity or moment matching comes within TRIVIAL_MARGIN of self-demo."""
+    """Tasks where a no-learning reference comes within TRIVIAL_MARGIN of self-demo."""
     out = {}
     # self-demo with every demo (K unset, or the full 200), over all its entries' tasks.
     oracle = {task: row for e in entries.values() if e["method"] == "self-demo"
               and e["config"]["settings"].get("num_demos") in (None, 200)
               for task, row in e["summary"].items()}
     for entry in entries.values():
-        if entry["method"] not in ("identity", "moment-matching"):
+        if entry["method"] not in NO_LEARNING_REFERENCES:
             continue
         for task, row in entry["summary"].items():
             top = oracle.get(task, {}).get("mean")

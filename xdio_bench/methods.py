@@ -81,6 +81,7 @@ REFERENCE_METHODS: dict[str, str] = {
     "identity": "xdio_bench.references:Identity",
     "moment-matching": "xdio_bench.references:MomentMatching",
     "random": "xdio_bench.references:RandomLinear",
+    "shared-parts": "xdio_bench.references:SharedParts",
     "self-demo": "xdio_bench.references:SelfDemo",
     "xdio": "xdio_baselines.xdio:XDIO",
     "cca": "xdio_baselines.cca:CCA",

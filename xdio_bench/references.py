@@ -1,7 +1,8 @@
 """Reference entries that learn no correspondence (SPEC §6).
 
 They tell which tasks a method must actually learn: where ``identity`` or ``moment-matching``
-scores near ``self-demo``, the task does not test correspondence learning.
+scores near ``self-demo``, the task does not test correspondence learning. ``shared-parts``
+(copy the dimensions both bodies name alike) is the diagnostic for the cross-morphology tasks.
 """
 
 from __future__ import annotations
@@ -62,6 +63,28 @@ class MomentMatching:
         _require_matching_body(problem, self.name)
         return AffineMap(*proxy_moments(problem.expert_proxy, problem.expert_structure.body),
                          *proxy_moments(problem.agent_proxy, problem.agent_structure.body))
+
+
+class SharedParts:
+    """Copy each agent body dimension from the expert body dimension of the same name.
+
+    On M-A2A that is the ant's torso pose and velocities and the four legs both bodies have,
+    dropping Ant6's two extra legs: the body-level correspondence, read off the state names that
+    every :class:`AlignmentProblem` carries. It asks whether a per-state map of the shared parts
+    is enough, or whether the task needs a correspondence of behaviour (a six-legged gait is not
+    a four-legged one with two legs ignored)."""
+
+    name = "shared-parts"
+
+    def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
+        e, a = problem.expert_structure, problem.agent_structure
+        expert_names = list(e.names[e.body])
+        missing = [n for n in a.names[a.body] if n not in expert_names]
+        if missing:
+            raise MethodError(f"{self.name}: {problem.task}'s expert body has no dimension named "
+                              f"{', '.join(missing[:3])}{' …' if len(missing) > 3 else ''}")
+        index = np.array([expert_names.index(n) for n in a.names[a.body]])
+        return lambda s: np.asarray(s, dtype=np.float64)[:, index].copy()
 
 
 class RandomLinear:
