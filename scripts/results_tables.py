@@ -94,7 +94,7 @@ def settings_table(task: str, methods: list[str]) -> str:
 
 
 def main() -> None:
-    entries = ["self-demo", "identity", "moment-matching", "random", "xdio", "cca", "if", "cyclegan",
+    entries = ["self-demo", "identity", "moment-matching", "shared-parts", "random", "xdio", "cca", "if", "cyclegan",
                "xdio-no-adaptation", "xdio-no-mi", "xdio-no-temporal"]
     rows = [(n, load(n)) for n in entries]
     rows = [(n, e) for n, e in rows if e is not None]
