@@ -13,6 +13,7 @@ import re
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -22,9 +23,12 @@ BOARD = ROOT / "leaderboard" / "results"
 OUT = ROOT / "docs" / "figures"
 
 
-def curves(letter: str, full_value: int) -> dict[tuple[str, str], list[tuple[int, float, float]]]:
-    """(method, task) -> [(K or M, mean, std)] from the files that vary that setting."""
-    points: dict[tuple[str, str], list[tuple[int, float, float]]] = {}
+def curves(letter: str, full_value: int) -> dict[tuple[str, str], list[tuple[int, float, float, int]]]:
+    """(method, task) -> [(K or M, mean, std, seeds)] from the files that vary that setting.
+
+    Each curve uses only the seeds that every one of its points holds (a setting swept on 2 seeds
+    beside Table 1's 10 would otherwise compare different seed sets)."""
+    scores: dict[tuple[str, str], dict[int, dict[int, float]]] = {}
     for path in sorted(BOARD.glob("*.json")):
         m = re.fullmatch(rf"(.+)-{letter}(\d+)", path.stem)
         method, value = (m.group(1), int(m.group(2))) if m else (path.stem, full_value)
@@ -32,10 +36,18 @@ def curves(letter: str, full_value: int) -> dict[tuple[str, str], list[tuple[int
         settings = results["config"]["settings"]
         if m is None and settings.get("num_demos" if letter == "k" else "num_proxy") not in (None, full_value):
             continue
-        for task, row in results["summary"].items():
-            if "mean" in row:
-                points.setdefault((method, task.split("/")[1]), []).append((value, row["mean"], row["std"]))
-    return {k: sorted(set(v)) for k, v in points.items() if len(set(v)) > 1}
+        for run in results["runs"]:
+            if run["status"] == "ok" and run.get("score") is not None:
+                key = (method, run["task"].split("/")[1])
+                scores.setdefault(key, {}).setdefault(value, {})[run["seed"]] = run["score"]
+    points: dict[tuple[str, str], list[tuple[int, float, float, int]]] = {}
+    for key, by_value in scores.items():
+        common = set.intersection(*(set(s) for s in by_value.values()))
+        if len(by_value) > 1 and common:
+            points[key] = sorted((value, float(np.mean([s[i] for i in common])),
+                                  float(np.std([s[i] for i in common])), len(common))
+                                 for value, s in by_value.items())
+    return points
 
 
 def self_demo_score(task: str) -> float | None:
@@ -58,10 +70,11 @@ def plot(letter: str, full_value: int, xlabel: str, name: str) -> Path | None:
         for (method, t), pts in sorted(data.items()):
             if t != task:
                 continue
-            x, y, e = zip(*pts)
-            ax.errorbar(x, y, yerr=e, marker="o", capsize=3, label=method)
-        lowest = min(y - e for pts in (v for (m, t), v in data.items() if t == task) for _, y, e in pts)
+            x, y, e, n = zip(*pts)
+            ax.errorbar(x, y, yerr=e, marker="o", capsize=3, label=f"{method} (seeds: {n[0]})")
+        lowest = min(y - e for pts in (v for (m, t), v in data.items() if t == task) for _, y, e, _ in pts)
         ax.set_ylim(min(-0.1, lowest - 0.05), 1.1)  # the 0 (random) to 1 (expert) scale, always
+        ax.set_xscale("log" if letter == "k" else "linear")  # before the ticks: it resets them
         if letter == "m":
             # self-demo uses no proxy data, so M does not change it: drawn as a line, not a curve
             oracle = self_demo_score(task)
@@ -70,7 +83,6 @@ def plot(letter: str, full_value: int, xlabel: str, name: str) -> Path | None:
             ax.set_xticks(range(1, full_value + 1))
         ax.set_title(task)
         ax.set_xlabel(xlabel)
-        ax.set_xscale("log" if letter == "k" else "linear")
         ax.axhline(1.0, color="grey", lw=0.5)
         ax.set_ylabel("normalised score")
         ax.legend(fontsize=7)
