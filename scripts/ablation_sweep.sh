@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 xdio-bench sweep --method xdio-no-adaptation --method xdio-no-mi --method xdio-no-temporal \
-    --task M-R2R --seeds "${SEEDS:-2}" --out-dir leaderboard/results
+    --task M-R2R --seeds "${SEEDS:-10}" --out-dir leaderboard/results

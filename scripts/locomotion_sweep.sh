@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Table 1 on the locomotion tasks: self-demo (SEEDS_SELF, default 5), then shared-parts (M-A2A),
-# CCA, xDIO, IF and CycleGAN (SEEDS, default 2). One process per task, side by side (each shares
+# CCA, xDIO, IF and CycleGAN (SEEDS, default 3). One process per task, side by side (each shares
 # its agent domain's inverse models between methods); each writes its own folder under runs/,
 # and the parts are then merged into the leaderboard entries. Resumable: rerun to continue;
 # finished runs are skipped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SEEDS=${SEEDS:-2}
+mkdir -p runs
+SEEDS=${SEEDS:-3}
 SEEDS_SELF=${SEEDS_SELF:-5}
 for T in M-A2A M-A2C; do
     ( xdio-bench sweep --method self-demo --task "$T" --seeds "$SEEDS_SELF" --out-dir "runs/loco-$T"

@@ -4,7 +4,8 @@
 # to continue; finished runs are skipped. The second sweep runs at lower priority beside the first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SEEDS=${SEEDS:-3}
+mkdir -p runs
+SEEDS=${SEEDS:-10}
 TASKS="--task V-R2R --task V-R2W --task D-R2R --task M-R2R"
 xdio-bench sweep --method moment-matching --method identity --method cca --method xdio \
     $TASKS --seeds "$SEEDS" --out-dir leaderboard/results > runs/sweep-a.log 2>&1 &
