@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The self-demo tables of docs/results.md. K = 200 on every reacher task (10 seeds); K = 20 and 5
 # on V-R2R and V-R2W (5 seeds; D-R2R and M-R2R share V-R2R's agent domain, hidden demos and
-# seeds, so their self-demo runs are identical by construction: checked at K = 200). The locomotion self-demo
-# runs (self-demo-locomotion.json) come from scripts/locomotion_sweep.sh.
+# seeds, so their self-demo runs are identical by construction: checked at K = 200). The
+# locomotion self-demo runs (self-demo-locomotion.json) come from scripts/locomotion_sweep.sh.
 # Resumable: rerunning skips finished runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."

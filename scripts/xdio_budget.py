@@ -1,9 +1,9 @@
 """xDIO with four times the training budget (8000 outer steps instead of 2000), for the
 locomotion question "would a longer fit close the gap?" (docs/results.md). Not a leaderboard
-entry: an experiment, run as
+entry: an experiment, run (for docs/measurements/xdio-8000-steps-M-A2C.json) as
 
-    PYTHONPATH=scripts xdio-bench eval xdio_budget:XDIOLong --task M-A2A --seeds 1 \
-        --out runs/xdio-8000-steps.json
+    PYTHONPATH=scripts xdio-bench eval xdio_budget:XDIOLong --task M-A2C --seeds 1 \
+        --out docs/measurements/xdio-8000-steps-M-A2C.json
 """
 
 from __future__ import annotations
