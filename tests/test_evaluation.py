@@ -269,3 +269,26 @@ def test_bco_alpha_rounds_run_and_extend_the_inverse_models_data():
     policy, refined = bco(env, hidden.agent_inference["inference-0"], inverse, body, config, 0, rng)
     assert len(refined.data.states) >= len(inverse.data.states) + 2 * 200
     assert policy(env.reset(seed=0)[0]).shape == (2,)
+
+
+def test_provenance_dirty_flag_counts_code_not_results(tmp_path):
+    """A sweep writes its results into the tracked leaderboard; that alone must not mark the
+    commit that produced them as modified, while an edited source file must."""
+    from xdio_bench._io import git_commit
+
+    def git(*args):
+        subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=tmp_path,
+                       check=True, capture_output=True)
+
+    (tmp_path / "pkg").mkdir()
+    (tmp_path / "leaderboard" / "results").mkdir(parents=True)
+    (tmp_path / "pkg" / "code.py").write_text("x = 1\n")
+    (tmp_path / "leaderboard" / "results" / "m.json").write_text("{}\n")
+    git("init", "-q")
+    git("add", "-A")
+    git("commit", "-qm", "init")
+    assert not git_commit(tmp_path / "pkg").endswith("-dirty")
+    (tmp_path / "leaderboard" / "results" / "m.json").write_text('{"runs": []}\n')
+    assert not git_commit(tmp_path / "pkg").endswith("-dirty")
+    (tmp_path / "pkg" / "code.py").write_text("x = 2\n")
+    assert git_commit(tmp_path / "pkg").endswith("-dirty")

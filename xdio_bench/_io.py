@@ -71,16 +71,23 @@ def npz_bytes(arrays: Mapping[str, np.ndarray]) -> bytes:
     return buffer.getvalue()
 
 
+# Outputs, not inputs: a sweep writing its results into the tracked leaderboard (or a rebuilt
+# results document) must not mark the code that produced them as modified.
+OUTPUT_PATHS = ("leaderboard", "docs")
+
+
 def git_commit(cwd: str | Path | None = None) -> str | None:
-    """The commit of the working tree the package runs from, or None outside a git checkout."""
+    """The commit of the working tree the package runs from, or None outside a git checkout;
+    ``-dirty`` appended when a tracked file outside ``OUTPUT_PATHS`` differs from it."""
     import subprocess
 
     here = Path(cwd) if cwd else Path(__file__).resolve().parent
+    inputs = [":(top)", *(f":(top,exclude){p}" for p in OUTPUT_PATHS)]
     try:
         out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True,
                              text=True, timeout=10, check=True)
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
-                               capture_output=True, text=True, timeout=10, check=True)
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", *inputs],
+                               cwd=here, capture_output=True, text=True, timeout=10, check=True)
     except (OSError, subprocess.SubprocessError):
         return None
     return out.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
