@@ -274,6 +274,108 @@ def test_training_rejects_an_unknown_shaping_key(tmp_path):
         train("HalfCheetah", out_dir=tmp_path, total_steps=1, shaping={"hieght": 1.0})
 
 
+def _small_ppo(seed):
+    """A PPO of the experts' architecture (tanh, PPO_CONFIG's net_arch) on Pendulum: small and
+    fast, and its checkpoint holds every kind of state a locomotion run's does."""
+    import gymnasium as gym
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    from torch import nn
+
+    from xdio_bench.experts.locomotion import OBS_CLIP, PPO_CONFIG
+
+    venv = VecNormalize(DummyVecEnv([lambda: gym.make("Pendulum-v1")]), clip_obs=OBS_CLIP)
+    arch = PPO_CONFIG["net_arch"]
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=2, seed=seed, device="cpu",
+                policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "activation_fn": nn.Tanh})
+    return model, venv
+
+
+def test_training_checkpoint_round_trips_without_pickle(tmp_path):
+    """A checkpoint is one safetensors file (no pickle): a fresh model loaded from it has the same
+    networks, Adam state, normaliser statistics and step count, and snapshot's export of it acts
+    like the exported live policy."""
+    import torch
+
+    from xdio_bench.experts.locomotion import (CHECKPOINT_FILE, export_policy, load_checkpoint, load_policy,
+                                               read_checkpoint, save_checkpoint)
+
+    model, venv = _small_ppo(seed=0)
+    model.learn(128)
+    path = tmp_path / CHECKPOINT_FILE
+    save_checkpoint(model, venv, path)
+    assert not path.with_name(path.name + ".tmp").exists()
+    assert path.read_bytes()[:8] != b"PK\x03\x04"  # not a zip (SB3's pickling format)
+
+    fresh, fresh_venv = _small_ppo(seed=1)
+    load_checkpoint(fresh, fresh_venv, path)
+    assert fresh.num_timesteps == model.num_timesteps == 128
+    for (k, a), (_, b) in zip(model.policy.state_dict().items(), fresh.policy.state_dict().items()):
+        assert torch.equal(a, b), k
+    saved, loaded = model.policy.optimizer.state_dict(), fresh.policy.optimizer.state_dict()
+    assert saved["state"].keys() == loaded["state"].keys() and saved["state"]
+    for i, state in saved["state"].items():
+        for name, value in state.items():
+            assert torch.equal(torch.as_tensor(value), torch.as_tensor(loaded["state"][i][name])), (i, name)
+    for g_saved, g_loaded in zip(saved["param_groups"], loaded["param_groups"]):
+        assert list(g_saved["betas"]) == list(g_loaded["betas"]) and g_saved["eps"] == g_loaded["eps"]
+    for name in ("obs_rms", "ret_rms"):
+        a, b = getattr(venv, name), getattr(fresh_venv, name)
+        np.testing.assert_array_equal(a.mean, b.mean)
+        np.testing.assert_array_equal(a.var, b.var)
+        assert a.count == b.count
+    np.testing.assert_array_equal(venv.returns, fresh_venv.returns)
+
+    tensors, header = read_checkpoint(path)
+    live, restored = tmp_path / "live.safetensors", tmp_path / "restored.safetensors"
+    export_policy(model.policy.state_dict(), venv.obs_rms.mean, venv.obs_rms.var, live, {})
+    export_policy({k[len("policy/"):]: v for k, v in tensors.items() if k.startswith("policy/")},
+                  tensors["vecnorm/obs_rms/mean"].numpy(), tensors["vecnorm/obs_rms/var"].numpy(), restored, {})
+    feats = np.random.default_rng(0).normal(size=(5, 3))
+    net_live, net_restored = load_policy(live)[0], load_policy(restored)[0]
+    for f in feats:
+        np.testing.assert_array_equal(net_live.act(f), net_restored.act(f))
+    with torch.no_grad():  # the exported actor is SB3's deterministic action (before clipping)
+        obs = torch.as_tensor(np.clip((feats - venv.obs_rms.mean) / np.sqrt(venv.obs_rms.var + 1e-8), -10, 10),
+                              dtype=torch.float32)
+        expected = model.policy.get_distribution(obs).mode().numpy()
+    np.testing.assert_allclose(np.stack([net_live.act(f) for f in feats]), expected, atol=1e-5)
+
+
+def test_training_resumes_from_its_checkpoint(tmp_path, monkeypatch):
+    """A run stopped at its checkpoint goes on from it: a second ``train`` call with a larger
+    budget starts at the saved step count, and ``snapshot`` exports that checkpoint."""
+    from xdio_bench.experts import locomotion
+
+    for key, value in {"n_envs": 2, "n_steps": 32, "batch_size": 32, "n_epochs": 1,
+                       "checkpoint_every": 64, "candidates_from": 0.0}.items():
+        monkeypatch.setitem(locomotion.PPO_CONFIG, key, value)
+    kw = {"out_dir": tmp_path, "quick_episodes": 1, "final_candidates": 1, "final_episodes": 1, "install": False}
+    logs: list[str] = []
+    locomotion.train("HalfCheetah", total_steps=64, log=logs.append, **kw)
+    assert not any("resumed" in m for m in logs)
+    logs.clear()
+    locomotion.train("HalfCheetah", total_steps=128, log=logs.append, **kw)
+    assert "[HalfCheetah] resumed at 64 steps" in logs
+    assert locomotion.read_checkpoint(tmp_path / locomotion.CHECKPOINT_FILE)[1]["num_timesteps"] == 128
+    assert locomotion.snapshot("HalfCheetah", tmp_path, quick_episodes=1, log=logs.append).name == \
+        "step_00000128.safetensors"
+
+
+def test_training_refuses_a_checkpoint_that_is_not_one(tmp_path):
+    from xdio_bench.experts.locomotion import CHECKPOINT_FILE, read_checkpoint, train
+
+    bad = tmp_path / CHECKPOINT_FILE
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(ValueError, match="latest.safetensors: not a readable training checkpoint"):
+        read_checkpoint(bad)
+    old = tmp_path / "old"
+    old.mkdir()
+    (old / "latest.zip").write_bytes(b"PK\x03\x04")
+    with pytest.raises(ValueError, match="latest.zip: a checkpoint of an older xdio_bench"):
+        train("HalfCheetah", out_dir=old, total_steps=1)
+
+
 # -- experts and datasets --------------------------------------------------------------------
 def _shipped_weights(domain):
     from xdio_bench.experts.locomotion import weights_path

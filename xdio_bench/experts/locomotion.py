@@ -12,10 +12,11 @@ starts wider than the benchmark does (any angle, radius 1–6.5 m, and for the a
 the goal) and shapes the reward (progress per second, a small control cost, ±20 for success and
 falling; the benchmark reward is not changed). The learning rate decays linearly to a tenth.
 Every ``checkpoint_every`` steps the run saves a resumable checkpoint under ``runs/<domain>/``
-(SB3's own zip and the VecNormalize statistics: never shipped) and exports the policy as a
-candidate safetensors file that is scored on a short evaluation; at the end the best candidates
-are evaluated in full and the best is copied to ``xdio_bench/experts/weights/<Domain>.safetensors``
-with a JSON sidecar. Shipped weights are only tensors (safetensors) and JSON: nothing unpickled.
+(``latest.safetensors``: the networks, Adam's moments and the normaliser's statistics; never
+shipped) and exports the policy as a candidate safetensors file that is scored on a short
+evaluation; at the end the best candidates are evaluated in full and the best is copied to
+``xdio_bench/experts/weights/<Domain>.safetensors`` with a JSON sidecar. Checkpoints and weights
+are only tensors (safetensors) and JSON: nothing is unpickled.
 
 Command line (one training at a time)::
 
@@ -180,26 +181,27 @@ class PolicyNet(nn.Module):
         self._np = (layers, self.obs_mean.numpy().copy(), np.sqrt(self.obs_var.numpy() + OBS_EPS))
 
 
-def export_policy(model: Any, vecnorm: Any, path: Path, meta: dict[str, Any]) -> None:
-    """Write the actor of an SB3 PPO ``model`` and the observation statistics as safetensors,
-    with ``meta`` (config, steps, seed) in a JSON sidecar beside it."""
+def export_policy(policy_state: dict[str, torch.Tensor], obs_mean: np.ndarray, obs_var: np.ndarray,
+                  path: Path, meta: dict[str, Any]) -> None:
+    """Write the actor of an SB3 PPO policy (its ``state_dict``) and the observation statistics
+    as safetensors, with ``meta`` (config, steps, seed) in a JSON sidecar beside it."""
     from safetensors.torch import save_file
 
-    policy = model.policy
     hidden = list(PPO_CONFIG["net_arch"])
-    in_dim = int(model.observation_space.shape[0])
-    out_dim = int(model.action_space.shape[0])
+    in_dim, out_dim = int(len(obs_mean)), int(policy_state["action_net.weight"].shape[0])
     net = PolicyNet(in_dim, out_dim, hidden)
-    linears = [m for m in policy.mlp_extractor.policy_net if isinstance(m, nn.Linear)]
-    ours = [m for m in net.pi if isinstance(m, nn.Linear)]
+    ours = [m for m in net.pi if isinstance(m, nn.Linear)] + [net.action]
+    # SB3's actor: Linear/Tanh pairs under mlp_extractor.policy_net.<index>, then action_net
+    indices = sorted({int(k.split(".")[2]) for k in policy_state if k.startswith("mlp_extractor.policy_net.")})
+    sources = [f"mlp_extractor.policy_net.{i}" for i in indices] + ["action_net"]
+    if len(sources) != len(ours):
+        raise ValueError(f"policy has {len(sources) - 1} hidden layers, the exported net {len(hidden)}")
     with torch.no_grad():
-        for src, dst in zip(linears, ours):
-            dst.weight.copy_(src.weight)
-            dst.bias.copy_(src.bias)
-        net.action.weight.copy_(policy.action_net.weight)
-        net.action.bias.copy_(policy.action_net.bias)
-        net.obs_mean.copy_(torch.as_tensor(vecnorm.obs_rms.mean))
-        net.obs_var.copy_(torch.as_tensor(vecnorm.obs_rms.var))
+        for src, dst in zip(sources, ours):
+            dst.weight.copy_(policy_state[f"{src}.weight"])
+            dst.bias.copy_(policy_state[f"{src}.bias"])
+        net.obs_mean.copy_(torch.as_tensor(obs_mean))
+        net.obs_var.copy_(torch.as_tensor(obs_var))
     path.parent.mkdir(parents=True, exist_ok=True)
     tensors = {k: v.detach().clone().contiguous() for k, v in net.state_dict().items()}
     tmp = path.with_suffix(".tmp")
@@ -210,6 +212,76 @@ def export_policy(model: Any, vecnorm: Any, path: Path, meta: dict[str, Any]) ->
         **meta, "sha256": digest, "in_dim": in_dim, "out_dim": out_dim, "hidden": hidden, "activation": "tanh",
         "obs_clip": OBS_CLIP, "obs_eps": OBS_EPS, "features_version": FEATURES_VERSION,
     })
+
+
+# -- resumable training checkpoints ------------------------------------------------------------
+CHECKPOINT_FILE = "latest.safetensors"
+CHECKPOINT_FORMAT = 1
+_CHECKPOINT_KEY = "xdio_bench_checkpoint"
+
+
+def save_checkpoint(model: Any, venv: Any, path: Path) -> None:
+    """Write a resumable PPO checkpoint as one safetensors file: the policy and value networks,
+    Adam's moments and the VecNormalize statistics as tensors; the step count, seed and Adam's
+    settings as JSON in the file's header. Written to a temporary file and renamed, so a run
+    killed mid-write keeps its previous checkpoint.
+
+    SB3's ``PPO.save`` and ``VecNormalize.save`` pickle parts of what they store (spaces,
+    schedules, the wrapper itself) and loading them unpickles; the project never unpickles."""
+    from safetensors.torch import save_file
+
+    tensors = {f"policy/{k}": v for k, v in model.policy.state_dict().items()}
+    optim = model.policy.optimizer.state_dict()
+    for index, state in optim["state"].items():
+        for name, value in state.items():
+            tensors[f"optim/{index}/{name}"] = torch.as_tensor(value)
+    for name in ("obs_rms", "ret_rms"):
+        rms = getattr(venv, name)
+        tensors[f"vecnorm/{name}/mean"] = torch.as_tensor(np.asarray(rms.mean, dtype=np.float64))
+        tensors[f"vecnorm/{name}/var"] = torch.as_tensor(np.asarray(rms.var, dtype=np.float64))
+    tensors["vecnorm/returns"] = torch.as_tensor(np.asarray(venv.returns, dtype=np.float64))
+    header = {"format": CHECKPOINT_FORMAT, "num_timesteps": int(model.num_timesteps), "seed": model.seed,
+              "param_groups": optim["param_groups"],
+              "obs_count": float(venv.obs_rms.count), "ret_count": float(venv.ret_rms.count)}
+    tmp = path.with_name(path.name + ".tmp")
+    save_file({k: v.detach().clone().contiguous() for k, v in tensors.items()}, str(tmp),
+              metadata={_CHECKPOINT_KEY: json.dumps(header)})
+    tmp.replace(path)
+
+
+def read_checkpoint(path: Path) -> tuple[dict[str, torch.Tensor], dict[str, Any]]:
+    """The tensors and header of a checkpoint written by :func:`save_checkpoint`."""
+    from safetensors import SafetensorError, safe_open
+
+    try:
+        with safe_open(str(path), framework="pt") as f:
+            header = json.loads((f.metadata() or {}).get(_CHECKPOINT_KEY, "null"))
+            tensors = {k: f.get_tensor(k) for k in f.keys()}
+    except (SafetensorError, OSError, ValueError) as err:
+        raise ValueError(f"{path}: not a readable training checkpoint ({err})") from None
+    if not isinstance(header, dict) or header.get("format") != CHECKPOINT_FORMAT:
+        raise ValueError(f"{path}: not a training checkpoint of format {CHECKPOINT_FORMAT}")
+    return tensors, header
+
+
+def load_checkpoint(model: Any, venv: Any, path: Path) -> None:
+    """Restore ``model`` (a freshly built PPO of the same configuration) and its VecNormalize
+    ``venv`` from :func:`save_checkpoint`'s file."""
+    tensors, header = read_checkpoint(path)
+    model.policy.load_state_dict({k[len("policy/"):]: v for k, v in tensors.items() if k.startswith("policy/")})
+    state: dict[int, dict[str, torch.Tensor]] = {}
+    for key, value in tensors.items():
+        if key.startswith("optim/"):
+            _, index, name = key.split("/")
+            state.setdefault(int(index), {})[name] = value
+    model.policy.optimizer.load_state_dict({"state": state, "param_groups": header["param_groups"]})
+    for name in ("obs_rms", "ret_rms"):
+        rms = getattr(venv, name)
+        rms.mean = tensors[f"vecnorm/{name}/mean"].numpy().copy()
+        rms.var = tensors[f"vecnorm/{name}/var"].numpy().copy()
+        rms.count = header[f"{name.split('_')[0]}_count"]
+    venv.returns = tensors["vecnorm/returns"].numpy().copy()
+    model.num_timesteps = int(header["num_timesteps"])
 
 
 def load_policy(path: Path) -> tuple[PolicyNet, dict[str, Any]]:
@@ -401,36 +473,34 @@ def train(domain: str, out_dir: str | Path | None = None, total_steps: int | Non
         return lr0 * (lr_frac + (1.0 - lr_frac) * progress_remaining)
 
     set_random_seed(seed)
-    venv = DummyVecEnv([make_env(i) for i in range(ppo["n_envs"])])
-    ckpt, ckpt_norm = out / "latest.zip", out / "latest_vecnormalize.pkl"
-    if resume and ckpt.exists() and ckpt_norm.exists():
-        venv = VecNormalize.load(str(ckpt_norm), venv)
-        model = PPO.load(str(ckpt), env=venv, device="cpu",
-                         custom_objects={"learning_rate": lr_schedule, "lr_schedule": lr_schedule})
+    venv = VecNormalize(DummyVecEnv([make_env(i) for i in range(ppo["n_envs"])]), norm_obs=True,
+                        norm_reward=True, clip_obs=OBS_CLIP, gamma=ppo["gamma"])
+    model = PPO("MlpPolicy", venv, learning_rate=lr_schedule, n_steps=ppo["n_steps"],
+                batch_size=ppo["batch_size"], n_epochs=ppo["n_epochs"], gamma=ppo["gamma"],
+                gae_lambda=ppo["gae_lambda"], clip_range=ppo["clip_range"], ent_coef=ppo["ent_coef"],
+                policy_kwargs={"net_arch": {"pi": ppo["net_arch"], "vf": ppo["net_arch"]},
+                               "activation_fn": nn.Tanh},
+                seed=seed, device="cpu", verbose=0)
+    ckpt = out / CHECKPOINT_FILE
+    if resume and not ckpt.exists() and (out / "latest.zip").exists():
+        raise ValueError(f"{out / 'latest.zip'}: a checkpoint of an older xdio_bench in SB3's pickling format, "
+                         "which this version does not load; pass --no-resume or another --out")
+    if resume and ckpt.exists():
+        load_checkpoint(model, venv, ckpt)
         log(f"[{domain}] resumed at {model.num_timesteps} steps")
-    else:
-        venv = VecNormalize(venv, norm_obs=True, norm_reward=True, clip_obs=OBS_CLIP, gamma=ppo["gamma"])
-        model = PPO("MlpPolicy", venv, learning_rate=lr_schedule, n_steps=ppo["n_steps"],
-                    batch_size=ppo["batch_size"], n_epochs=ppo["n_epochs"], gamma=ppo["gamma"],
-                    gae_lambda=ppo["gae_lambda"], clip_range=ppo["clip_range"], ent_coef=ppo["ent_coef"],
-                    policy_kwargs={"net_arch": {"pi": ppo["net_arch"], "vf": ppo["net_arch"]},
-                                   "activation_fn": nn.Tanh},
-                    seed=seed, device="cpu", verbose=0)
     meta = {"domain": domain, "seed": seed, "train_config": cfg, "ppo_config": ppo, "shaping": shaping,
             "total_steps": total_steps, "sb3_algo": "PPO"}
     evals_path = out / "evals.jsonl"
 
     def checkpoint() -> None:
         steps = int(model.num_timesteps)
-        model.save(str(out / "latest.tmp.zip"))
-        venv.save(str(out / "latest_vecnormalize.tmp.pkl"))
-        (out / "latest.tmp.zip").replace(ckpt)
-        (out / "latest_vecnormalize.tmp.pkl").replace(ckpt_norm)
+        save_checkpoint(model, venv, ckpt)
         if steps < ppo["candidates_from"] * total_steps:
             log(f"[{domain}] {steps} steps: checkpoint saved")
             return
         path = cand_dir / f"step_{steps:08d}.safetensors"
-        export_policy(model, venv, path, {**meta, "training_steps": steps})
+        export_policy(model.policy.state_dict(), venv.obs_rms.mean, venv.obs_rms.var, path,
+                      {**meta, "training_steps": steps})
         t = time.time()
         table = evaluate_policy(load_expert(path, domain, DEMO_NOISE_STD), domain, quick_episodes,
                                 seed_base=SELECT_SEED)
@@ -466,21 +536,16 @@ def train(domain: str, out_dir: str | Path | None = None, total_steps: int | Non
 def snapshot(domain: str, out_dir: str | Path | None = None, quick_episodes: int = 5, log=print) -> Path:
     """Export the latest resumable checkpoint of a run as a quick-evaluated candidate (for a run
     stopped before its candidates phase); :func:`select` can then install it."""
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.vec_env import VecNormalize
-
     out = Path(out_dir or Path("runs") / domain)
-    model = PPO.load(str(out / "latest.zip"), device="cpu")
-    with open(out / "latest_vecnormalize.pkl", "rb") as f:  # our own run file, never shipped
-        import pickle
-
-        vecnorm = pickle.load(f)
-    steps = int(model.num_timesteps)
+    tensors, header = read_checkpoint(out / CHECKPOINT_FILE)
+    steps = int(header["num_timesteps"])
     path = out / "candidates" / f"step_{steps:08d}.safetensors"
-    meta = {"domain": domain, "seed": int(model.seed or 0), "train_config": TRAIN_CONFIG[domain],
+    meta = {"domain": domain, "seed": int(header["seed"] or 0), "train_config": TRAIN_CONFIG[domain],
             "ppo_config": PPO_CONFIG, "shaping": run_shaping(out), "sb3_algo": "PPO", "training_steps": steps,
             "note": "snapshot of an unfinished run"}
-    export_policy(model, vecnorm, path, meta)
+    policy = {k[len("policy/"):]: v for k, v in tensors.items() if k.startswith("policy/")}
+    export_policy(policy, tensors["vecnorm/obs_rms/mean"].numpy(), tensors["vecnorm/obs_rms/var"].numpy(),
+                  path, meta)
     table = evaluate_policy(load_expert(path, domain, DEMO_NOISE_STD), domain, quick_episodes,
                             seed_base=SELECT_SEED)
     score = _score(table)
