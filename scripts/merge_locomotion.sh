@@ -1,16 +1,24 @@
 #!/usr/bin/env bash
 # Merge the per-task locomotion results (runs/loco-*/) into the leaderboard entries: self-demo's
 # into self-demo-locomotion.json, shared-parts' (M-A2A only) into its own entry, every other
-# method's into its entry beside its reacher runs (a run in runs/ replaces the entry's run of the
-# same task and seed).
+# method's into its entry beside its reacher runs. A run in runs/ replaces the entry's run of the
+# same task and seed; the entry's other runs stay (so a lost runs/ folder loses nothing merged).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=leaderboard/results
 parts() { ls runs/loco-*/"$1".json 2>/dev/null || true; }
-xdio-bench merge $(parts self-demo) --out "$B/self-demo-locomotion.json"
-p=$(parts shared-parts)
-[ -n "$p" ] && xdio-bench merge $p --out "$B/shared-parts.json"
+merge_into() {  # merge_into ENTRY METHOD: ENTRY's runs (if it exists), then METHOD's parts over them
+    local entry=$1 method=$2 p
+    p=$(parts "$method")
+    [ -z "$p" ] && return 0  # nothing of this method was run: leave its entry alone
+    if [ -f "$entry" ]; then
+        xdio-bench merge "$entry" $p --later-wins --out "$entry"
+    else
+        xdio-bench merge $p --out "$entry"
+    fi
+}
+merge_into "$B/self-demo-locomotion.json" self-demo
+merge_into "$B/shared-parts.json" shared-parts
 for m in cca xdio if cyclegan; do
-    p=$(parts "$m")
-    [ -n "$p" ] && xdio-bench merge "$B/$m.json" $p --later-wins --out "$B/$m.json"
+    merge_into "$B/$m.json" "$m"
 done
