@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Table 1 on the locomotion tasks: self-demo (SEEDS_SELF, default 7), then shared-parts (M-A2A),
+# Table 1 on the locomotion tasks: self-demo (SEEDS_SELF, default 8), then shared-parts (M-A2A),
 # CCA, xDIO, IF and CycleGAN (SEEDS, default the shipped results' count). One process per task,
 # side by side (each shares its agent domain's inverse models between methods); each writes its
 # own folder under runs/, and the parts are then merged into the leaderboard entries.
@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p runs
 SEEDS=${SEEDS:-8}
-SEEDS_SELF=${SEEDS_SELF:-7}
+SEEDS_SELF=${SEEDS_SELF:-8}
 B=leaderboard/results
 for T in M-A2A M-A2C; do
     # A fresh checkout has no runs/: start each part from its leaderboard entry, whose finished
