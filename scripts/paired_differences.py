@@ -10,10 +10,12 @@ bootstrap interval (10 000 resamples of the seeds, resampling seed 0) and on how
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
+
+from xdio_bench.evaluation.results import ResultsError, load_results
+from xdio_bench.evaluation.stats import stratified_bootstrap_ci
 
 BOARD = Path(__file__).resolve().parent.parent / "leaderboard" / "results"
 
@@ -22,7 +24,10 @@ def per_seed_scores(entry: str, task: str) -> dict[int, float]:
     path = BOARD / f"{entry}.json"
     if not path.exists():
         raise SystemExit(f"{path}: no such leaderboard entry")
-    runs = json.loads(path.read_text())["runs"]
+    try:
+        runs = load_results(path)["runs"]
+    except ResultsError as err:
+        raise SystemExit(str(err)) from None
     return {r["seed"]: r["score"] for r in runs if r["task"] == f"xDIO/{task}-v0" and r["status"] == "ok"}
 
 
@@ -32,9 +37,7 @@ def paired_difference(a: dict[int, float], b: dict[int, float], n_resamples: int
     if not seeds:
         raise SystemExit("the two entries share no seed on this task")
     diff = np.array([a[s] - b[s] for s in seeds])
-    rng = np.random.default_rng(seed)
-    means = diff[rng.integers(0, len(diff), (n_resamples, len(diff)))].mean(axis=1)
-    lo, hi = np.percentile(means, [2.5, 97.5])
+    lo, hi = stratified_bootstrap_ci(diff, np.mean, n_resamples, seed=seed)
     return {"n_seeds": len(seeds), "mean": float(diff.mean()), "ci_low": float(lo), "ci_high": float(hi),
             "wins": int((diff > 0).sum())}
 

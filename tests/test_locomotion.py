@@ -297,8 +297,8 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
     like the exported live policy."""
     import torch
 
-    from xdio_bench.experts.locomotion import (CHECKPOINT_FILE, export_policy, load_checkpoint, load_policy,
-                                               read_checkpoint, save_checkpoint)
+    from xdio_bench.experts.locomotion import (CHECKPOINT_FILE, checkpoint_policy_state, export_policy,
+                                               load_checkpoint, load_policy, read_checkpoint, save_checkpoint)
 
     model, venv = _small_ppo(seed=0)
     model.learn(128)
@@ -329,7 +329,7 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
     tensors, header = read_checkpoint(path)
     live, restored = tmp_path / "live.safetensors", tmp_path / "restored.safetensors"
     export_policy(model.policy.state_dict(), venv.obs_rms.mean, venv.obs_rms.var, live, {})
-    export_policy({k[len("policy/"):]: v for k, v in tensors.items() if k.startswith("policy/")},
+    export_policy(checkpoint_policy_state(tensors),
                   tensors["vecnorm/obs_rms/mean"].numpy(), tensors["vecnorm/obs_rms/var"].numpy(), restored, {})
     feats = np.random.default_rng(0).normal(size=(5, 3))
     net_live, net_restored = load_policy(live)[0], load_policy(restored)[0]

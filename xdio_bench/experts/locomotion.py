@@ -264,11 +264,16 @@ def read_checkpoint(path: Path) -> tuple[dict[str, torch.Tensor], dict[str, Any]
     return tensors, header
 
 
+def checkpoint_policy_state(tensors: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """The SB3 policy ``state_dict`` inside a checkpoint's tensors (their ``policy/`` entries)."""
+    return {k[len("policy/"):]: v for k, v in tensors.items() if k.startswith("policy/")}
+
+
 def load_checkpoint(model: Any, venv: Any, path: Path) -> None:
     """Restore ``model`` (a freshly built PPO of the same configuration) and its VecNormalize
     ``venv`` from :func:`save_checkpoint`'s file."""
     tensors, header = read_checkpoint(path)
-    model.policy.load_state_dict({k[len("policy/"):]: v for k, v in tensors.items() if k.startswith("policy/")})
+    model.policy.load_state_dict(checkpoint_policy_state(tensors))
     state: dict[int, dict[str, torch.Tensor]] = {}
     for key, value in tensors.items():
         if key.startswith("optim/"):
@@ -543,9 +548,8 @@ def snapshot(domain: str, out_dir: str | Path | None = None, quick_episodes: int
     meta = {"domain": domain, "seed": int(header["seed"] or 0), "train_config": TRAIN_CONFIG[domain],
             "ppo_config": PPO_CONFIG, "shaping": run_shaping(out), "sb3_algo": "PPO", "training_steps": steps,
             "note": "snapshot of an unfinished run"}
-    policy = {k[len("policy/"):]: v for k, v in tensors.items() if k.startswith("policy/")}
-    export_policy(policy, tensors["vecnorm/obs_rms/mean"].numpy(), tensors["vecnorm/obs_rms/var"].numpy(),
-                  path, meta)
+    export_policy(checkpoint_policy_state(tensors), tensors["vecnorm/obs_rms/mean"].numpy(),
+                  tensors["vecnorm/obs_rms/var"].numpy(), path, meta)
     table = evaluate_policy(load_expert(path, domain, DEMO_NOISE_STD), domain, quick_episodes,
                             seed_base=SELECT_SEED)
     score = _score(table)
