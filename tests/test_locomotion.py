@@ -275,17 +275,18 @@ def test_training_rejects_an_unknown_shaping_key(tmp_path):
 
 
 def _small_ppo(seed):
-    """A PPO of the experts' architecture (tanh, PPO_CONFIG's net_arch) on Pendulum: small and
-    fast, and its checkpoint holds every kind of state a locomotion run's does."""
+    """A PPO of the experts' kind (tanh actor and critic, VecNormalize) on Pendulum: small and
+    fast, and its checkpoint holds every kind of state a locomotion run's does. Its hidden sizes
+    differ from PPO_CONFIG's on purpose: the export must read them off the weights."""
     import gymnasium as gym
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
     from torch import nn
 
-    from xdio_bench.experts.locomotion import OBS_CLIP, PPO_CONFIG
+    from xdio_bench.experts.locomotion import OBS_CLIP
 
     venv = VecNormalize(DummyVecEnv([lambda: gym.make("Pendulum-v1")]), clip_obs=OBS_CLIP)
-    arch = PPO_CONFIG["net_arch"]
+    arch = [32, 16]
     model = PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=2, seed=seed, device="cpu",
                 policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "activation_fn": nn.Tanh})
     return model, venv
@@ -331,6 +332,7 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
     export_policy(model.policy.state_dict(), venv.obs_rms.mean, venv.obs_rms.var, live, {})
     export_policy(checkpoint_policy_state(tensors),
                   tensors["vecnorm/obs_rms/mean"].numpy(), tensors["vecnorm/obs_rms/var"].numpy(), restored, {})
+    assert json.loads(live.with_suffix(".json").read_text())["hidden"] == [32, 16]
     feats = np.random.default_rng(0).normal(size=(5, 3))
     net_live, net_restored = load_policy(live)[0], load_policy(restored)[0]
     for f in feats:

@@ -187,15 +187,14 @@ def export_policy(policy_state: dict[str, torch.Tensor], obs_mean: np.ndarray, o
     as safetensors, with ``meta`` (config, steps, seed) in a JSON sidecar beside it."""
     from safetensors.torch import save_file
 
-    hidden = list(PPO_CONFIG["net_arch"])
+    # SB3's actor: Linear/Tanh pairs under mlp_extractor.policy_net.<index>, then action_net;
+    # the exported net's hidden sizes are read off those weights, so it matches whatever trained.
+    indices = sorted({int(k.split(".")[2]) for k in policy_state if k.startswith("mlp_extractor.policy_net.")})
+    sources = [f"mlp_extractor.policy_net.{i}" for i in indices] + ["action_net"]
+    hidden = [int(policy_state[f"{src}.weight"].shape[0]) for src in sources[:-1]]
     in_dim, out_dim = int(len(obs_mean)), int(policy_state["action_net.weight"].shape[0])
     net = PolicyNet(in_dim, out_dim, hidden)
     ours = [m for m in net.pi if isinstance(m, nn.Linear)] + [net.action]
-    # SB3's actor: Linear/Tanh pairs under mlp_extractor.policy_net.<index>, then action_net
-    indices = sorted({int(k.split(".")[2]) for k in policy_state if k.startswith("mlp_extractor.policy_net.")})
-    sources = [f"mlp_extractor.policy_net.{i}" for i in indices] + ["action_net"]
-    if len(sources) != len(ours):
-        raise ValueError(f"policy has {len(sources) - 1} hidden layers, the exported net {len(hidden)}")
     with torch.no_grad():
         for src, dst in zip(sources, ours):
             dst.weight.copy_(policy_state[f"{src}.weight"])
