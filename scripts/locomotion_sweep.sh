@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Table 1 on the locomotion tasks: self-demo (SEEDS_SELF, default 8), then shared-parts (M-A2A),
-# CCA, xDIO, IF and CycleGAN (SEEDS, default the shipped results' count). One process per task,
+# Table 1 on the locomotion tasks: self-demo (SEEDS_SELF, default 10), then shared-parts (M-A2A),
+# CCA, xDIO, IF and CycleGAN (SEEDS, default 10). One process per task,
 # side by side (each shares its agent domain's inverse models between methods); each writes its
 # own folder under runs/, and the parts are then merged into the leaderboard entries.
 # The baselines run in rounds, one seed more for every method per round, so that a sweep cut off
@@ -9,8 +9,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mkdir -p runs
-SEEDS=${SEEDS:-8}
-SEEDS_SELF=${SEEDS_SELF:-8}
+SEEDS=${SEEDS:-10}
+SEEDS_SELF=${SEEDS_SELF:-10}
 B=leaderboard/results
 for T in M-A2A M-A2C; do
     # A fresh checkout has no runs/: start each part from its leaderboard entry, whose finished
