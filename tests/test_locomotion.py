@@ -461,16 +461,11 @@ def test_expert_reaches_the_goal(domain):
     assert sum(wins) >= 15
 
 
-# Ant6's shipped expert (3.0M PPO steps) reaches 94 % on arc-0 with demo noise on the bar's seeds
-# (95-99 % elsewhere; docs/experts_locomotion.md): kept visible, strict so the mark must go once
-# a retrained expert passes.
-BELOW_BAR = pytest.mark.xfail(reason="Ant6 expert: 94 % on arc-0 (issue 4)", strict=True)
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("domain", [d if d != "Ant6" else pytest.param(d, marks=BELOW_BAR) for d in LOCO_DOMAINS])
+@pytest.mark.parametrize("domain", LOCO_DOMAINS)
 def test_expert_meets_the_bar(domain):
-    """SPEC §4: >= 95 % success on every task over 100 seeded episodes (with demo noise)."""
+    """SPEC §4: >= 95 % success on every task over 100 seeded episodes (with demo noise; Ant6's
+    expert is its policy behind the safety filter, which alone reaches 94 % on arc-0)."""
     from xdio_bench.experts import DEMO_NOISE_STD, evaluate_expert
 
     _shipped_weights(domain)
@@ -504,3 +499,84 @@ def test_ant_task_space_position_is_the_torso():
     env = make("Ant6", "arc-45")
     obs, _ = env.reset(seed=0)
     np.testing.assert_allclose(env.task_space_position(obs[env.state_structure.body])[0], env.torso_xy())
+
+
+# -- Ant6's safety filter ----------------------------------------------------------------------
+def _ant6_policy():
+    from xdio_bench.experts.locomotion import load_policy
+
+    net, _ = load_policy(_shipped_weights("Ant6"))
+    return net
+
+
+def test_the_safety_filter_predicts_the_env_exactly():
+    """Its look-ahead steps a scratch MjData the way the env steps: after H predicted steps of the
+    policy the scratch state equals the env's after the same H real steps, bit for bit."""
+    import mujoco
+
+    from xdio_bench.experts.locomotion import SafetyFilter, features
+
+    net = _ant6_policy()
+    env = make("Ant6", "arc-45")
+    env.reset(seed=3)
+    ant = env.unwrapped
+    wide = SafetyFilter(horizon=15, z_max=math.inf, z_min=-math.inf, up_min=-math.inf)
+    scratch = mujoco.MjData(ant.model)
+    assert wide.steps_to_fall(ant, scratch, net.act(features(ant)), net) == wide.horizon + 1
+    for _ in range(wide.horizon):
+        env.step(net.act(features(ant)))
+    np.testing.assert_array_equal(scratch.qpos, ant.data.qpos)
+    np.testing.assert_array_equal(scratch.qvel, ant.data.qvel)
+
+
+def test_the_safety_filter_passes_a_safe_action_and_damps_a_predicted_fall():
+    import mujoco
+
+    from xdio_bench.experts.locomotion import SAFETY_FILTERS, features
+
+    net, guard = _ant6_policy(), SAFETY_FILTERS["Ant6"]
+    env = make("Ant6", "arc-0")
+    env.reset(seed=0)
+    ant = env.unwrapped
+    scratch = mujoco.MjData(ant.model)
+    action = net.act(features(ant))
+    assert guard(ant, action, net, scratch) is not None
+    np.testing.assert_array_equal(guard(ant, action, net, scratch), action)  # standing: nothing to damp
+    qpos, qvel = ant.data.qpos.copy(), ant.data.qvel.copy()
+    qpos[2], qvel[2] = 0.9, 3.0  # flung upwards: over the band's top within the horizon whatever it does
+    ant.set_state(qpos, qvel)
+    action = net.act(features(ant))
+    chosen = guard(ant, action, net, scratch)
+    assert any(np.array_equal(chosen, c * action) for c in guard.scales)
+    latest = max(guard.steps_to_fall(ant, scratch, c * action, net) for c in guard.scales)
+    assert guard.steps_to_fall(ant, scratch, chosen, net) == latest <= guard.horizon
+
+
+def test_only_ant6_has_a_safety_filter_and_its_id_says_so():
+    from xdio_bench.experts import get_expert
+
+    for domain in LOCO_DOMAINS:
+        _shipped_weights(domain)
+        expert = get_expert(domain)
+        assert ("filter=lookahead" in expert.expert_id) == (domain == "Ant6")
+        assert "filter=" not in get_expert(domain, safety_filter=False).expert_id
+
+
+def test_the_safety_filter_turns_a_bounce_of_the_policy_into_a_success():
+    """Selection episode 35 of arc-90 (demo noise): the policy alone bounces out of the band's top
+    (torso z 1.04); behind the filter, with the same noise draws, the ant reaches the goal."""
+    from xdio_bench.experts import DEMO_NOISE_STD
+    from xdio_bench.experts.locomotion import SELECT_SEED, get_locomotion_expert
+    from xdio_bench.rollout import run_episode
+
+    _shipped_weights("Ant6")
+    env = make("Ant6", "arc-90")
+    seed = SELECT_SEED + 35
+    outcome = {}
+    for safety in (False, True):
+        expert = get_locomotion_expert("Ant6", DEMO_NOISE_STD, safety=safety)
+        rng = np.random.default_rng(seed)
+        episode = run_episode(env, lambda obs: expert.act(env.unwrapped, rng), seed)
+        outcome[safety] = (episode.success, float(env.unwrapped.data.qpos[2]))
+    assert not outcome[False][0] and outcome[False][1] > 1.0
+    assert outcome[True][0]

@@ -174,13 +174,16 @@ def experts_train(domain: str, total_steps: Optional[int] = typer.Option(None, h
 def experts_evaluate(domain: str, episodes: int = typer.Option(100, help="seeded episodes per task"),
                      noise: float = typer.Option(0.0, help="action noise std (demos use 0.1)"),
                      random: bool = typer.Option(False, "--random", help="the uniform random policy instead"),
+                     safety_filter: bool = typer.Option(True, help="a locomotion expert's safety filter (Ant6); "
+                                                        "--no-safety-filter measures its policy alone"),
                      out: Optional[Path] = typer.Option(None, help="write the table as JSON")) -> None:
     """Success rate, mean return and steps to goal of a domain's expert on each of its tasks."""
     from xdio_bench._io import atomic_write_json
     from xdio_bench.experts import evaluate_expert
+    from xdio_bench.tasks import get_domain
 
-    table = evaluate_expert(domain, episodes, noise, random=random)
-    who = "random policy" if random else f"expert, noise {noise}"
+    table = evaluate_expert(domain, episodes, noise, random=random, safety_filter=safety_filter)
+    who = "random policy" if random else f"expert, noise {noise}" + ("" if safety_filter else ", no safety filter")
     view = Table(title=f"{domain} {who}, {episodes} episodes per task")
     for col in ("task", "success", "mean return", "steps to goal"):
         view.add_column(col)
@@ -189,8 +192,13 @@ def experts_evaluate(domain: str, episodes: int = typer.Option(100, help="seeded
                      f"{row['mean_steps_to_goal']:.1f}")
     console.print(view)
     if out:
+        guard = None
+        if safety_filter and not random and get_domain(domain).family != "reacher":
+            from xdio_bench.experts.locomotion import SAFETY_FILTERS
+
+            guard = SAFETY_FILTERS[domain].filter_id if domain in SAFETY_FILTERS else None
         atomic_write_json(out, {"domain": domain, "policy": "random" if random else "expert",
-                                "noise_std": noise, "tasks": table})
+                                "noise_std": noise, "safety_filter": guard, "tasks": table})
 
 
 def main() -> None:  # pragma: no cover
@@ -227,7 +235,8 @@ def eval_method(
 def sweep(
     method: list[str] = typer.Option(..., "--method", help="method (repeatable): " + METHOD_HELP),
     task: Optional[list[str]] = typer.Option(None, "--task", help="task (repeatable); default: all"),
-    seeds: int = typer.Option(10, help="number of seeds (0..N-1)"),
+    seeds: int = typer.Option(10, help="number of seeds (seed-start .. seed-start+N-1)"),
+    seed_start: int = typer.Option(0, help="first seed"),
     num_demos: Optional[int] = typer.Option(None, help="inference demos K"),
     num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M"),
     alpha: int = typer.Option(0, help="BCO(alpha) iterations"),
@@ -235,13 +244,14 @@ def sweep(
     config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides"),
 ) -> None:
     """Run method x task x seed, one results file per method, skipping finished runs: kill it
-    and start it again and it goes on where it stopped."""
+    and start it again and it goes on where it stopped. The methods of one seed share its inverse
+    dynamics model (one per agent domain and seed in a process)."""
     suffix = "".join(f"-{k}{v}" for k, v in (("k", num_demos), ("m", num_proxy), ("alpha", alpha or None))
                      if v is not None)
     failed = 0
     for name in method:
         out = out_dir / f"{name.replace(':', '.')}{suffix}.json"
-        failed += _evaluate(name, task, seeds, 0, num_demos, num_proxy, alpha, out, True, config)
+        failed += _evaluate(name, task, seeds, seed_start, num_demos, num_proxy, alpha, out, True, config)
     if failed:
         raise typer.Exit(1)
 

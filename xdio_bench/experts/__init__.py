@@ -21,8 +21,10 @@ class Expert(Protocol):
     def act(self, env: Any, rng: np.random.Generator | None = None) -> np.ndarray: ...
 
 
-def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD) -> Expert:
-    """The expert of ``domain``; ``noise_std`` is its demonstration action noise."""
+def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety_filter: bool = True) -> Expert:
+    """The expert of ``domain``; ``noise_std`` is its demonstration action noise.
+    ``safety_filter=False`` gives a locomotion expert's policy without its domain's safety filter
+    (``locomotion.SAFETY_FILTERS``), to measure what the filter adds."""
     from xdio_bench.tasks import get_domain
 
     family = get_domain(domain).family
@@ -32,21 +34,22 @@ def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD) -> Expert:
         return ArmExpert(noise_std=noise_std)
     from xdio_bench.experts import locomotion  # noqa: F401  (added by the locomotion family)
 
-    return locomotion.get_locomotion_expert(domain, noise_std=noise_std)
+    return locomotion.get_locomotion_expert(domain, noise_std=noise_std, safety=safety_filter)
 
 
 EVAL_SEED = 2_000_000  # expert evaluation episodes are reset with seeds 2_000_000 + i
 
 
 def evaluate_expert(domain: str, n_episodes: int = 100, noise_std: float = 0.0,
-                    tasks: list[str] | None = None, random: bool = False) -> dict[str, dict[str, float]]:
+                    tasks: list[str] | None = None, random: bool = False,
+                    safety_filter: bool = True) -> dict[str, dict[str, float]]:
     """Success rate, mean return and mean steps to goal of ``domain``'s expert (or, with
     ``random``, of the uniform random policy) on each task, over ``n_episodes`` seeded episodes."""
     from xdio_bench.rollout import random_policy, run_episode
     from xdio_bench.tasks import get_domain
 
     spec = get_domain(domain)
-    expert = None if random else get_expert(domain, noise_std=noise_std)
+    expert = None if random else get_expert(domain, noise_std=noise_std, safety_filter=safety_filter)
     table = {}
     for task in tasks or list(spec.tasks):
         env = spec.make(task)

@@ -82,23 +82,28 @@ SHAPING: dict[str, float] = {"success": 20.0, "fall": -20.0, "ctrl": 0.25, "heig
 # -- what the expert observes ----------------------------------------------------------------
 def features(env: Any) -> np.ndarray:
     """The expert's egocentric observation of the unwrapped locomotion ``env``."""
-    data = env.data
     if isinstance(env, AntEnv):
-        rot = data.xmat[1].reshape(3, 3)  # torso frame -> world
-        w, x, y, z = data.qpos[3:7]
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        dx, dy = env.goal - data.qpos[:2]
-        c, s = math.cos(yaw), math.sin(yaw)
-        gx, gy = c * dx + s * dy, -s * dx + c * dy  # the goal in the heading frame
-        d = math.hypot(gx, gy)
-        return np.concatenate([
-            [data.qpos[2]], -rot[2], rot.T @ data.qvel[:3], data.qvel[3:6],
-            data.qpos[7:], data.qvel[6:], [gx / max(d, 1e-6), gy / max(d, 1e-6), min(d, 6.0)],
-        ])
+        return ant_features(env.data, env.goal)
     if isinstance(env, HalfCheetahEnv):
-        ahead = float(np.clip(-data.qpos[0], -2.0, 7.0))
-        return np.concatenate([data.qpos[1:], data.qvel, [ahead]])
+        ahead = float(np.clip(-env.data.qpos[0], -2.0, 7.0))
+        return np.concatenate([env.data.qpos[1:], env.data.qvel, [ahead]])
     raise TypeError(f"no expert features for {type(env).__name__}")
+
+
+def ant_features(data: Any, goal: np.ndarray) -> np.ndarray:
+    """:func:`features` of an ant from its ``MjData`` and goal (the safety filter's look-ahead
+    runs on a scratch ``MjData``, not on an env)."""
+    rot = data.xmat[1].reshape(3, 3)  # torso frame -> world
+    w, x, y, z = data.qpos[3:7]
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    dx, dy = goal - data.qpos[:2]
+    c, s = math.cos(yaw), math.sin(yaw)
+    gx, gy = c * dx + s * dy, -s * dx + c * dy  # the goal in the heading frame
+    d = math.hypot(gx, gy)
+    return np.concatenate([
+        [data.qpos[2]], -rot[2], rot.T @ data.qvel[:3], data.qvel[3:6],
+        data.qpos[7:], data.qvel[6:], [gx / max(d, 1e-6), gy / max(d, 1e-6), min(d, 6.0)],
+    ])
 
 
 class TrainingEnv(gymnasium.Wrapper):
@@ -316,21 +321,94 @@ def weights_path(domain: str) -> Path:
     return WEIGHTS_DIR / f"{domain}.safetensors"
 
 
+# -- the safety filter -----------------------------------------------------------------------
+@dataclass(frozen=True)
+class SafetyFilter:
+    """A look-ahead on the physics that damps the policy's action before a predicted fall.
+
+    Each step it copies the env's ``MjData`` into a scratch one and simulates ``horizon`` steps:
+    the policy's action scaled by ``scales[0]`` now, then the policy's own (noise-free) actions.
+    If the torso leaves ``[z_min, z_max]`` or its up-vector's z drops below ``up_min`` before the
+    torso is within the success radius, it tries the next scale; it returns the first scaled
+    action with no predicted fall, else the one whose fall comes latest. The band is inside the
+    benchmark's ([0.2, 1.0], up-z 0), so the demonstrator's action noise, which the look-ahead
+    does not know, rarely carries it over the real edge. Why it exists: Ant6's PPO policy alone
+    falls in 2–6 % of episodes, nearly all bounces just over the band's top while galloping
+    (docs/experts_locomotion.md); SPEC §4 lets an expert observe whatever helps, and the physics
+    is what helps here. Deterministic: the same state gives the same action."""
+
+    horizon: int = 12
+    z_max: float = 0.95
+    z_min: float = 0.25
+    up_min: float = 0.2
+    scales: tuple[float, ...] = (1.0, 0.75, 0.5, 0.25, 0.0)
+
+    @property
+    def filter_id(self) -> str:
+        return (f"lookahead(h={self.horizon},z=[{self.z_min},{self.z_max}],up={self.up_min},"
+                f"scales={','.join(str(c) for c in self.scales)})")
+
+    def steps_to_fall(self, env: AntEnv, scratch: Any, first: np.ndarray, net: "PolicyNet") -> int:
+        """Steps until the predicted fall when ``first`` is applied now (``horizon + 1``: none)."""
+        import mujoco
+
+        mujoco.mj_copyData(scratch, env.model, env.data)
+        action = first
+        for k in range(self.horizon):
+            # what gymnasium's MujocoEnv.do_simulation does, so that the prediction is exact
+            scratch.ctrl[:] = np.clip(action, -1.0, 1.0)
+            mujoco.mj_step(env.model, scratch, nstep=env.frame_skip)
+            mujoco.mj_rnePostConstraint(env.model, scratch)
+            if float(np.hypot(*(scratch.qpos[:2] - env.goal))) < env.goal_radius:
+                return self.horizon + 1
+            x, y = scratch.qpos[4:6]
+            z, up = float(scratch.qpos[2]), 1.0 - 2.0 * float(x * x + y * y)
+            if not (self.z_min <= z <= self.z_max) or up < self.up_min:
+                return k
+            action = net.act(ant_features(scratch, env.goal))
+        return self.horizon + 1
+
+    def __call__(self, env: AntEnv, action: np.ndarray, net: "PolicyNet", scratch: Any) -> np.ndarray:
+        best, latest = action, -1
+        for c in self.scales:
+            t = self.steps_to_fall(env, scratch, c * action, net)
+            if t > self.horizon:
+                return c * action
+            if t > latest:
+                best, latest = c * action, t
+        return best
+
+
+# The domains whose expert is its PPO policy behind a :class:`SafetyFilter`. Ant4 and HalfCheetah
+# meet SPEC §4's bar without one, and their datasets stay as they were built.
+SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant6": SafetyFilter()}
+
+
 @dataclass
 class LocomotionExpert:
-    """A trained PPO actor acting on the unwrapped env (its mean action, plus demo noise)."""
+    """A trained PPO actor acting on the unwrapped env (its mean action, through the domain's
+    safety filter if it has one, plus demo noise)."""
 
     domain: str
     net: PolicyNet
     digest: str
     noise_std: float = 0.0
+    safety: SafetyFilter | None = None
 
     @property
     def expert_id(self) -> str:
-        return f"ppo-{self.domain}-v0(weights={self.digest[:12]},noise_std={self.noise_std})"
+        guard = f",filter={self.safety.filter_id}" if self.safety is not None else ""
+        return f"ppo-{self.domain}-v0(weights={self.digest[:12]},noise_std={self.noise_std}{guard})"
 
     def act(self, env: Any, rng: np.random.Generator | None = None) -> np.ndarray:
         action = self.net.act(features(env))
+        if self.safety is not None:
+            import mujoco
+
+            scratch = getattr(self, "_scratch", None)
+            if scratch is None or scratch[0] is not env.model:
+                scratch = self._scratch = (env.model, mujoco.MjData(env.model))
+            action = self.safety(env, action, self.net, scratch[1])
         if self.noise_std > 0:
             if rng is None:
                 raise ValueError("a noisy expert needs an rng")
@@ -338,12 +416,14 @@ class LocomotionExpert:
         return np.clip(action, -1.0, 1.0).astype(np.float32)
 
 
-def load_expert(path: Path, domain: str, noise_std: float = 0.0) -> LocomotionExpert:
+def load_expert(path: Path, domain: str, noise_std: float = 0.0, safety: bool = True) -> LocomotionExpert:
+    """The policy in ``path`` as ``domain``'s expert; ``safety=False`` leaves out the domain's
+    safety filter (to measure the policy alone)."""
     net, meta = load_policy(path)
-    return LocomotionExpert(domain, net, meta["sha256"], noise_std)
+    return LocomotionExpert(domain, net, meta["sha256"], noise_std, SAFETY_FILTERS.get(domain) if safety else None)
 
 
-def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD) -> LocomotionExpert:
+def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety: bool = True) -> LocomotionExpert:
     """The shipped expert of ``domain`` (``xdio_bench/experts/weights/<domain>.safetensors``)."""
     path = weights_path(domain)
     if not path.exists():
@@ -351,7 +431,7 @@ def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD) -> Loc
                                 f"`python -m xdio_bench.experts.locomotion train {domain}`)")
     if "sha256" not in read_json(path.with_suffix(".json")):
         raise ValueError(f"{path}: its sidecar {path.with_suffix('.json').name} records no sha256")
-    return load_expert(path, domain, noise_std)
+    return load_expert(path, domain, noise_std, safety)
 
 
 # -- evaluation ------------------------------------------------------------------------------
@@ -400,10 +480,11 @@ def random_returns(domain: str, n_episodes: int = 100) -> dict[str, dict[str, fl
 
 
 def evaluate(domain: str, n_episodes: int = 100, noise_std: float = DEMO_NOISE_STD,
-             path: Path | None = None, seed_base: int = EVAL_SEED) -> dict[str, dict[str, float]]:
+             path: Path | None = None, seed_base: int = EVAL_SEED, safety: bool = True) -> dict[str, dict[str, float]]:
     """Evaluate the shipped (or given) weights of ``domain`` on its 8 tasks, with the
-    demonstrators' action noise by default (what the datasets and references use)."""
-    expert = load_expert(path or weights_path(domain), domain, noise_std)
+    demonstrators' action noise by default (what the datasets and references use) and the
+    domain's safety filter (``safety=False``: the policy alone)."""
+    expert = load_expert(path or weights_path(domain), domain, noise_std, safety)
     return evaluate_policy(expert, domain, n_episodes, seed_base=seed_base)
 
 
