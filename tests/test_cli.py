@@ -107,6 +107,18 @@ def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):
     assert (tmp_path / "random.json").exists()
 
 
+def test_sweep_seed_start_runs_only_its_seeds(tmp_path):
+    """Two sweeps over disjoint seeds (as scripts/rerun_task.sh runs them side by side)."""
+    import json
+
+    (tmp_path / "tiny.yaml").write_text("exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\n"
+                                        "eval_episodes: 2\n")
+    args = ["sweep", "--method", "identity", "--task", "D-R2R", "--seed-start", "3", "--seeds", "2",
+            "--config", str(tmp_path / "tiny.yaml"), "--out-dir", str(tmp_path)]
+    assert runner.invoke(app, args).exit_code == 0
+    assert sorted(r["seed"] for r in json.loads((tmp_path / "identity.json").read_text())["runs"]) == [3, 4]
+
+
 def test_leaderboard_marks_tasks_a_no_learning_reference_solves():
     from xdio_bench.leaderboard import render_markdown, trivial_tasks
 

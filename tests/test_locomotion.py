@@ -540,7 +540,6 @@ def test_the_safety_filter_passes_a_safe_action_and_damps_a_predicted_fall():
     ant = env.unwrapped
     scratch = mujoco.MjData(ant.model)
     action = net.act(features(ant))
-    assert guard(ant, action, net, scratch) is not None
     np.testing.assert_array_equal(guard(ant, action, net, scratch), action)  # standing: nothing to damp
     qpos, qvel = ant.data.qpos.copy(), ant.data.qvel.copy()
     qpos[2], qvel[2] = 0.9, 3.0  # flung upwards: over the band's top within the horizon whatever it does

@@ -333,7 +333,7 @@ class SafetyFilter:
     action with no predicted fall, else the one whose fall comes latest. The band is inside the
     benchmark's ([0.2, 1.0], up-z 0), so the demonstrator's action noise, which the look-ahead
     does not know, rarely carries it over the real edge. Why it exists: Ant6's PPO policy alone
-    falls in 2–6 % of episodes, nearly all bounces just over the band's top while galloping
+    falls in up to 6 % of a task's episodes, mostly bounces just over the band's top while galloping
     (docs/experts_locomotion.md); SPEC §4 lets an expert observe whatever helps, and the physics
     is what helps here. Deterministic: the same state gives the same action."""
 
