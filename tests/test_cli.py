@@ -147,3 +147,17 @@ def test_leaderboard_ranks_only_the_protocols_own_setting():
     main, other = table.split("Other settings")
     assert "| cca |" in main and "M=1" not in main and "xdio" not in main
     assert "| cca (M=1) |" in other and "| xdio (K=5) |" in other and "| xdio (BCO(α)=2) |" in other
+
+
+def test_the_shipped_leaderboard_validates_and_its_table_is_current():
+    """Every entry in leaderboard/results stands on the shipped datasets (a rebuilt dataset makes
+    the runs built from the old one fail here until they are rerun), and leaderboard/README.md is
+    the table those entries render to."""
+    from pathlib import Path
+
+    from xdio_bench.leaderboard import collect, render_markdown
+
+    root = Path(__file__).resolve().parents[1] / "leaderboard"
+    entries = collect(root / "results")
+    assert entries, "no shipped leaderboard entries"
+    assert (root / "README.md").read_text() == render_markdown(entries)
