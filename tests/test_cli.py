@@ -92,11 +92,15 @@ def test_submit_rejects_a_tampered_results_file(tmp_path):
     assert result.exit_code == 2 and f"run xDIO/V-R2R-v0 seed 1 was built from a {key}" in result.output
 
 
-def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):
+def _tiny_sweep(tmp_path, *args: str) -> list[str]:
+    """``xdio-bench sweep`` arguments on D-R2R with a tiny BCO budget, into ``tmp_path``."""
     (tmp_path / "tiny.yaml").write_text("exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\n"
                                         "eval_episodes: 2\n")
-    args = ["sweep", "--method", "identity", "--method", "random", "--task", "D-R2R", "--seeds", "1",
-            "--config", str(tmp_path / "tiny.yaml"), "--out-dir", str(tmp_path)]
+    return ["sweep", *args, "--task", "D-R2R", "--config", str(tmp_path / "tiny.yaml"), "--out-dir", str(tmp_path)]
+
+
+def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):
+    args = _tiny_sweep(tmp_path, "--method", "identity", "--method", "random", "--seeds", "1")
     assert runner.invoke(app, args).exit_code == 0
     first = (tmp_path / "identity.json").read_text()
     again = runner.invoke(app, args)
@@ -111,10 +115,7 @@ def test_sweep_seed_start_runs_only_its_seeds(tmp_path):
     """Two sweeps over disjoint seeds (as scripts/rerun_task.sh runs them side by side)."""
     import json
 
-    (tmp_path / "tiny.yaml").write_text("exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\n"
-                                        "eval_episodes: 2\n")
-    args = ["sweep", "--method", "identity", "--task", "D-R2R", "--seed-start", "3", "--seeds", "2",
-            "--config", str(tmp_path / "tiny.yaml"), "--out-dir", str(tmp_path)]
+    args = _tiny_sweep(tmp_path, "--method", "identity", "--seed-start", "3", "--seeds", "2")
     assert runner.invoke(app, args).exit_code == 0
     assert sorted(r["seed"] for r in json.loads((tmp_path / "identity.json").read_text())["runs"]) == [3, 4]
 
