@@ -47,12 +47,17 @@ def test_experts_evaluate_writes_a_table(tmp_path):
     assert out.exists()
 
 
-def _tiny_results(tmp_path):
+def _tiny_config(tmp_path) -> str:
+    """A BCO override file small enough for a test's runs."""
     (tmp_path / "tiny.yaml").write_text("exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\n"
                                         "eval_episodes: 2\n")
+    return str(tmp_path / "tiny.yaml")
+
+
+def _tiny_results(tmp_path):
     out = tmp_path / "mm.json"
     result = runner.invoke(app, ["eval", "moment-matching", "--task", "V-R2R", "--seeds", "2",
-                                 "--config", str(tmp_path / "tiny.yaml"), "--out", str(out)])
+                                 "--config", _tiny_config(tmp_path), "--out", str(out)])
     assert result.exit_code == 0, result.output
     return out
 
@@ -94,9 +99,27 @@ def test_submit_rejects_a_tampered_results_file(tmp_path):
 
 def _tiny_sweep(tmp_path, *args: str) -> list[str]:
     """``xdio-bench sweep`` arguments on D-R2R with a tiny BCO budget, into ``tmp_path``."""
-    (tmp_path / "tiny.yaml").write_text("exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\n"
-                                        "eval_episodes: 2\n")
-    return ["sweep", *args, "--task", "D-R2R", "--config", str(tmp_path / "tiny.yaml"), "--out-dir", str(tmp_path)]
+    return ["sweep", *args, "--task", "D-R2R", "--config", _tiny_config(tmp_path), "--out-dir", str(tmp_path)]
+
+
+def test_merge_drop_stale_leaves_out_the_runs_of_rebuilt_data(tmp_path):
+    import json
+
+    out = _tiny_results(tmp_path)
+    results = json.loads(out.read_text())
+    key = next(iter(results["runs"][1]["dataset_hashes"]))
+    results["runs"][1]["dataset_hashes"][key] = "0" * 64  # as if built before the file was rebuilt
+    out.write_text(json.dumps(results))
+    board = str(tmp_path / "b")
+    kept, dropped = tmp_path / "kept.json", tmp_path / "dropped.json"
+    assert runner.invoke(app, ["merge", str(out), "--out", str(kept)]).exit_code == 0
+    assert runner.invoke(app, ["submit", str(kept), "--board", board]).exit_code == 2  # the stale run stays
+    result = runner.invoke(app, ["merge", str(out), "--drop-stale", "--out", str(dropped)], env={"COLUMNS": "300"})
+    assert result.exit_code == 0 and "left out 1 stale run(s)" in result.output and "V-R2R-v0 seed 1" in result.output
+    merged = json.loads(dropped.read_text())
+    assert [r["seed"] for r in merged["runs"]] == [0] and merged["summary"]["xDIO/V-R2R-v0"]["n_seeds"] == 1
+    assert merged["dropped_stale"] == [{"task": "xDIO/V-R2R-v0", "seed": 1}]
+    assert runner.invoke(app, ["submit", str(dropped), "--board", board]).exit_code == 0
 
 
 def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):

@@ -329,17 +329,26 @@ BOARD = Path("leaderboard") / "results"
 def merge(parts: list[Path] = typer.Argument(..., help="results files of one method and settings"),
           out: Path = typer.Option(..., help="the merged results file"),
           later_wins: bool = typer.Option(False, help="a (task, seed) held by several files: keep "
-                                                      "the last file's run instead of refusing")) -> None:
+                                                      "the last file's run instead of refusing"),
+          drop_stale: bool = typer.Option(False, help="leave out runs built from a dataset file that "
+                                                      "has been rebuilt since (they cannot stand on the "
+                                                      "leaderboard; rerun them)")) -> None:
     """Merge results files of the same method and settings (tasks or seeds run by parallel
     processes, which must not share one --out) into one."""
+    from xdio_bench.data.store import load_manifest
     from xdio_bench.evaluation import results as results_io
 
+    current = ({key: entry["sha256"] for key, entry in load_manifest()["files"].items()}
+               if drop_stale else None)
     try:
-        merged = results_io.merge_results(parts, later_wins)
+        merged = results_io.merge_results(parts, later_wins, current)
     except results_io.ResultsError as e:
         raise UserError(str(e)) from None
     results_io.atomic_write_json(out, merged)
     console.print(f"{len(merged['runs'])} runs from {len(parts)} files: {out}")
+    if merged.get("dropped_stale"):
+        runs = ", ".join(f"{r['task']} seed {r['seed']}" for r in merged["dropped_stale"])
+        err_console.print(f"left out {len(merged['dropped_stale'])} stale run(s), built from since-rebuilt data: {runs}")
 
 
 @app.command("submit")

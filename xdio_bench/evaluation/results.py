@@ -94,15 +94,22 @@ def finished(results: dict[str, Any], current_hashes: dict[str, str] | None = No
     file whose hash has changed since (a rebuilt dataset) is stale and is not counted: resuming
     reruns it instead of mixing old-data and new-data runs in one file."""
     return {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"
-            and (current_hashes is None
-                 or all(current_hashes.get(k) == v for k, v in r.get("dataset_hashes", {}).items()))}
+            and (current_hashes is None or not stale(r, current_hashes))}
 
 
-def merge_results(paths: list[Path], later_wins: bool = False) -> dict[str, Any]:
+def stale(run: dict[str, Any], current_hashes: dict[str, str]) -> bool:
+    """Whether ``run`` was built from a dataset file whose hash is not ``current_hashes``'."""
+    return any(current_hashes.get(k) != v for k, v in run.get("dataset_hashes", {}).items())
+
+
+def merge_results(paths: list[Path], later_wins: bool = False,
+                  current_hashes: dict[str, str] | None = None) -> dict[str, Any]:
     """One results file from several runs of the same method and settings (e.g. tasks or seeds
     evaluated by parallel processes). Runs are keyed by (task, seed); a key held twice must hold
     the same run, unless ``later_wins`` (a rerun part updates an older file). The provenance of
-    each part is kept under ``merged_from``."""
+    each part is kept under ``merged_from``. With ``current_hashes`` (the installed datasets),
+    runs built from a since-rebuilt file are left out (listed under ``dropped_stale``), and the
+    file's ``dataset_hashes`` are those of the runs it keeps."""
     if not paths:
         raise ResultsError("nothing to merge")
     parts = [load_results(p) for p in paths]
@@ -125,6 +132,11 @@ def merge_results(paths: list[Path], later_wins: bool = False) -> dict[str, Any]
                 raise ResultsError(f"{path}: {run['task']} seed {run['seed']} differs from an earlier part's run")
             runs[key] = run
         merged["dataset_hashes"].update(part["dataset_hashes"])
+    if current_hashes is not None:
+        dropped = sorted(k for k, r in runs.items() if stale(r, current_hashes))
+        runs = {k: r for k, r in runs.items() if k not in dropped}
+        merged["dropped_stale"] = [{"task": t, "seed": s} for t, s in dropped]
+        merged["dataset_hashes"] = {k: v for r in runs.values() for k, v in r.get("dataset_hashes", {}).items()}
     merged["runs"] = sorted(runs.values(), key=lambda r: (r["task"], r["seed"]))
     merged["summary"] = summarise_runs(merged["runs"])
     merged["merged_from"] = [{"file": str(p), "provenance": part["provenance"]} for p, part in zip(paths, parts)]
