@@ -18,6 +18,10 @@ evaluation; at the end the best candidates are evaluated in full and the best is
 ``xdio_bench/experts/weights/<Domain>.safetensors`` with a JSON sidecar. Checkpoints and weights
 are only tensors (safetensors) and JSON: nothing is unpickled.
 
+Ant6's expert is its policy behind a :class:`SafetyFilter` (``SAFETY_FILTERS``): a look-ahead on
+the physics that damps the action before a predicted fall, without which the policy misses
+SPEC §4's bar on one task (docs/experts_locomotion.md).
+
 Command line (one training at a time)::
 
     python -m xdio_bench.experts.locomotion train Ant4 --steps 2000000
