@@ -529,7 +529,7 @@ def test_the_safety_filter_predicts_the_env_exactly():
     np.testing.assert_array_equal(scratch.qvel, ant.data.qvel)
 
 
-def test_the_safety_filter_passes_a_safe_action_and_damps_a_predicted_fall():
+def test_the_safety_filter_passes_a_safe_action_and_else_takes_the_latest_fall():
     import mujoco
 
     from xdio_bench.experts.locomotion import SAFETY_FILTERS, features
