@@ -179,8 +179,7 @@ def experts_evaluate(domain: str, episodes: int = typer.Option(100, help="seeded
                      out: Optional[Path] = typer.Option(None, help="write the table as JSON")) -> None:
     """Success rate, mean return and steps to goal of a domain's expert on each of its tasks."""
     from xdio_bench._io import atomic_write_json
-    from xdio_bench.experts import evaluate_expert
-    from xdio_bench.tasks import get_domain
+    from xdio_bench.experts import evaluate_expert, safety_filter_id
 
     table = evaluate_expert(domain, episodes, noise, random=random, safety_filter=safety_filter)
     who = "random policy" if random else f"expert, noise {noise}" + ("" if safety_filter else ", no safety filter")
@@ -192,11 +191,7 @@ def experts_evaluate(domain: str, episodes: int = typer.Option(100, help="seeded
                      f"{row['mean_steps_to_goal']:.1f}")
     console.print(view)
     if out:
-        guard = None
-        if safety_filter and not random and get_domain(domain).family != "reacher":
-            from xdio_bench.experts.locomotion import SAFETY_FILTERS
-
-            guard = SAFETY_FILTERS[domain].filter_id if domain in SAFETY_FILTERS else None
+        guard = safety_filter_id(domain) if safety_filter and not random else None
         atomic_write_json(out, {"domain": domain, "policy": "random" if random else "expert",
                                 "noise_std": noise, "safety_filter": guard, "tasks": table})
 
@@ -291,9 +286,9 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
         results = results_io.new_results(entry.name, method, {"settings": settings, "bco": {}})
     for t in tasks:
         results["config"]["bco"][t.env_id] = configs[t.name].to_dict()
-    from xdio_bench.data.store import load_manifest
+    from xdio_bench.data.store import installed_hashes
 
-    current = {key: entry["sha256"] for key, entry in load_manifest()["files"].items()}
+    current = installed_hashes()
     done = results_io.finished(results, current)
     stale = {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"} - done
     if stale:
@@ -335,13 +330,11 @@ def merge(parts: list[Path] = typer.Argument(..., help="results files of one met
                                                       "leaderboard; rerun them)")) -> None:
     """Merge results files of the same method and settings (tasks or seeds run by parallel
     processes, which must not share one --out) into one."""
-    from xdio_bench.data.store import load_manifest
+    from xdio_bench.data.store import installed_hashes
     from xdio_bench.evaluation import results as results_io
 
-    current = ({key: entry["sha256"] for key, entry in load_manifest()["files"].items()}
-               if drop_stale else None)
     try:
-        merged = results_io.merge_results(parts, later_wins, current)
+        merged = results_io.merge_results(parts, later_wins, installed_hashes() if drop_stale else None)
     except results_io.ResultsError as e:
         raise UserError(str(e)) from None
     results_io.atomic_write_json(out, merged)

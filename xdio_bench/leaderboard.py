@@ -12,7 +12,7 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-from xdio_bench.data.store import load_manifest
+from xdio_bench.data.store import installed_hashes
 from xdio_bench.evaluation.results import ResultsError, load_results, summarise_runs
 from xdio_bench.tasks import TASKS
 
@@ -33,11 +33,11 @@ def validate(path: Path) -> dict[str, Any]:
     for key in ("package_version", "git_commit"):
         if key not in results["provenance"]:
             raise ResultsError(f"{path}: provenance lacks {key!r}")
-    manifest = load_manifest()["files"]
+    shipped = installed_hashes()
 
     def unshipped(hashes: dict[str, str]) -> str | None:
         """The first file key whose sha256 is not the shipped one."""
-        return next((k for k, v in hashes.items() if k not in manifest or manifest[k]["sha256"] != v), None)
+        return next((k for k, v in hashes.items() if shipped.get(k) != v), None)
 
     if (key := unshipped(results["dataset_hashes"])) is not None:
         raise ResultsError(f"{path}: dataset {key} is not the one this benchmark ships")

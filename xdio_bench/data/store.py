@@ -52,6 +52,11 @@ def load_manifest(root: Path | None = None) -> dict[str, Any]:
     return manifest
 
 
+def installed_hashes(root: Path | None = None) -> dict[str, str]:
+    """File key -> sha256 of every dataset the manifest pins (what results are checked against)."""
+    return {key: entry["sha256"] for key, entry in load_manifest(root)["files"].items()}
+
+
 def load_references(root: Path | None = None) -> dict[str, Any]:
     path = (root or data_root()) / REFERENCES
     if not path.exists():

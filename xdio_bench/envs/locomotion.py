@@ -158,6 +158,12 @@ class LocomotionEnv(XDIOMujocoEnv):
                 "start_angle": self.start_angle}
 
 
+def torso_up_z(qpos: np.ndarray) -> float:
+    """The world z of an ant torso's up-vector from its free joint's quaternion (w, x, y, z)."""
+    _, x, y, _ = qpos[3:7]
+    return float(1.0 - 2.0 * (x * x + y * y))
+
+
 def add_legs(root: Any) -> None:
     """The ``model_edit`` of Ant6: two more legs on the gymnasium ant, along +x and -x.
 
@@ -269,8 +275,7 @@ class AntEnv(LocomotionEnv):
 
     def up_z(self) -> float:
         """The world z of the torso's up-vector (1 upright, < 0 upside down)."""
-        _, x, y, _ = self.data.qpos[3:7]
-        return float(1.0 - 2.0 * (x * x + y * y))
+        return torso_up_z(self.data.qpos)
 
     def _fallen(self) -> bool:
         z = float(self.data.qpos[2])

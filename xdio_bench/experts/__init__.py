@@ -37,6 +37,17 @@ def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety_filter: bo
     return locomotion.get_locomotion_expert(domain, noise_std=noise_std, safety=safety_filter)
 
 
+def safety_filter_id(domain: str) -> str | None:
+    """The id of the safety filter ``domain``'s expert acts through (None: the policy alone)."""
+    from xdio_bench.tasks import get_domain
+
+    if get_domain(domain).family == "reacher":
+        return None
+    from xdio_bench.experts.locomotion import SAFETY_FILTERS
+
+    return SAFETY_FILTERS[domain].filter_id if domain in SAFETY_FILTERS else None
+
+
 EVAL_SEED = 2_000_000  # expert evaluation episodes are reset with seeds 2_000_000 + i
 
 

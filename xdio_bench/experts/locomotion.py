@@ -37,7 +37,7 @@ import math
 import shutil
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -47,7 +47,7 @@ import torch
 from torch import nn
 
 from xdio_bench._io import atomic_write_json, read_json
-from xdio_bench.envs.locomotion import AntEnv, HalfCheetahEnv
+from xdio_bench.envs.locomotion import AntEnv, HalfCheetahEnv, torso_up_z
 from xdio_bench.experts import DEMO_NOISE_STD
 
 WEIGHTS_DIR = Path(__file__).parent / "weights"
@@ -89,8 +89,9 @@ def features(env: Any) -> np.ndarray:
     if isinstance(env, AntEnv):
         return ant_features(env.data, env.goal)
     if isinstance(env, HalfCheetahEnv):
-        ahead = float(np.clip(-env.data.qpos[0], -2.0, 7.0))
-        return np.concatenate([env.data.qpos[1:], env.data.qvel, [ahead]])
+        data = env.data
+        ahead = float(np.clip(-data.qpos[0], -2.0, 7.0))
+        return np.concatenate([data.qpos[1:], data.qvel, [ahead]])
     raise TypeError(f"no expert features for {type(env).__name__}")
 
 
@@ -365,9 +366,8 @@ class SafetyFilter:
             mujoco.mj_rnePostConstraint(env.model, scratch)
             if float(np.hypot(*(scratch.qpos[:2] - env.goal))) < env.goal_radius:
                 return self.horizon + 1
-            x, y = scratch.qpos[4:6]
-            z, up = float(scratch.qpos[2]), 1.0 - 2.0 * float(x * x + y * y)
-            if not (self.z_min <= z <= self.z_max) or up < self.up_min:
+            z = float(scratch.qpos[2])
+            if not (self.z_min <= z <= self.z_max) or torso_up_z(scratch.qpos) < self.up_min:
                 return k
             action = net.act(ant_features(scratch, env.goal))
         return self.horizon + 1
@@ -398,6 +398,8 @@ class LocomotionExpert:
     digest: str
     noise_std: float = 0.0
     safety: SafetyFilter | None = None
+    # the safety filter's scratch MjData, made for (and kept with) the model it was last used on
+    _scratch: tuple[Any, Any] | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def expert_id(self) -> str:
@@ -409,10 +411,9 @@ class LocomotionExpert:
         if self.safety is not None:
             import mujoco
 
-            scratch = getattr(self, "_scratch", None)
-            if scratch is None or scratch[0] is not env.model:
-                scratch = self._scratch = (env.model, mujoco.MjData(env.model))
-            action = self.safety(env, action, self.net, scratch[1])
+            if self._scratch is None or self._scratch[0] is not env.model:
+                self._scratch = (env.model, mujoco.MjData(env.model))
+            action = self.safety(env, action, self.net, self._scratch[1])
         if self.noise_std > 0:
             if rng is None:
                 raise ValueError("a noisy expert needs an rng")
