@@ -83,6 +83,7 @@ REFERENCE_METHODS: dict[str, str] = {
     "random": "xdio_bench.references:RandomLinear",
     "shared-parts": "xdio_bench.references:SharedParts",
     "self-demo": "xdio_bench.references:SelfDemo",
+    "ground-truth": "xdio_bench.references:GroundTruthMap",
     "xdio": "xdio_baselines.xdio:XDIO",
     "cca": "xdio_baselines.cca:CCA",
     "if": "xdio_baselines.invariant_features:InvariantFeatures",

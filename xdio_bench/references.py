@@ -110,3 +110,41 @@ class SelfDemo:
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
         return lambda s: np.asarray(s, dtype=np.float64).copy()
+
+
+# The agent arms' base angle stays in about [-2.9, 2.5] rad on every arm task (the shipped
+# Reacher2 data); a recovered angle is wrapped into the 2π window centred on that range's gap.
+_BASE_ANGLE_WINDOW_TOP = 2.95
+
+
+class GroundTruthMap:
+    """The ceiling of a viewpoint or dynamics task: the exact kinematic map, from the expert
+    domain's observation back to the joint state of the arm behind it (``joint_states``), then
+    forward to how the agent domain observes that joint state (``observe_joints``).
+
+    Privileged: it reads both domains' physics, which no method may; its entry is shown apart
+    from the ranked ones, as the best a state map can do under the protocol. It applies where
+    both domains are the same arm seen or driven differently (V-R2R, V-R2W, VC-R2R, VC-R2W,
+    D-R2R); on other tasks it is not applicable."""
+
+    name = "ground-truth"
+    privileged = True
+
+    def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
+        from xdio_bench.tasks import get_task
+
+        task = get_task(problem.task)
+        expert, agent = task.domain("expert").make(), task.domain("agent").make()
+        same_arm = (all(hasattr(env, "joint_states") for env in (expert, agent))
+                    and expert.n_links == agent.n_links
+                    and np.allclose(expert.link_lengths, agent.link_lengths))
+        if not same_arm:
+            raise MethodError(f"{self.name}: {problem.task}'s domains are not one arm (no exact map)")
+
+        def ground_truth(body_states: np.ndarray) -> np.ndarray:
+            joints = expert.joint_states(body_states)
+            top = _BASE_ANGLE_WINDOW_TOP
+            joints[:, 0] = top - (top - joints[:, 0]) % (2 * np.pi)
+            return agent.observe_joints(joints)
+
+        return ground_truth

@@ -112,6 +112,7 @@ REACHER_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
 )
 
 _REACHER = "xdio_bench.envs.reacher:ReacherEnv"
+_REACHER_CAMERA = "xdio_bench.envs.reacher_camera:ReacherCameraEnv"
 
 # --- the legged bodies ----------------------------------------------------------------------
 # Each task starts the body on a 2-degree arc of the 5 m circle centred at its angle, facing the
@@ -140,6 +141,8 @@ DOMAINS: dict[str, Domain] = {
         Domain("Reacher2ThirdPerson", "reacher", _REACHER,
                {"xml_file": "reacher2.xml", "base_angle_offset": math.pi}, REACHER_TASKS,
                "Reacher2 seen from a 180-degree planar offset: theta1 reported as theta1 + pi"),
+        Domain("Reacher2Camera", "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
+               "Reacher2 seen by a tilted, rolled pinhole camera: image-plane elbow and fingertip"),
         Domain("Ant4", "locomotion", _ANT, {"xml_file": "ant4.xml"}, LOCOMOTION_TASKS,
                "gymnasium's 4-legged ant"),
         Domain("Ant6", "locomotion", _ANT, {"xml_file": "ant4.xml", "n_legs": 6}, LOCOMOTION_TASKS,
@@ -162,6 +165,10 @@ TASKS: dict[str, CrossDomainTask] = {
                         "viewpoint: third-person (theta1 + pi) -> first-person arm"),
         CrossDomainTask("V-R2W", "Reacher2ThirdPerson", "Reacher2", _WALLS, {"write-C": "write-C"},
                         "viewpoint, reach -> write the letter C"),
+        CrossDomainTask("VC-R2R", "Reacher2Camera", "Reacher2", _WALLS, _CORNERS,
+                        "viewpoint as a camera sees it: image-plane keypoints -> first-person arm"),
+        CrossDomainTask("VC-R2W", "Reacher2Camera", "Reacher2", _WALLS, {"write-C": "write-C"},
+                        "camera viewpoint, reach -> write the letter C"),
         CrossDomainTask("M-R2R", "Reacher3", "Reacher2", _WALLS, _CORNERS,
                         "morphology: 3-link arm -> 2-link arm"),
         CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _ARCS,

@@ -134,18 +134,35 @@ class ReacherEnv(XDIOMujocoEnv):
     def fingertip(self) -> np.ndarray:
         return self.data.site_xpos[self._fingertip_id, :2].copy()
 
+    @property
+    def link_lengths(self) -> np.ndarray:
+        """Lengths of the links, read off the compiled model (body offsets and the fingertip)."""
+        # body1.. are offset along their parent's x axis by the parent's link length.
+        lengths = [float(self.model.body_pos[b, 0]) for b in range(2, 1 + self.n_links)]
+        lengths.append(float(self.model.site_pos[self._fingertip_id, 0]))
+        return np.asarray(lengths)
+
+    def joint_states(self, body_states: np.ndarray) -> np.ndarray:
+        """The arm's joint angles and velocities (n, 2n) behind rows of body states: the
+        observation's ground-truth inverse (here: undo ``base_angle_offset``)."""
+        q = np.array(np.atleast_2d(body_states), dtype=np.float64)
+        q[:, 0] -= self.base_angle_offset
+        return q
+
+    def observe_joints(self, joint_states: np.ndarray) -> np.ndarray:
+        """The body states (n, body_dim) that rows of joint angles and velocities are seen as."""
+        s = np.array(np.atleast_2d(joint_states), dtype=np.float64)
+        s[:, 0] += self.base_angle_offset
+        return s
+
     def task_space_position(self, body_states: np.ndarray) -> np.ndarray:
         """Fingertip (x, y) of each row of ``body_states`` (n, body_dim), by forward kinematics.
 
         Ground truth for map diagnostics: two arms are in correspondence where their fingertips
         coincide, whatever their joint angles.
         """
-        from xdio_bench.experts.arm import link_lengths
-
-        body_states = np.atleast_2d(body_states)
-        angles = np.cumsum(body_states[:, : self.n_links], axis=1)
-        angles[:, :] -= self.base_angle_offset
-        lengths = link_lengths(self)
+        angles = np.cumsum(self.joint_states(body_states)[:, : self.n_links], axis=1)
+        lengths = self.link_lengths
         return np.stack([(lengths * np.cos(angles)).sum(1), (lengths * np.sin(angles)).sum(1)], axis=1)
 
     def _get_obs(self) -> np.ndarray:

@@ -39,14 +39,6 @@ def inverse_kinematics(goal: np.ndarray, link_lengths: np.ndarray) -> np.ndarray
     raise ValueError(f"no inverse kinematics for links {link_lengths}")
 
 
-def link_lengths(env: ReacherEnv) -> np.ndarray:
-    """Lengths of the arm's links, read off the compiled model (body offsets and the fingertip)."""
-    # body1.. are offset along their parent's x axis by the parent's link length.
-    lengths = [float(env.model.body_pos[b, 0]) for b in range(2, 1 + env.n_links)]
-    lengths.append(float(env.model.site_pos[env._fingertip_id, 0]))
-    return np.asarray(lengths)
-
-
 @dataclass
 class ArmExpert:
     """IK + PD controller for :class:`ReacherEnv` (every arm domain, reach and trace tasks).
@@ -63,7 +55,7 @@ class ArmExpert:
         return f"arm-ik-pd-v0(kp={self.kp},kd={self.kd},noise_std={self.noise_std})"
 
     def act(self, env: ReacherEnv, rng: np.random.Generator | None = None) -> np.ndarray:
-        target = inverse_kinematics(env.goal, link_lengths(env))
+        target = inverse_kinematics(env.goal, env.link_lengths)
         error = target - env.data.qpos
         error[0] = (error[0] + np.pi) % (2 * np.pi) - np.pi  # the base joint is unlimited
         action = self.kp * error - self.kd * env.data.qvel
