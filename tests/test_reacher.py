@@ -13,7 +13,7 @@ from xdio_bench.envs.reacher import LETTER_C
 from xdio_bench.experts import evaluate_expert, get_expert
 from xdio_bench.tasks import CORNER_GOALS, DOMAINS, WALL_GOALS, get_domain
 
-ARMS = ["Reacher2", "Reacher3", "Reacher2Friction", "Reacher2ThirdPerson"]
+ARMS = ["Reacher2", "Reacher3", "Reacher2Friction", "Reacher2ThirdPerson", "Reacher2Camera"]
 
 
 @pytest.mark.parametrize("domain,dims", [("Reacher2", 6), ("Reacher3", 8), ("Reacher2Friction", 6),
