@@ -149,6 +149,20 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
     console.print(f"rebuilt {len(pairs)} files of {domain} under {data_root()}")
 
 
+@data_app.command("export-minari")
+@user_errors
+def data_export_minari(out: Path = typer.Argument(..., help="folder to write the Minari datasets into "
+                                                            "(Minari's data root while exporting)"),
+                       domain: Optional[list[str]] = typer.Option(None, "--domain", help="only this "
+                                                                  "domain's files (repeatable)")) -> None:
+    """Write every shipped dataset as a Minari dataset (xdio/<domain>/<task>-v0), with its env
+    spec, reference scores and manifest entry; needs `pip install xdio-bench[minari]`."""
+    from xdio_bench.data.export import export_minari
+
+    ids = export_minari(out, domain, progress=lambda dataset_id: console.print(dataset_id, highlight=False))
+    console.print(f"{len(ids)} Minari datasets under {out} (load with MINARI_DATASETS_PATH={out})")
+
+
 @experts_app.command("train")
 @user_errors
 def experts_train(domain: str, total_steps: Optional[int] = typer.Option(None, help="RL steps"),

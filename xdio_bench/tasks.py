@@ -198,12 +198,16 @@ def make_domain_env(domain_name: str, task: str | None = None, **overrides: Any)
 
 
 def register_envs() -> None:
-    """Register every cross-domain task id and every plain domain id (idempotent)."""
+    """Register every cross-domain task id and every plain domain id (idempotent).
+
+    Entry points are ``"module:function"`` strings, not callables, so that every spec serialises
+    (``EnvSpec.to_json``, pickle): Minari stores the spec of the env a dataset was recorded in.
+    """
     for t in TASKS.values():
         if t.env_id not in gymnasium.registry:
-            gymnasium.register(t.env_id, entry_point=make_cross_domain_env,
+            gymnasium.register(t.env_id, entry_point=f"{__name__}:make_cross_domain_env",
                                kwargs={"benchmark_task": t.name}, disable_env_checker=False)
     for d in DOMAINS.values():
         if d.env_id not in gymnasium.registry:
-            gymnasium.register(d.env_id, entry_point=make_domain_env,
+            gymnasium.register(d.env_id, entry_point=f"{__name__}:make_domain_env",
                                kwargs={"domain_name": d.name})

@@ -103,6 +103,47 @@ class LocomotionEnv(XDIOMujocoEnv):
     def _fallen(self) -> bool:
         return False
 
+    # -- states recorded elsewhere (datasets, mapped demonstrations) -------------------------
+    def set_body_state(self, body_state: np.ndarray, goal: np.ndarray | None = None) -> None:
+        """Put the body in ``body_state`` (the observation's body dims: ``qpos`` then ``qvel``,
+        every coordinate the body has) without stepping physics. ``goal`` is accepted for the
+        arms' signature; a locomotion task's goal is fixed."""
+        del goal
+        body_state = np.asarray(body_state, dtype=np.float64)
+        nq, nv = self.model.nq, self.model.nv
+        self.set_state(self._valid_qpos(body_state[:nq].copy()), body_state[nq : nq + nv].copy())
+
+    def _valid_qpos(self, qpos: np.ndarray) -> np.ndarray:
+        return qpos
+
+    def _distances(self, states: np.ndarray) -> np.ndarray:
+        """The torso's distance to the goal in each row of ``states`` (full states)."""
+        raise NotImplementedError
+
+    def _fallen_states(self, states: np.ndarray) -> np.ndarray:
+        return np.zeros(len(states), dtype=bool)
+
+    def rewards_from_states(self, states: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, bool, bool]:
+        """Per-step rewards, ``terminated`` and ``truncated`` of a recorded episode, recomputed from
+        its states ``(T + 1, dim)`` and applied actions ``(T, n)`` with the terms of :meth:`step`.
+
+        The datasets keep states and actions only; an export that needs rewards (Minari) gets
+        what :meth:`step` returned, up to the precision of the stored states (float32).
+        """
+        states = np.asarray(states, dtype=np.float64)
+        actions = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
+        t = np.arange(1, len(actions) + 1)
+        distance = self._distances(states)
+        clamped = np.maximum(distance, self.goal_radius)
+        fallen = self._fallen_states(states[1:])
+        success = (distance[1:] < self.goal_radius) & ~fallen
+        rewards = ((clamped[:-1] - clamped[1:]) / self.dt + self.step_reward
+                   - self.ctrl_cost_weight * np.square(actions).sum(axis=1) / actions.shape[1]
+                   + np.where(success, self.success_reward, 0.0)
+                   + np.where(fallen, -(self.max_episode_steps - t) * (1.0 + self.ctrl_cost_weight), 0.0))
+        terminated = bool(success[-1] or fallen[-1])
+        return rewards, terminated, (not terminated) and len(actions) >= self.max_episode_steps
+
     def _place(self, angle: float, radius: float, yaw_offset: float) -> None:
         """Put the body at ``radius`` from the goal in direction ``angle``, facing the goal
         (plus ``yaw_offset``), with the reset noise drawn from ``self.np_random``."""
@@ -282,6 +323,21 @@ class AntEnv(LocomotionEnv):
         low, high = self.healthy_z_range
         return not (low <= z <= high) or self.up_z() < 0.0
 
+    def _valid_qpos(self, qpos: np.ndarray) -> np.ndarray:
+        # A mapped state's quaternion need not be unit length: normalise it (identity if zero).
+        norm = float(np.linalg.norm(qpos[3:7]))
+        qpos[3:7] = qpos[3:7] / norm if norm > 1e-9 else (1.0, 0.0, 0.0, 0.0)
+        return qpos
+
+    def _distances(self, states: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(states[:, :2] - self.goal[None], axis=1)
+
+    def _fallen_states(self, states: np.ndarray) -> np.ndarray:
+        low, high = self.healthy_z_range
+        z = states[:, 2]
+        up = 1.0 - 2.0 * (states[:, 4] ** 2 + states[:, 5] ** 2)
+        return (z < low) | (z > high) | (up < 0.0)
+
     def _get_obs(self) -> np.ndarray:
         return np.concatenate([self.data.qpos, self.data.qvel, self.goal])
 
@@ -357,6 +413,9 @@ class HalfCheetahEnv(LocomotionEnv):
 
     def distance(self) -> float:
         return abs(float(self.data.qpos[0]))
+
+    def _distances(self, states: np.ndarray) -> np.ndarray:
+        return np.abs(states[:, 0])
 
     def _get_obs(self) -> np.ndarray:
         return np.concatenate([self.data.qpos, self.data.qvel, self.goal])

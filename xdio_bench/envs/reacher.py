@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from typing import Any, Literal, Sequence
 
 import mujoco
@@ -20,6 +21,11 @@ LETTER_C: tuple[tuple[float, float], ...] = (
     (-0.045, 0.092),
     (0.045, 0.092),
 )
+
+
+def set_joint_damping(root: Any, damping: float) -> None:
+    """The ``model_edit`` of Reacher2Friction: every joint's default damping set to ``damping``."""
+    root.default.joint.damping = float(damping)
 
 
 class ReacherEnv(XDIOMujocoEnv):
@@ -105,14 +111,13 @@ class ReacherEnv(XDIOMujocoEnv):
         self.reset_qvel_noise = float(reset_qvel_noise)
         self._goal_index = 0
 
-        def edit(root: Any) -> None:
-            root.default.joint.damping = float(joint_damping)
-
+        # A module-level function bound with functools.partial, not a closure: the env pickles.
+        edit = functools.partial(set_joint_damping, damping=float(joint_damping)) if joint_damping is not None else None
         super().__init__(
             xml_file,
             frame_skip,
             max_episode_steps,
-            model_edit=edit if joint_damping is not None else None,
+            model_edit=edit,
             default_camera_config=default_camera_config,
             **kwargs,
         )
@@ -147,6 +152,47 @@ class ReacherEnv(XDIOMujocoEnv):
         angles[:, :] -= self.base_angle_offset
         lengths = link_lengths(self)
         return np.stack([(lengths * np.cos(angles)).sum(1), (lengths * np.sin(angles)).sum(1)], axis=1)
+
+    # -- states recorded elsewhere (datasets, mapped demonstrations) -------------------------
+    def set_body_state(self, body_state: np.ndarray, goal: np.ndarray | None = None) -> None:
+        """Put the arm in ``body_state`` (the observation's body dims) without stepping physics.
+
+        The inverse of :meth:`_get_obs`: θ1 is reported plus ``base_angle_offset``, so the offset
+        is taken off before the angles become ``qpos`` (the dm_control ``Physics`` way: state in,
+        forward kinematics, ready to render). ``goal`` (x, y), when given, selects the active goal
+        of this task (the nearest of ``self.goals``) and moves the target marker there.
+        """
+        body_state = np.asarray(body_state, dtype=np.float64)
+        n = self.n_links
+        qpos = body_state[:n].copy()
+        qpos[0] -= self.base_angle_offset
+        if goal is not None:
+            self._goal_index = int(np.argmin(np.linalg.norm(self.goals - np.asarray(goal)[None], axis=1)))
+            self._show_goal()
+        self.set_state(qpos, body_state[n : 2 * n].copy())
+
+    def rewards_from_states(self, states: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, bool, bool]:
+        """Per-step rewards, ``terminated`` and ``truncated`` of a recorded episode, recomputed from
+        its states ``(T + 1, dim)`` and applied actions ``(T, n)``.
+
+        The datasets keep states and actions only; an export that needs rewards (Minari) gets
+        what :meth:`step` returned, up to the precision of the stored states (float32).
+        """
+        states = np.asarray(states, dtype=np.float64)
+        actions = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
+        s = self.state_structure
+        goals = states[:-1, s.goal]
+        distance = np.linalg.norm(self.task_space_position(states[1:, s.body]) - goals, axis=1)
+        # An episode shorter than the limit can only have ended by reaching its (last) goal.
+        terminated = bool(len(actions) < self.max_episode_steps or distance[-1] < self.goal_radius)
+        if self.reward_type == "reach":
+            rewards = -distance - self.ctrl_cost_weight * np.square(actions).sum(axis=1)
+        else:
+            # The goal dims move on to the next vertex on the step that reaches one.
+            reached = np.any(states[1:, s.goal] != states[:-1, s.goal], axis=1)
+            reached[-1] |= terminated
+            rewards = np.where(reached, self.vertex_reward, self.step_reward)
+        return rewards, terminated, (not terminated) and len(actions) >= self.max_episode_steps
 
     def _get_obs(self) -> np.ndarray:
         n = self.n_links
