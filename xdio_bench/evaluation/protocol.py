@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 import traceback
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
@@ -13,6 +13,7 @@ from xdio_bench.data.store import load_references
 from xdio_bench.evaluation.bco import (
     BCOConfig,
     InverseModel,
+    Policy,
     Transitions,
     bco,
     default_config,
@@ -20,7 +21,7 @@ from xdio_bench.evaluation.bco import (
     explore,
     fit_inverse_model,
 )
-from xdio_bench.evaluation.problem import build_problem
+from xdio_bench.evaluation.problem import HiddenData, build_problem
 from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
 from xdio_bench.seeding import seed_everything
@@ -79,6 +80,41 @@ def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> In
     return _INVERSE_CACHE[key]
 
 
+def fit_map(method: CorrespondenceMethod, problem: AlignmentProblem, seed: int) -> StateMap | None:
+    """Seed everything and fit ``method``'s state map (None for an oracle: it has no map)."""
+    seed_everything(seed)
+    return None if getattr(method, "oracle", False) else method.fit(problem, seed=seed)
+
+
+@dataclass
+class Imitation:
+    """One inference task's imitation step: the demos BCO saw (mapped, or the oracle's own) and
+    the policy it trained, with the agent env it trained in (the caller closes it)."""
+
+    split: str
+    demos: list[np.ndarray]
+    policy: Policy
+    env: Any
+
+
+def imitate(task: CrossDomainTask, problem: AlignmentProblem, hidden: HiddenData,
+            state_map: StateMap | None, method_name: str, seed: int, config: BCOConfig,
+            inverse: InverseModel, *, oracle: bool = False) -> Iterator[Imitation]:
+    """BCO on every inference task in order, from one generator seeded by ``seed``: split j's
+    policy depends on the splits before it, so this is the one way to reproduce any of them
+    (``xdio-bench eval`` scores them, ``xdio-bench render`` films one)."""
+    rng = np.random.default_rng([seed, 0xBC0])  # BC's own stream, whatever the method drew
+    for split in task.inference_splits:
+        if oracle:
+            demos = hidden.agent_inference[split]
+        else:
+            demos = apply_map(state_map, problem, problem.expert_inference[split], method_name)
+        env = task.make(domain="agent", task=split)
+        body = env.unwrapped.state_structure.body
+        policy, _ = bco(env, demos, inverse, body, config, seed, rng)
+        yield Imitation(split, demos, policy, env)
+
+
 @dataclass
 class RunResult:
     method: str
@@ -112,28 +148,22 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     references = load_references()["tasks"][task.env_id]
     oracle = getattr(method, "oracle", False)
     try:
-        seed_everything(seed)
         fit_start = time.perf_counter()
-        state_map = None if oracle else method.fit(problem, seed=seed)
+        state_map = fit_map(method, problem, seed)
         result.fit_seconds = time.perf_counter() - fit_start
         inverse = inverse_model_for(task, seed, config)
-        rng = np.random.default_rng([seed, 0xBC0])  # BC's own stream, whatever the method drew
         errors = []
         # Built once per run: compiling a model (Ant6's through mjcf) is not free.
         position_envs = (task.domain("expert").make(), task.domain("agent").make())
-        for split in task.inference_splits:
-            if oracle:
-                demos = hidden.agent_inference[split]
-            else:
-                demos = apply_map(state_map, problem, problem.expert_inference[split], method.name)
+        for imitation in imitate(task, problem, hidden, state_map, method.name, seed, config, inverse,
+                                 oracle=oracle):
+            split, demos, env = imitation.split, imitation.demos, imitation.env
+            if not oracle:
                 err = map_error(*position_envs, np.concatenate(problem.expert_inference[split]),
                                 np.concatenate(demos))
                 if err is not None:
                     errors.append(err)
-            env = task.make(domain="agent", task=split)
-            body = env.unwrapped.state_structure.body
-            policy, _ = bco(env, demos, inverse, body, config, seed, rng)
-            episodes = evaluate_policy(env, policy, config.eval_episodes, seed)
+            episodes = evaluate_policy(env, imitation.policy, config.eval_episodes, seed)
             env.close()
             ref = references[split]
             returns = [e.episode_return for e in episodes]
