@@ -333,6 +333,39 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
 BOARD = Path("leaderboard") / "results"
 
 
+@app.command("render")
+@user_errors
+def render_run(
+    method: str = typer.Argument(..., help="leaderboard entry (leaderboard/results/<name>.json) or " + METHOD_HELP),
+    task: str = typer.Option(..., "--task", help="task, e.g. V-R2R"),
+    seed: int = typer.Option(0, help="the seed of the run to film"),
+    out: Path = typer.Option(Path("renders"), help="writes OUT/<entry>/<task>-seed<S>-<split>.{mp4,gif,json} "
+                                                   "and -paths.png"),
+    split: Optional[list[str]] = typer.Option(None, "--split", help="inference split (repeatable, or 'all'); "
+                                                                     "default: the first"),
+    size: int = typer.Option(240, help="panel width and height in pixels"),
+    fps: int = typer.Option(20, help="frames per second of the video"),
+    episode: int = typer.Option(0, help="which demo and which evaluation episode of the policy"),
+    config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides (a quick look at a smaller "
+                                                    "budget; the policy is then not the one eval scored)"),
+    board: Path = typer.Option(BOARD, help="leaderboard entries folder"),
+) -> None:
+    """Film one run: the expert's demo, the demo mapped into the agent's body, and the BCO policy
+    trained on it, side by side (MP4 and GIF), and their task-space paths (PNG)."""
+    from dataclasses import replace
+
+    from xdio_bench.render import bco_config, render, resolve_source
+    from xdio_bench.tasks import get_task
+
+    source = resolve_source(method, board)
+    bco = replace(bco_config(source, get_task(task)), **load_overrides(config)) if config else None
+    for r in render(source, task, seed, out, splits=split, size=size, fps=fps, episode=episode, config=bco,
+                    progress=lambda message: err_console.print(message, highlight=False)):
+        recorded = "" if r.recorded_return is None else f" (recorded {r.recorded_return:.2f})"
+        console.print(f"{r.split}: policy return {r.policy_return:.2f}{recorded}, {r.frames} frames in "
+                      f"{r.seconds:.1f} s: {r.files['mp4']}, .gif, -paths.png", highlight=False)
+
+
 @app.command("merge")
 @user_errors
 def merge(parts: list[Path] = typer.Argument(..., help="results files of one method and settings"),
