@@ -344,7 +344,8 @@ def render_run(
     split: Optional[list[str]] = typer.Option(None, "--split", help="inference split (repeatable, or 'all'); "
                                                                      "default: the first"),
     size: int = typer.Option(240, help="panel width and height in pixels"),
-    fps: int = typer.Option(20, help="frames per second of the video"),
+    fps: Optional[int] = typer.Option(None, help="frames per second of the video (default: 10 for the "
+                                                  "arms, 5x slow motion; 20 for the legged bodies, real time)"),
     episode: int = typer.Option(0, help="which demo and which evaluation episode of the policy"),
     config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides (a quick look at a smaller "
                                                     "budget; the policy is then not the one eval scored)"),

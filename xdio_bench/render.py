@@ -258,7 +258,7 @@ def _recorded_return(source: RenderSource, task: CrossDomainTask, seed: int, spl
 
 
 def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
-           splits: Sequence[str] | None = None, size: int = 240, fps: int = 20, episode: int = 0,
+           splits: Sequence[str] | None = None, size: int = 240, fps: int | None = None, episode: int = 0,
            config: BCOConfig | None = None,
            progress: Callable[[str], None] | None = None) -> list[RenderedSplit]:
     """Film ``source``'s run on ``task_name`` with ``seed`` (see the module docstring); return
@@ -278,6 +278,8 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
                               f"{', '.join(task.inference_splits)}, all")
     if size < 64 or size % 2:
         raise RenderError(f"--size must be an even number of pixels >= 64, got {size}")
+    if fps is None:  # the arms in slow motion (5x: an arm reaches in 20 steps), the legged bodies in real time
+        fps = 10 if task.domain("agent").family == "reacher" else 20
     if not 1 <= fps <= 120:
         raise RenderError(f"--fps must be in 1..120, got {fps}")
     config = config or bco_config(source, task)
