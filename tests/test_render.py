@@ -150,3 +150,17 @@ def test_render_reproduces_the_leaderboards_episode(gl, tmp_path):
     (r,) = render(resolve_source("moment-matching"), "V-R2R", 0, tmp_path, size=64)
     assert r.recorded_return is not None
     assert r.policy_return == pytest.approx(r.recorded_return, abs=1e-9)
+
+
+@pytest.mark.parametrize("domain", ["Ant4", "HalfCheetah"])
+def test_the_camera_follows_a_legged_body(gl, domain):
+    """A demo walks 5 m: replayed, its torso is drawn inside the frame at its start and its end."""
+    from xdio_bench.render import project_to_pixels, replay_frames
+
+    env = DOMAINS[domain].make("arc-135", render_mode="rgb_array", width=120, height=120)
+    states = load_trajectories(domain, "arc-135").states[0]
+    for state in (states[0], states[-1]):
+        replay_frames(env, state[None])
+        column, row = project_to_pixels(env, env.data.xpos[1][None])[0]
+        assert 20 < column < 100 and 10 < row < 110, (column, row)
+    env.close()

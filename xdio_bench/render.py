@@ -36,6 +36,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from xdio_bench._io import atomic_write_json, read_json
+from xdio_bench.envs.locomotion import LocomotionEnv
 from xdio_bench.evaluation.bco import EVALUATION_SEED, BCOConfig, default_config
 from xdio_bench.methods import CorrespondenceMethod, MethodError, resolve_method
 from xdio_bench.tasks import CrossDomainTask, get_task
@@ -103,11 +104,20 @@ def make_render_env(task: CrossDomainTask, role: str, split: str, size: int) -> 
 
 
 def replay_frames(env: Any, states: np.ndarray) -> list[np.ndarray]:
-    """Render each full state (body then goal dims) put into the body by ``set_body_state``."""
+    """Render each full state (body then goal dims) put into the body by ``set_body_state``.
+
+    The legged bodies walk 5 m: the camera's look-at point follows the torso in the horizontal
+    plane (Gymnasium's renderer forces a free camera, whose ``trackbodyid`` does not track).
+    """
     structure = env.state_structure
+    follow = isinstance(env, LocomotionEnv)
     frames = []
     for state in np.asarray(states, dtype=np.float64):
         env.set_body_state(state[structure.body], state[structure.goal])
+        if follow:
+            if env.mujoco_renderer.viewer is None:
+                env.render()  # the first render builds the viewer and its camera
+            env.mujoco_renderer.viewer.cam.lookat[:2] = env.data.xpos[1, :2]
         frames.append(np.asarray(env.render()).copy())
     return frames
 
