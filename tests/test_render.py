@@ -109,7 +109,7 @@ def test_render_a_short_run(gl, tmp_path):
     frames = [np.asarray(f) for f in imageio.get_reader(folder / f"{stem}.mp4")]
     assert len(frames) == meta["frames"] == max(meta["panel_lengths"]) + 10
     assert frames[0].shape == (96, 3 * 96, 3)
-    # Pillow merges repeated frames (the held end) into one longer frame.
+    # At --fps 10 the GIF has every frame; Pillow merges the repeated ones (the held end) into one.
     assert max(meta["panel_lengths"]) <= len(imageio.mimread(folder / f"{stem}.gif")) <= meta["frames"]
     panels = [[f[16:, 96 * k : 96 * (k + 1)].astype(float) for f in frames] for k in range(3)]
     for panel in panels:

@@ -180,8 +180,9 @@ def write_video(frames: list[np.ndarray], mp4: Path, gif: Path, fps: int) -> Non
                             ffmpeg_log_level="error", output_params=["-pix_fmt", "yuv420p"]) as writer:
         for frame in frames:
             writer.append_data(frame)
-    # GIF frame delays are in hundredths of a second: keep at most 25 frames a second.
-    step = max(1, round(fps / 25))
+    # At most 10 frames a second in the GIF: a GIF is a preview (a 400-step episode of the legged
+    # bodies is ~7 MB at 20); the MP4 keeps every frame.
+    step = max(1, round(fps / 10))
     imageio.mimsave(gif, frames[::step], duration=1000.0 * step / fps, loop=0)
 
 
