@@ -78,10 +78,13 @@ def test_rewards_from_states_reproduce_step(domain, task):
     env.close()
 
 
-minari = pytest.importorskip("minari", reason="the Minari extra is not installed (pip install xdio-bench[minari])")
+@pytest.fixture(scope="module")
+def minari():
+    """Minari, or a skip where the optional extra is not installed (the spec tests above still run)."""
+    return pytest.importorskip("minari", reason="the Minari extra is not installed (pip install xdio-bench[minari])")
 
 
-def test_minari_round_trip_of_one_domain(tmp_path, monkeypatch):
+def test_minari_round_trip_of_one_domain(minari, tmp_path, monkeypatch):
     from xdio_bench.data.export import export_minari, minari_root
 
     home = tmp_path / "home"
@@ -126,10 +129,11 @@ def test_minari_round_trip_of_one_domain(tmp_path, monkeypatch):
     assert export_minari  # imported for the API it documents
 
 
-@pytest.mark.parametrize("env_id", XDIO_IDS)
-def test_minari_data_collector_records_every_id(env_id, tmp_path, monkeypatch):
+@pytest.mark.parametrize("case", ROLES, ids=role_id)
+def test_minari_data_collector_records_every_id(minari, case, tmp_path, monkeypatch):
+    env_id, kwargs = case
     monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path))
-    env = minari.DataCollector(gymnasium.make(env_id, max_episode_steps=15))
+    env = minari.DataCollector(gymnasium.make(env_id, max_episode_steps=15, **kwargs))
     lengths = []
     for episode in range(2):
         env.reset(seed=episode)
@@ -148,6 +152,6 @@ def test_minari_data_collector_records_every_id(env_id, tmp_path, monkeypatch):
     env.close()
     assert dataset.total_episodes == 2 and dataset.total_steps == sum(lengths)
     loaded = minari.load_dataset(f"test/{name}-v0")
-    assert loaded.spec.env_spec.id == env_id
+    assert loaded.spec.env_spec.id == env_id and loaded.spec.env_spec.kwargs == gymnasium.make(env_id, **kwargs).spec.kwargs
     episode = next(loaded.iterate_episodes())
-    assert episode.observations.shape == (lengths[0] + 1, *gymnasium.make(env_id).observation_space.shape)
+    assert episode.observations.shape == (lengths[0] + 1, *env.observation_space.shape)
