@@ -293,6 +293,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
         fps = 10 if task.domain("agent").family == "reacher" else 20
     if not 1 <= fps <= 120:
         raise RenderError(f"--fps must be in 1..120, got {fps}")
+    own_config = config is None or config == bco_config(source, task)  # else: not eval's policy
     config = config or bco_config(source, task)
     oracle = getattr(source.method, "oracle", False)
     say = progress or (lambda message: None)
@@ -351,7 +352,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
         expert_env.close()
         agent_env.close()
         seconds = time.perf_counter() - t0
-        recorded = _recorded_return(source, task, seed, split, episode)
+        recorded = _recorded_return(source, task, seed, split, episode) if own_config else None
         atomic_write_json(files["json"], {
             "method": source.method.name, "method_spec": source.spec, "entry": source.entry,
             "task": task.env_id, "seed": seed, "split": split, "domain_task": task.domain_task(split),
