@@ -118,6 +118,7 @@ def test_render_a_short_run(gl, tmp_path):
         assert np.abs(panel[0] - panel[-1]).mean() > 0.5
     assert max(np.abs(a - c).mean() for a, c in zip(panels[0], panels[2])) > 0.5
     assert meta["map_error_m"] < 0.01  # moment-matching recovers V-R2W's constant shift
+    assert meta["recorded_return"] is None  # another BCO budget: not the leaderboard's policy
     assert (folder / f"{stem}-paths.png").stat().st_size > 10_000
 
 
