@@ -93,3 +93,12 @@ def test_camera_tasks_pair_the_camera_expert_with_the_first_person_arm(env_id):
     agent = gymnasium.make(env_id).unwrapped
     assert type(expert).__name__ == "ReacherCameraEnv" and expert.state_structure.body_dim == 8
     assert type(agent).__name__ == "ReacherEnv" and agent.state_structure.body_dim == 4
+
+
+def test_a_camera_state_sets_the_arm_it_shows():
+    """set_body_state (the render's replay) inverts the camera: the arm then shows that state."""
+    env = get_domain("Reacher2Camera").make("corner-NW")
+    env.reset(seed=0)
+    for state in np.concatenate(load_trajectories("Reacher2Camera", "corner-NW").states[:3])[::7]:
+        env.set_body_state(state[:8], goal=state[8:])
+        np.testing.assert_allclose(env._get_obs(), state, atol=1e-5)  # float32 data

@@ -174,19 +174,18 @@ class ReacherEnv(XDIOMujocoEnv):
     def set_body_state(self, body_state: np.ndarray, goal: np.ndarray | None = None) -> None:
         """Put the arm in ``body_state`` (the observation's body dims) without stepping physics.
 
-        The inverse of :meth:`_get_obs`: θ1 is reported plus ``base_angle_offset``, so the offset
-        is taken off before the angles become ``qpos`` (the dm_control ``Physics`` way: state in,
-        forward kinematics, ready to render). ``goal`` (x, y), when given, selects the active goal
-        of this task (the nearest of ``self.goals``) and moves the target marker there.
+        The inverse of :meth:`_get_obs` (:meth:`joint_states`: θ1 is reported plus
+        ``base_angle_offset``; a camera's keypoints are unprojected) gives ``qpos`` and ``qvel``
+        (the dm_control ``Physics`` way: state in, forward kinematics, ready to render). ``goal``
+        (x, y), when given, selects the active goal of this task (the nearest of ``self.goals``)
+        and moves the target marker there.
         """
-        body_state = np.asarray(body_state, dtype=np.float64)
+        joints = self.joint_states(np.asarray(body_state, dtype=np.float64)[None])[0]
         n = self.n_links
-        qpos = body_state[:n].copy()
-        qpos[0] -= self.base_angle_offset
         if goal is not None:
             self._goal_index = int(np.argmin(np.linalg.norm(self.goals - np.asarray(goal)[None], axis=1)))
             self._show_goal()
-        self.set_state(qpos, body_state[n : 2 * n].copy())
+        self.set_state(joints[:n], joints[n : 2 * n])
 
     def rewards_from_states(self, states: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, bool, bool]:
         """Per-step rewards, ``terminated`` and ``truncated`` of a recorded episode, recomputed from
