@@ -31,13 +31,21 @@ def atomic_write_bytes(path: str | Path, payload: bytes) -> None:
         raise
 
 
-def atomic_write_json(path: str | Path, obj: Any) -> None:
-    atomic_write_bytes(path, (json.dumps(obj, indent=2, sort_keys=True) + "\n").encode())
+def atomic_write_json(path: str | Path, obj: Any, strict: bool = False) -> None:
+    """Write ``obj`` as indented JSON atomically. ``strict``: refuse NaN and inf (standard JSON has
+    no token for them; results files must be readable by any JSON parser)."""
+    text = json.dumps(obj, indent=2, sort_keys=True, allow_nan=not strict)
+    atomic_write_bytes(path, (text + "\n").encode())
 
 
-def read_json(path: str | Path) -> Any:
+def _no_constant(token: str) -> Any:
+    raise ValueError(f"non-standard JSON token {token}")
+
+
+def read_json(path: str | Path, strict: bool = False) -> Any:
+    """Parse a JSON file; ``strict`` refuses the non-standard NaN / Infinity tokens."""
     with open(path, encoding="utf-8") as f:
-        return json.load(f)
+        return json.load(f, parse_constant=_no_constant) if strict else json.load(f)
 
 
 def sha256_bytes(payload: bytes) -> str:

@@ -214,8 +214,9 @@ def eval_method(
     num_demos: Optional[int] = typer.Option(None, help="inference demos K (1..200; default all)"),
     num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M (1..4; default all)"),
     alpha: int = typer.Option(0, help="BCO(alpha) post-demonstration iterations (0: plain BCO)"),
-    out: Optional[Path] = typer.Option(None, help="results file (default results/<method>.json)"),
-    resume: bool = typer.Option(True, help="skip runs already finished in --out"),
+    out: Optional[Path] = typer.Option(None, help="results file (default results/<method slug>.json)"),
+    resume: bool = typer.Option(True, help="skip runs already finished in --out (--no-resume reruns "
+                                           "them; the file's runs of other tasks and seeds are kept)"),
     config: Optional[Path] = typer.Option(None, help="YAML file of BCO hyperparameter overrides "
                                                     "(fields of xdio_bench.evaluation.bco.BCOConfig)"),
 ) -> None:
@@ -245,7 +246,9 @@ def sweep(
                      if v is not None)
     failed = 0
     for name in method:
-        out = out_dir / f"{name.replace(':', '.')}{suffix}.json"
+        from xdio_bench.evaluation.results import safe_name
+
+        out = out_dir / f"{safe_name(name.replace(':', '.'))}{suffix}.json"
         failed += _evaluate(name, task, seeds, seed_start, num_demos, num_proxy, alpha, out, True, config)
     if failed:
         raise typer.Exit(1)
@@ -273,15 +276,16 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
     configs = {t.name: replace(default_config(t.domain("agent").family),
                                **{"alpha_iterations": alpha, **overrides})
                for t in tasks}
-    settings = {"num_demos": num_demos, "num_proxy": num_proxy, "alpha_iterations": alpha,
-                "overrides": overrides}
-    out = out or Path("results") / f"{entry.name}.json"
+    settings = results_io.normalise({"num_demos": num_demos, "num_proxy": num_proxy,
+                                     "alpha_iterations": alpha, "overrides": overrides})
+    out = out or Path("results") / f"{results_io.safe_name(entry.name)}.json"
 
-    if out.exists() and resume:
+    if out.exists():
         results = results_io.load_results(out)
-        if results["method"] != entry.name or results["config"].get("settings") != settings:
+        if results["method"] != entry.name or results_io.normalise(results["config"].get("settings")) != settings:
             raise UserError(f"{out} holds results of another configuration ({results['method']}, "
-                            f"{results['config'].get('settings')}); pass another --out or --no-resume")
+                            f"{results['config'].get('settings')}); pass another --out or delete it")
+        results["config"]["settings"] = settings
     else:
         results = results_io.new_results(entry.name, method, {"settings": settings, "bco": {}})
     for t in tasks:
@@ -293,6 +297,14 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
     stale = {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"} - done
     if stale:
         err_console.print(f"{len(stale)} run(s) in {out} were built from datasets since rebuilt; rerunning them")
+    wanted = {(t.env_id, s) for t in tasks for s in range(seed_start, seed_start + seeds)}
+    if not resume:
+        # --no-resume reruns what was asked for; the file's other runs are kept, and said so
+        redo, kept = len(done & wanted), len({(r["task"], r["seed"]) for r in results["runs"]} - wanted)
+        if redo or kept:
+            err_console.print(f"--no-resume: rerunning {redo} finished run(s) in {out}; keeping its "
+                              f"{kept} run(s) of other tasks or seeds")
+        done = set()
     todo = [(t, s) for t in tasks for s in range(seed_start, seed_start + seeds) if (t.env_id, s) not in done]
 
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
@@ -307,7 +319,7 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
                 err_console.print(f"[yellow]{r.status}:[/] {r.error}", highlight=False, soft_wrap=True)
             results_io.add_run(results, r, out)
     if not todo:
-        results_io.atomic_write_json(out, results)
+        results_io.add_run(results, None, out)
     print_summary(results, [t.env_id for t in tasks])
     console.print(f"results: {out}")
     failed = [r for r in results["runs"] if r["status"] == "failed" and r["task"] in {t.env_id for t in tasks}]
@@ -337,7 +349,7 @@ def merge(parts: list[Path] = typer.Argument(..., help="results files of one met
         merged = results_io.merge_results(parts, later_wins, installed_hashes() if drop_stale else None)
     except results_io.ResultsError as e:
         raise UserError(str(e)) from None
-    results_io.atomic_write_json(out, merged)
+    results_io.atomic_write_json(out, merged, strict=True)
     console.print(f"{len(merged['runs'])} runs from {len(parts)} files: {out}")
     if merged.get("dropped_stale"):
         runs = ", ".join(f"{r['task']} seed {r['seed']}" for r in merged["dropped_stale"])

@@ -15,7 +15,7 @@ from typing import Any, Callable, Iterable
 import numpy as np
 
 import xdio_bench
-from xdio_bench._io import atomic_write_bytes, atomic_write_json, npz_bytes, read_json, sha256_bytes
+from xdio_bench._io import atomic_write_bytes, atomic_write_json, npz_bytes, read_json, sha256_bytes, sha256_file
 from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key
 from xdio_bench.experts import get_expert
 from xdio_bench.rollout import random_policy, run_episode
@@ -166,6 +166,16 @@ def build_references(task_names: Iterable[str], root: Path | None = None) -> Non
         refs = {split: reference_returns(name, split) for split in TASKS[name].inference_splits}
         _update_json(root / REFERENCES, lambda r: r["tasks"].__setitem__(TASKS[name].env_id, refs),
                      {"format": "xdio-bench-references-v1", "tasks": {}})
+        pin_references(root)
+
+
+def pin_references(root: Path | None = None) -> None:
+    """Record references.json's sha256 and size in the manifest (what ``load_references`` checks)."""
+    root = root or data_root()
+    path = root / REFERENCES
+    pin = {"sha256": sha256_file(path), "bytes": path.stat().st_size}
+    _update_json(root / MANIFEST, lambda m: m.__setitem__("references", pin),
+                 {"format": "xdio-bench-manifest-v1", "files": {}})
 
 
 def build_domain(domain: str, root: Path | None = None, progress: Progress | None = None) -> None:

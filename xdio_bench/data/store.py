@@ -2,11 +2,15 @@
 
 Layout under the data root (``$XDIO_BENCH_DATA``, default: the files shipped in the package)::
 
-    manifest.json            per file: sha256, bytes, env id and version, seed, expert, version
+    manifest.json            per file: sha256, bytes, env id and version, seed, expert, version;
+                             under "references": the sha256 and size of references.json
     references.json          random and expert mean returns per (task, agent domain, inference task)
     <Domain>/<task>.npz      states (float32), actions (float32), lengths (int64)
 
-Every load checks the file's size and sha256 against the manifest; nothing is unpickled.
+Every load checks the file's size and sha256 against the manifest; nothing is unpickled. The
+reference returns normalise every score, so they are pinned the same way: ``load_references``
+refuses a references.json whose sha256 is not the manifest's. Results are judged against the
+files shipped in the package (:data:`SHIPPED_ROOT`), never against an override root.
 """
 
 from __future__ import annotations
@@ -57,11 +61,50 @@ def installed_hashes(root: Path | None = None) -> dict[str, str]:
     return {key: entry["sha256"] for key, entry in load_manifest(root)["files"].items()}
 
 
-def load_references(root: Path | None = None) -> dict[str, Any]:
-    path = (root or data_root()) / REFERENCES
+def verify_references(root: Path | None = None, manifest: dict[str, Any] | None = None) -> Path:
+    """Check references.json against the manifest's pin (size and sha256); return its path."""
+    root = root or data_root()
+    manifest = manifest or load_manifest(root)
+    path = root / REFERENCES
     if not path.exists():
         raise DatasetError(f"{path}: reference returns missing (`xdio-bench data build`)")
-    return read_json(path)
+    pin = manifest.get("references")
+    if not isinstance(pin, dict) or "sha256" not in pin:
+        raise DatasetError(f"{path}: not pinned by {root / MANIFEST} (no 'references' sha256; "
+                           "rebuild with `xdio-bench data build`)")
+    size = path.stat().st_size
+    if size != pin.get("bytes", size):
+        raise DatasetError(f"{path}: size {size} B, manifest says {pin['bytes']} B")
+    digest = sha256_file(path)
+    if digest != pin["sha256"]:
+        raise DatasetError(f"{path}: sha256 {digest[:12]}… does not match the manifest's "
+                           f"{pin['sha256'][:12]}… (the reference returns were modified)")
+    return path
+
+
+def load_references(root: Path | None = None) -> dict[str, Any]:
+    """The reference returns, verified against the manifest's pin."""
+    path = verify_references(root)
+    try:
+        return read_json(path)
+    except ValueError as e:
+        raise DatasetError(f"{path}: not valid JSON ({e})") from None
+
+
+def shipped_hashes() -> dict[str, str]:
+    """File key -> sha256 of the datasets shipped in the package (what results are judged by)."""
+    return installed_hashes(SHIPPED_ROOT)
+
+
+def shipped_references() -> dict[str, Any]:
+    """The package's own reference returns, verified against the package's manifest."""
+    return load_references(SHIPPED_ROOT)
+
+
+def shipped_references_sha256() -> str:
+    """The sha256 the package's manifest pins for its references.json."""
+    verify_references(SHIPPED_ROOT)
+    return load_manifest(SHIPPED_ROOT)["references"]["sha256"]
 
 
 def verify_file(domain: str, task: str, root: Path | None = None,
@@ -127,7 +170,8 @@ def load_trajectories(domain: str, task: str, root: Path | None = None) -> Traje
 
 
 def verify_all(root: Path | None = None) -> list[tuple[str, str | None]]:
-    """Check every file the manifest lists; return ``(key, error or None)`` per file."""
+    """Check every file the manifest lists, and the reference returns against their pin; return
+    ``(key, error or None)`` per file."""
     root = root or data_root()
     manifest = load_manifest(root)
     report = []
@@ -138,4 +182,9 @@ def verify_all(root: Path | None = None) -> list[tuple[str, str | None]]:
             report.append((key, None))
         except DatasetError as e:
             report.append((key, str(e)))
+    try:
+        verify_references(root, manifest)
+        report.append((REFERENCES, None))
+    except DatasetError as e:
+        report.append((REFERENCES, str(e)))
     return report

@@ -29,6 +29,20 @@ def select(rng: np.random.Generator, n: int, k: int) -> np.ndarray:
     return np.sort(rng.choice(n, size=k, replace=False))
 
 
+def proxy_split_names(task: CrossDomainTask, seed: int, num_proxy: int | None) -> list[str]:
+    """The proxy splits :func:`build_problem` picks for (seed, M): the first draw of its stream."""
+    n = len(task.proxy)
+    m = n if num_proxy is None else int(num_proxy)
+    return [f"proxy-{j}" for j in select(np.random.default_rng([seed, 0x5EED]), n, m)]
+
+
+def dataset_keys(task: CrossDomainTask, seed: int, num_proxy: int | None) -> set[str]:
+    """The dataset files a (task, seed, M) run reads: both roles' inference files and the chosen
+    proxy files (what its ``dataset_hashes`` must name)."""
+    splits = [*task.inference_splits, *proxy_split_names(task, seed, num_proxy)]
+    return {file_key(d, task.domain_task(s)) for s in splits for d in (task.expert, task.agent)}
+
+
 def build_problem(task: str | CrossDomainTask, *, seed: int, num_proxy: int | None = None,
                   num_demos: int | None = None) -> tuple[AlignmentProblem, HiddenData]:
     task = get_task(task) if isinstance(task, str) else task

@@ -27,6 +27,9 @@ from xdio_bench.seeding import seed_everything
 from xdio_bench.tasks import CrossDomainTask, get_task
 
 
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
 class MapError(ValueError):
     """A state map returned the wrong shape or non-finite values, or raised."""
 
@@ -47,6 +50,11 @@ def apply_map(state_map: StateMap, problem: AlignmentProblem, trajectories: list
                        f"expected {(len(states), a.body_dim)}")
     if not np.all(np.isfinite(mapped)):
         raise MapError(f"{method} on {problem.task}: the map returned NaN or inf")
+    if np.abs(mapped).max(initial=0.0) > FLOAT32_MAX:
+        # finite in float64 but not in the float32 the states are stored as: the imitation step's
+        # statistics overflow to NaN, so the run could not be scored
+        raise MapError(f"{method} on {problem.task}: the map returned values beyond float32 range "
+                       f"(|x| up to {np.abs(mapped).max():.3g})")
     full = np.concatenate([mapped, states[:, e.goal]], axis=1)
     return np.split(full, np.cumsum(lengths)[:-1])
 
@@ -93,6 +101,7 @@ class RunResult:
     fit_seconds: float | None = None
     total_seconds: float | None = None
     dataset_hashes: dict[str, str] = field(default_factory=dict)
+    hidden_data: bool = False  # the benchmark handed the method's run the agent's hidden demos
 
 
 def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
@@ -110,7 +119,8 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     problem, hidden = build_problem(task, seed=seed, num_proxy=num_proxy, num_demos=num_demos)
     result.dataset_hashes = hidden.dataset_hashes
     references = load_references()["tasks"][task.env_id]
-    oracle = getattr(method, "oracle", False)
+    oracle = bool(getattr(method, "oracle", False))
+    result.hidden_data = oracle
     try:
         seed_everything(seed)
         fit_start = time.perf_counter()
@@ -137,6 +147,9 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
             env.close()
             ref = references[split]
             returns = [e.episode_return for e in episodes]
+            if not all(np.isfinite(returns)):
+                raise MapError(f"{method.name} on {task.env_id}: the imitation of the mapped demos "
+                               f"gave a non-finite return on {split}")
             result.inference[split] = {
                 "returns": returns,
                 "successes": [e.success for e in episodes],

@@ -1,10 +1,16 @@
 """Results files: every per-episode return, the configuration and the provenance, written
-atomically after every run so that a killed evaluation loses no finished run and can resume."""
+atomically after every run so that a killed evaluation loses no finished run and can resume.
+
+Files are strict JSON (no NaN / Infinity tokens). Every write takes a lock beside the file (the
+``filelock`` library) and merges what is on disk first, so two processes sharing one ``--out``
+lose no run of each other's."""
 
 from __future__ import annotations
 
 import datetime as _dt
+import json
 import platform
+import re
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -12,6 +18,8 @@ from typing import Any
 import numpy as np
 
 import xdio_bench
+from filelock import FileLock
+
 from xdio_bench._io import atomic_write_json, git_commit, read_json, sha256_file
 from xdio_bench.data.store import REFERENCES, data_root
 from xdio_bench.evaluation.protocol import RunResult
@@ -22,6 +30,26 @@ FORMAT = "xdio-bench-results-v1"
 
 class ResultsError(ValueError):
     """A results file that cannot be read or resumed."""
+
+
+def normalise(obj: Any) -> Any:
+    """``obj`` as it reads back from JSON (tuples become lists, keys strings): settings are
+    compared in this form, so a file written with ``--config`` list values can be resumed."""
+    return json.loads(json.dumps(obj))
+
+
+def safe_name(name: str) -> str:
+    """A file-name slug of a method name (``pkg.mod:Cls``, ``a/b``): lower-case letters, digits,
+    ``.``, ``_`` and ``-`` only, never a path."""
+    slug = re.sub(r"[^a-z0-9._-]+", "-", name.lower()).strip("-.") or "method"
+    return slug.replace("..", ".")
+
+
+def lock_for(path: Path) -> FileLock:
+    """The lock every writer of ``path`` holds while it reads, merges and rewrites it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return FileLock(str(path.with_name(f".{path.name}.lock")), timeout=600)
 
 
 def provenance() -> dict[str, Any]:
@@ -69,7 +97,7 @@ def new_results(method: str, method_spec: str, config: dict[str, Any]) -> dict[s
 
 def load_results(path: Path) -> dict[str, Any]:
     try:
-        results = read_json(path)
+        results = read_json(path, strict=True)
     except (OSError, ValueError) as e:
         raise ResultsError(f"{path}: not a readable results file ({e})") from None
     if not isinstance(results, dict) or results.get("format") != FORMAT:
@@ -77,14 +105,31 @@ def load_results(path: Path) -> dict[str, Any]:
     return results
 
 
-def add_run(results: dict[str, Any], run: RunResult, path: Path) -> None:
-    """Append one run, refresh the summary, and rewrite the file atomically."""
-    results["runs"] = [r for r in results["runs"] if (r["task"], r["seed"]) != (run.task, run.seed)]
-    results["runs"].append(asdict(run))
-    results["dataset_hashes"].update(run.dataset_hashes)
-    results["summary"] = summarise_runs(results["runs"])
-    results["updated"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
-    atomic_write_json(path, results)
+def add_run(results: dict[str, Any], run: RunResult | None, path: Path) -> None:
+    """Add one run (or none: just write), refresh the summary, and rewrite the file atomically.
+
+    Under the file's lock, the runs another process has written to ``path`` since are merged in
+    first (``results`` is updated in place), so parallel writers to one file lose nothing."""
+    with lock_for(path):
+        if Path(path).exists():
+            on_disk = load_results(path)
+            if (on_disk.get("method"), normalise(on_disk["config"].get("settings"))) != \
+                    (results["method"], normalise(results["config"].get("settings"))):
+                raise ResultsError(f"{path}: now holds results of another configuration "
+                                   f"({on_disk.get('method')}); not overwritten")
+            ours = {(r["task"], r["seed"]) for r in results["runs"]}
+            results["runs"] += [r for r in on_disk["runs"] if (r["task"], r["seed"]) not in ours]
+            for task, bco in on_disk["config"].get("bco", {}).items():
+                results["config"]["bco"].setdefault(task, bco)
+            results["dataset_hashes"] = {**on_disk.get("dataset_hashes", {}), **results["dataset_hashes"]}
+        if run is not None:
+            results["runs"] = [r for r in results["runs"] if (r["task"], r["seed"]) != (run.task, run.seed)]
+            results["runs"].append(asdict(run))
+            results["dataset_hashes"].update(run.dataset_hashes)
+        results["runs"].sort(key=lambda r: (r["task"], r["seed"]))
+        results["summary"] = summarise_runs(results["runs"])
+        results["updated"] = _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+        atomic_write_json(path, results, strict=True)
 
 
 def finished(results: dict[str, Any], current_hashes: dict[str, str] | None = None) -> set[tuple[str, int]]:

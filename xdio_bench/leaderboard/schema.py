@@ -1,0 +1,206 @@
+"""The shape of a leaderboard entry: its results file and its method card (pydantic v2 models).
+
+Shape only: whether the numbers follow from one another is :mod:`xdio_bench.leaderboard.validate`'s
+job. Every malformed input ends in one :class:`EntryError` line naming the file and the field
+(``runs.3.inference.inference-0.returns.7: Input should be a finite number``).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+from typing import Any, Literal, Optional
+
+import yaml
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    FiniteFloat,
+    StrictBool,
+    StrictInt,
+    StrictStr,
+    ValidationError,
+    field_validator,
+)
+
+from xdio_bench.evaluation.results import FORMAT, ResultsError
+
+# Entry files are read whole: anything larger is refused before parsing. The largest shipped
+# entry (6 tasks x 10 seeds x 50 episodes) is about 0.6 MB.
+MAX_ENTRY_BYTES = 8 * 1024 * 1024
+MAX_CARD_BYTES = 64 * 1024
+# Entry names become file names and URLs: a slug, never a path.
+NAME_PATTERN = r"^[a-z0-9][a-z0-9._-]{0,63}$"
+SHA256 = r"^[0-9a-f]{64}$"
+
+
+class EntryError(ResultsError):
+    """An entry (results file or card) that cannot stand on the leaderboard; one line."""
+
+
+def check_name(name: str, what: str = "entry name") -> str:
+    """``name`` if it is a safe slug (letters, digits, ``.``, ``_``, ``-``; no ``..``)."""
+    if not isinstance(name, str) or not re.match(NAME_PATTERN, name) or ".." in name:
+        raise EntryError(f"{what} {name!r} is not a slug (lower-case letters, digits, '.', '_', '-'; "
+                         "at most 64, no '..' or '/')")
+    return name
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="ignore", frozen=False)
+
+
+class Split(_Model):
+    returns: list[FiniteFloat] = Field(min_length=1)
+    successes: list[StrictBool] = Field(min_length=1)
+    mean_return: FiniteFloat
+    success_rate: FiniteFloat = Field(ge=0.0, le=1.0)
+    score: FiniteFloat
+
+
+class Run(_Model):
+    method: StrictStr
+    task: StrictStr
+    seed: StrictInt = Field(ge=0)
+    status: Literal["ok", "failed", "not-applicable"]
+    error: Optional[StrictStr] = None
+    inference: dict[str, Split] = {}
+    score: Optional[FiniteFloat] = None
+    success_rate: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
+    map_error: Optional[FiniteFloat] = Field(default=None, ge=0.0)
+    fit_seconds: Optional[FiniteFloat] = Field(default=None, ge=0.0)
+    total_seconds: Optional[FiniteFloat] = Field(default=None, ge=0.0)
+    dataset_hashes: dict[str, str] = {}
+    hidden_data: Optional[StrictBool] = None  # recorded by the benchmark since the leaderboard v2
+
+    @field_validator("dataset_hashes")
+    @classmethod
+    def _hashes(cls, v: dict[str, str]) -> dict[str, str]:
+        for key, digest in v.items():
+            if not isinstance(digest, str) or not re.match(SHA256, digest):
+                raise ValueError(f"{key}: not a sha256 hex digest")
+        return v
+
+
+class Settings(_Model):
+    num_demos: Optional[StrictInt] = Field(default=None, ge=1)
+    num_proxy: Optional[StrictInt] = Field(default=None, ge=1)
+    alpha_iterations: StrictInt = Field(default=0, ge=0)
+    overrides: dict[str, Any] = {}
+
+
+class Config(_Model):
+    settings: Settings
+    bco: dict[str, dict[str, Any]]
+
+
+class Provenance(_Model):
+    model_config = ConfigDict(extra="allow")
+    package_version: StrictStr
+    git_commit: Optional[StrictStr]
+    references_sha256: str = Field(pattern=SHA256)
+
+
+class ResultsFile(_Model):
+    model_config = ConfigDict(extra="allow")
+    format: Literal["xdio-bench-results-v1"]
+    method: StrictStr = Field(min_length=1, max_length=200)
+    method_spec: StrictStr = Field(min_length=1, max_length=500)
+    config: Config
+    provenance: Provenance
+    dataset_hashes: dict[str, str]
+    runs: list[Run] = Field(min_length=1)
+    summary: dict[str, dict[str, Any]] = {}
+
+
+TRACK_DATA = {
+    # what a method reads -> its track; the benchmark itself marks oracles (hidden data)
+    "proxy-tasks": "zero-shot",
+    "expert-inference-states": "adapted",
+}
+
+
+class Card(_Model):
+    """A method card: who made the method, where its code is, and what data it uses."""
+
+    model_config = ConfigDict(extra="forbid")
+    name: StrictStr
+    method: StrictStr = Field(min_length=1, description="the method's `name` in its results")
+    version: StrictStr = Field(min_length=1, max_length=40)
+    authors: list[StrictStr] = Field(min_length=1)
+    code_url: StrictStr = Field(pattern=r"^(https?://\S+|repo:[\w./-]+)$")
+    commit: StrictStr = Field(pattern=r"^[0-9a-f]{7,40}$")
+    licence: StrictStr = Field(min_length=1, max_length=60)
+    data: list[Literal["proxy-tasks", "expert-inference-states"]] = Field(min_length=1)
+    description: StrictStr = Field(default="", max_length=2000)
+
+    @field_validator("name")
+    @classmethod
+    def _slug(cls, v: str) -> str:
+        check_name(v, "card name")
+        return v
+
+    @property
+    def track(self) -> str:
+        """``adapted`` if the method reads the expert's inference-task states, else ``zero-shot``."""
+        return "adapted" if "expert-inference-states" in self.data else "zero-shot"
+
+
+def _one_line(path: Path, error: ValidationError) -> str:
+    first = error.errors()[0]
+    where = ".".join(str(p) for p in first["loc"]) or "(top level)"
+    more = f" (and {error.error_count() - 1} more)" if error.error_count() > 1 else ""
+    return f"{path}: {where}: {first['msg']}{more}"
+
+
+def _read_limited(path: Path, limit: int) -> bytes:
+    try:
+        size = path.stat().st_size
+    except OSError as e:
+        raise EntryError(f"{path}: cannot be read ({e.strerror})") from None
+    if not path.is_file():
+        raise EntryError(f"{path}: not a file")
+    if size > limit:
+        raise EntryError(f"{path}: {size / 1e6:.1f} MB, more than the {limit / 1e6:.0f} MB an entry may have")
+    return path.read_bytes()
+
+
+def _no_constant(token: str) -> Any:
+    raise ValueError(f"non-standard JSON token {token} (write strict JSON)")
+
+
+def parse_results(path: Path) -> tuple[dict[str, Any], ResultsFile]:
+    """Read a results file (size-limited, strict JSON) and check its shape.
+
+    Returns the raw dict (what is copied onto the board) and the validated model."""
+    payload = _read_limited(path, MAX_ENTRY_BYTES)
+    try:
+        raw = json.loads(payload.decode("utf-8"), parse_constant=_no_constant)
+    except (UnicodeDecodeError, ValueError) as e:
+        raise EntryError(f"{path}: not strict JSON ({str(e).splitlines()[0]})") from None
+    if not isinstance(raw, dict):
+        raise EntryError(f"{path}: not a JSON object")
+    if raw.get("format") != FORMAT:
+        raise EntryError(f"{path}: format: not an {FORMAT} file")
+    try:
+        model = ResultsFile.model_validate(raw)
+    except ValidationError as e:
+        raise EntryError(_one_line(path, e)) from None
+    return raw, model
+
+
+def parse_card(path: Path) -> Card:
+    """Read a method card (YAML, ``yaml.safe_load``) and check its shape."""
+    payload = _read_limited(path, MAX_CARD_BYTES)
+    try:
+        raw = yaml.safe_load(payload.decode("utf-8"))
+    except (UnicodeDecodeError, yaml.YAMLError) as e:
+        raise EntryError(f"{path}: not readable YAML ({str(e).splitlines()[0]})") from None
+    if not isinstance(raw, dict):
+        raise EntryError(f"{path}: not a YAML mapping")
+    try:
+        return Card.model_validate(raw)
+    except ValidationError as e:
+        raise EntryError(_one_line(path, e)) from None

@@ -1,0 +1,256 @@
+"""Recompute an entry from its per-episode returns; accept it only if every figure follows.
+
+An entry's results file claims scores; none of them is trusted. Every per-split score is
+recomputed from the episode returns and the reference returns shipped *in the package* (pinned by
+the package's manifest, whatever ``$XDIO_BENCH_DATA`` says); every run's dataset hashes are the
+shipped ones for exactly the files that run reads; the BCO configuration is the one the settings
+imply; (task, seed) keys are distinct; the summary is recomputed and a claimed one must match it.
+Whether the method is an oracle (handed the agent's hidden demos) is decided by the benchmark:
+the method's ``oracle`` attribute, resolved from the entry's ``method_spec``, and the runs'
+``hidden_data`` record.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import xdio_bench
+from xdio_bench.data.store import shipped_hashes, shipped_references, shipped_references_sha256
+from xdio_bench.evaluation.bco import BCOConfig, default_config
+from xdio_bench.evaluation.problem import dataset_keys
+from xdio_bench.evaluation.results import normalise, summarise_runs
+from xdio_bench.evaluation.scoring import normalised_score
+from xdio_bench.leaderboard.schema import Card, EntryError, ResultsFile, check_name, parse_card, parse_results
+from xdio_bench.tasks import TASKS, CrossDomainTask
+
+# A ranked cell needs seeds 0..N-1 with N >= MIN_SEEDS (SPEC §6's 10), none failed: a fixed seed
+# set, so nobody can pick the best 10 of 30.
+MIN_SEEDS = 10
+DEFAULT_DEMOS, DEFAULT_PROXY = (None, 200), (None, 4)
+REL_TOL, ABS_TOL = 1e-9, 1e-12
+
+
+def _close(a: float | None, b: float | None) -> bool:
+    if a is None or b is None:
+        return a is None and b is None
+    return math.isclose(a, b, rel_tol=REL_TOL, abs_tol=ABS_TOL)
+
+
+def tasks_by_id() -> dict[str, CrossDomainTask]:
+    return {t.env_id: t for t in TASKS.values()}
+
+
+@dataclass
+class Entry:
+    """A validated entry: its raw results, its card, and the figures recomputed from its runs."""
+
+    name: str
+    results: dict[str, Any]
+    card: Card | None
+    oracle: bool
+    summary: dict[str, dict[str, Any]]          # task id -> recomputed statistics
+    per_seed: dict[str, dict[int, list[float]]]  # task id -> seed -> per-split scores
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def method(self) -> str:
+        return self.results["method"]
+
+    @property
+    def settings(self) -> dict[str, Any]:
+        return self.results["config"]["settings"]
+
+    @property
+    def default_setting(self) -> bool:
+        """The protocol's own setting: every demo, every proxy task, plain BCO, no overrides."""
+        s = self.settings
+        return (s.get("num_demos") in DEFAULT_DEMOS and s.get("num_proxy") in DEFAULT_PROXY
+                and not s.get("alpha_iterations") and not s.get("overrides"))
+
+    @property
+    def track(self) -> str:
+        """``oracle`` (marked by the benchmark), else the card's ``zero-shot`` / ``adapted``."""
+        if self.oracle:
+            return "oracle"
+        return self.card.track if self.card else "unknown"
+
+    @property
+    def variation(self) -> str:
+        """What differs from the protocol's setting, e.g. ``K=5`` or ``overrides lr=...``."""
+        s = self.settings
+        parts = [f"{label}={s[key]}" for key, label in
+                 (("num_demos", "K"), ("num_proxy", "M"), ("alpha_iterations", "BCO(α)"))
+                 if s.get(key) not in (None, 0, 200) and not (key == "num_proxy" and s[key] == 4)]
+        if s.get("overrides"):
+            parts.append("overrides " + ", ".join(f"{k}={v}" for k, v in sorted(s["overrides"].items())))
+        return ", ".join(parts)
+
+    def rank_status(self, task: str) -> str | None:
+        """None if the (entry, task) cell is ranked, else why it is shown but not ranked."""
+        row = self.summary.get(task)
+        if row is None or "mean" not in row:
+            return "no scored runs"
+        if self.oracle:
+            return "oracle (hidden data)"
+        if not self.default_setting:
+            return "other settings"
+        if row["n_failed"]:
+            return f"{row['n_failed']} failed run(s)"
+        seeds = sorted(self.per_seed[task])
+        if seeds != list(range(len(seeds))):
+            return "seeds are not 0..N-1"
+        if len(seeds) < MIN_SEEDS:
+            return f"{len(seeds)} seeds (ranking needs {MIN_SEEDS})"
+        return None
+
+
+def expected_bco(task: CrossDomainTask, settings: dict[str, Any]) -> dict[str, Any]:
+    """The BCO configuration that ``settings`` imply on ``task`` (JSON form)."""
+    overrides = {k: tuple(v) if isinstance(v, list) else v for k, v in settings.get("overrides", {}).items()}
+    fields = set(BCOConfig.__dataclass_fields__)
+    unknown = sorted(set(overrides) - fields)
+    if unknown:
+        raise EntryError(f"config.settings.overrides: unknown BCO settings {unknown}")
+    config = replace(default_config(task.domain("agent").family),
+                     alpha_iterations=settings.get("alpha_iterations", 0), **overrides)
+    return normalise(config.to_dict())
+
+
+def method_is_oracle(method_spec: str, method: str, where: str) -> bool:
+    """Resolve ``method_spec`` and read its ``oracle`` attribute; its name must be ``method``."""
+    from xdio_bench.methods import resolve_method
+
+    try:
+        resolved = resolve_method(method_spec)
+    except Exception as e:  # the method's own import may raise anything: report, do not crash
+        raise EntryError(f"{where}: method_spec {method_spec!r} cannot be resolved here "
+                         f"({type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}); install "
+                         "the method: the benchmark resolves it to tell oracles and to re-run it") from None
+    if resolved.name != method:
+        raise EntryError(f"{where}: method_spec {method_spec!r} resolves to method {resolved.name!r}, "
+                         f"the file says {method!r}")
+    return bool(getattr(resolved, "oracle", False))
+
+
+def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
+    """Every check past the shape; returns the entry (without card) or raises EntryError."""
+    where = str(path)
+    if model.provenance.package_version != xdio_bench.__version__:
+        raise EntryError(f"{where}: provenance.package_version {model.provenance.package_version!r} is "
+                         f"not this benchmark's {xdio_bench.__version__!r}")
+    shipped = shipped_hashes()
+    references = shipped_references()["tasks"]
+    notes = []
+    if model.provenance.references_sha256 != shipped_references_sha256():
+        # Written against an earlier references.json (the file grows as tasks are added); it
+        # stands only because every score below recomputes from the shipped references.
+        notes.append("written against an earlier references.json; every score recomputes from the shipped one")
+    for key, digest in model.dataset_hashes.items():
+        if shipped.get(key) != digest:
+            raise EntryError(f"{where}: dataset_hashes.{key} is not the dataset this benchmark ships")
+    known = tasks_by_id()
+    settings = raw["config"]["settings"]
+    seen: set[tuple[str, int]] = set()
+    for i, run in enumerate(model.runs):
+        at = f"{where}: runs.{i} ({run.task} seed {run.seed})"
+        task = known.get(run.task)
+        if task is None:
+            raise EntryError(f"{where}: runs.{i}.task {run.task!r} is not a task of this benchmark")
+        if run.method != model.method:
+            raise EntryError(f"{at}: method {run.method!r} is not the file's {model.method!r}")
+        if (run.task, run.seed) in seen:
+            raise EntryError(f"{at}: duplicated run: {run.task} seed {run.seed} appears twice")
+        seen.add((run.task, run.seed))
+        if settings.get("num_proxy") is not None and settings["num_proxy"] > len(task.proxy):
+            raise EntryError(f"{where}: config.settings.num_proxy {settings['num_proxy']} > {len(task.proxy)} on {run.task}")
+        if run.task not in raw["config"]["bco"]:
+            raise EntryError(f"{where}: config.bco has no entry for {run.task}")
+        bco = normalise(raw["config"]["bco"][run.task])
+        want = expected_bco(task, settings)
+        if bco != want:
+            diff = sorted(k for k in set(bco) | set(want) if bco.get(k) != want.get(k))
+            raise EntryError(f"{where}: config.bco.{run.task}.{diff[0]} is {bco.get(diff[0])!r}, but "
+                             f"config.settings imply {want.get(diff[0])!r} (settings must state every override)")
+        for key, digest in run.dataset_hashes.items():
+            if shipped.get(key) != digest:
+                raise EntryError(f"{at}: was built from a {key} that is not the one this benchmark "
+                                 "ships (rerun it)")
+        if run.status != "ok":
+            if not run.error:
+                raise EntryError(f"{at}: status {run.status} without an error")
+            continue
+        missing = sorted(dataset_keys(task, run.seed, settings.get("num_proxy")) - set(run.dataset_hashes))
+        if missing:
+            raise EntryError(f"{at}: dataset_hashes lacks {missing[0]}, a file this run reads")
+        if list(run.inference) != list(task.inference_splits) and set(run.inference) != set(task.inference_splits):
+            raise EntryError(f"{at}: inference splits {sorted(run.inference)} are not {list(task.inference_splits)}")
+        n_episodes = want["eval_episodes"]
+        for split, row in run.inference.items():
+            here = f"{at}: inference.{split}"
+            if len(row.returns) != n_episodes or len(row.successes) != n_episodes:
+                raise EntryError(f"{here}: {len(row.returns)} returns and {len(row.successes)} successes, "
+                                 f"the configuration evaluates {n_episodes} episodes")
+            mean_return = float(np.mean(row.returns))
+            ref = references[run.task][split]
+            score = normalised_score(mean_return, ref["random"]["mean_return"], ref["expert"]["mean_return"])
+            if not _close(row.mean_return, mean_return):
+                raise EntryError(f"{here}.mean_return {row.mean_return!r} is not the mean of its returns ({mean_return!r})")
+            if not _close(row.score, score):
+                raise EntryError(f"{here}.score {row.score!r} does not follow from its returns and the shipped "
+                                 f"reference returns ({score!r})")
+            if not _close(row.success_rate, float(np.mean(row.successes))):
+                raise EntryError(f"{here}.success_rate {row.success_rate!r} is not the rate of its successes "
+                                 f"({float(np.mean(row.successes))!r})")
+        split_scores = [r.score for r in run.inference.values()]
+        if not _close(run.score, float(np.mean(split_scores))):
+            raise EntryError(f"{at}: score {run.score!r} is not the mean of its splits' scores")
+        if not _close(run.success_rate, float(np.mean([r.success_rate for r in run.inference.values()]))):
+            raise EntryError(f"{at}: success_rate {run.success_rate!r} is not the mean of its splits'")
+    oracle = method_is_oracle(model.method_spec, model.method, where)
+    if any(r.hidden_data for r in model.runs):
+        oracle = True
+    recomputed = summarise_runs(raw["runs"])
+    claimed = raw.get("summary") or {}
+    for task_id in sorted(set(claimed) | set(recomputed)):
+        if task_id not in recomputed:
+            raise EntryError(f"{where}: summary.{task_id}: a summary row for a task with no runs")
+        if task_id not in claimed:
+            raise EntryError(f"{where}: summary lacks {task_id}, which has runs")
+        for key, value in recomputed[task_id].items():
+            if key.endswith("seconds"):
+                continue  # timings: informative, machine-dependent, not a result
+            got = claimed[task_id].get(key, "missing")
+            ok = got == value if isinstance(value, int) or value is None else \
+                isinstance(got, (int, float)) and _close(float(got), value)
+            if not ok:
+                raise EntryError(f"{where}: summary of {task_id} does not follow from its runs "
+                                 f"({key}: file says {got!r}, runs give {value!r})")
+    per_seed: dict[str, dict[int, list[float]]] = {}
+    for r in raw["runs"]:
+        if r["status"] == "ok":
+            per_seed.setdefault(r["task"], {})[r["seed"]] = [s["score"] for s in r["inference"].values()]
+    for task_id, row in recomputed.items():
+        row["n_not_applicable"] = sum(1 for r in raw["runs"] if r["task"] == task_id and r["status"] == "not-applicable")
+        row["n_failed"] -= row["n_not_applicable"]
+    return Entry(path.stem, raw, None, oracle, recomputed, per_seed, notes)
+
+
+def validate(path: Path, card_path: Path | None = None, name: str | None = None) -> Entry:
+    """Validate a results file (and its card): the entry, or EntryError with one line."""
+    path = Path(path)
+    raw, model = parse_results(path)
+    entry = check_results(path, raw, model)
+    entry.name = check_name(name or path.stem)
+    if card_path is not None:
+        card = parse_card(Path(card_path))
+        if card.name != entry.name:
+            raise EntryError(f"{card_path}: name: {card.name!r} is not the entry's name {entry.name!r}")
+        if card.method != entry.method:
+            raise EntryError(f"{card_path}: method: {card.method!r} is not the results' method {entry.method!r}")
+        entry.card = card
+    return entry
