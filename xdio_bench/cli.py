@@ -328,7 +328,7 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
     return len(failed)
 
 
-BOARD = Path("leaderboard") / "results"
+BOARD = Path("leaderboard")
 
 
 @app.command("merge")
@@ -358,35 +358,89 @@ def merge(parts: list[Path] = typer.Argument(..., help="results files of one met
 
 @app.command("submit")
 @user_errors
-def submit_results(results_file: Path, name: Optional[str] = typer.Option(None, help="entry name"),
-                   board: Path = typer.Option(BOARD, help="leaderboard entries folder")) -> None:
-    """Validate a results file and add it to the leaderboard's entries."""
-    from xdio_bench.evaluation.results import ResultsError
+def submit_results(results_file: Path,
+                   card: Optional[Path] = typer.Option(None, help="the method card (YAML; leaderboard/SCHEMA.md); "
+                                                                  "default: the board's card of --name"),
+                   name: Optional[str] = typer.Option(None, help="entry name (a slug; default: the card's name)"),
+                   board: Path = typer.Option(BOARD, help="the leaderboard folder (results/, cards/)"),
+                   replace: bool = typer.Option(False, "--replace", help="replace an existing entry of that name")) -> None:
+    """Validate a results file and its method card, recomputing every figure, and add them to the
+    leaderboard."""
     from xdio_bench.leaderboard import submit
 
-    try:
-        target = submit(results_file, board, name)
-    except ResultsError as e:
-        raise UserError(str(e)) from None
-    console.print(f"entry written: {target}")
+    done = submit(results_file, board, card, name, replace)
+    if done.replaced:
+        err_console.print(f"[yellow]replaced[/] {done.replaced}", highlight=False, soft_wrap=True)
+    console.print(f"entry written: {done.target} (card {done.card})", highlight=False, soft_wrap=True)
 
 
 @app.command("leaderboard")
 @user_errors
-def show_leaderboard(board: Path = typer.Option(BOARD, help="leaderboard entries folder"),
-                     out: Optional[Path] = typer.Option(None, help="write the Markdown table here")) -> None:
-    """Render every leaderboard entry into one table (Markdown)."""
+def show_leaderboard(board: Path = typer.Option(BOARD, help="the leaderboard folder (results/, cards/)"),
+                     out: Optional[Path] = typer.Option(None, help="write the Markdown table here"),
+                     html: Optional[Path] = typer.Option(None, help="write the static web board into this folder"),
+                     media: Optional[Path] = typer.Option(None, help="renders: MEDIA/<entry>/*.mp4|*.gif|*.png "
+                                                                     "are linked from each entry's page")) -> None:
+    """Render every valid entry into one table (Markdown), and optionally a static web board."""
     from xdio_bench._io import atomic_write_bytes
-    from xdio_bench.evaluation.results import ResultsError
     from xdio_bench.leaderboard import collect, render_markdown
 
-    try:
-        table = render_markdown(collect(board))
-    except ResultsError as e:
-        raise UserError(str(e)) from None
+    entries = collect(board)
+    table = render_markdown(entries)
+    for name, reason in sorted(entries.invalid.items()):
+        err_console.print(f"[yellow]invalid entry {name}:[/] {reason}", highlight=False, soft_wrap=True)
     if out:
         atomic_write_bytes(out, table.encode())
-    typer.echo(table, nl=False)
+    if html:
+        from xdio_bench.leaderboard.site import write_site
+
+        index = write_site(entries, html, media)
+        err_console.print(f"web board: {index}", highlight=False, soft_wrap=True)
+    else:
+        typer.echo(table, nl=False)
+
+
+@app.command("verify")
+@user_errors
+def verify_entry(entry: str = typer.Argument(..., help="entry name on the board, or a results file"),
+                 card: Optional[Path] = typer.Option(None, help="the card of a results file given by path"),
+                 rerun: int = typer.Option(0, help="re-run K sampled (task, seed) runs and compare returns"),
+                 sample_seed: int = typer.Option(0, help="seed of the sample of runs"),
+                 task: Optional[str] = typer.Option(None, help="sample only runs of this task"),
+                 board: Path = typer.Option(BOARD, help="the leaderboard folder (results/, cards/)")) -> None:
+    """Validate an entry (every figure recomputed) and optionally re-run sampled runs of it."""
+    import time
+
+    from xdio_bench.leaderboard import load_entry, validate
+    from xdio_bench.leaderboard.rerun import RETURN_TOLERANCE, rerun as rerun_runs, sample_runs
+
+    path = Path(entry)
+    found = load_entry(board, entry) if not path.suffix == ".json" else validate(path, card)
+    n_runs = len(found.results["runs"])
+    console.print(f"{found.name}: valid ({n_runs} runs, track {found.track}; every score recomputed from "
+                  "its returns and the shipped references)", highlight=False)
+    for note in found.notes:
+        console.print(f"  note: {note}", highlight=False)
+    if rerun <= 0:
+        return
+    picks = sample_runs(found, rerun, sample_seed, task)
+    console.print(f"re-running {len(picks)} run(s) drawn with --sample-seed {sample_seed}: "
+                  + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks), highlight=False)
+    start = time.perf_counter()
+
+    def report(o) -> None:
+        verdict = "[green]same[/]" if o.ok else "[red]DIFFERENT[/]"
+        rerun_score = "—" if o.rerun_score is None else f"{o.rerun_score:.6f}"
+        console.print(f"  {o.task.split('/')[1]} seed {o.seed}: {verdict} max |Δ return| {o.max_abs_diff:.3g} "
+                      f"(score recorded {o.recorded_score:.6f}, rerun {rerun_score}; {o.seconds:.0f} s)"
+                      + (f" {o.error}" if o.error else ""), highlight=False)
+
+    outcomes = rerun_runs(found, picks, report)
+    bad = [o for o in outcomes if not o.ok]
+    console.print(f"{len(outcomes) - len(bad)}/{len(outcomes)} re-runs reproduce the entry (tolerance "
+                  f"{RETURN_TOLERANCE:g} relative; {time.perf_counter() - start:.0f} s)", highlight=False)
+    if bad:
+        raise typer.Exit(1)
 
 
 def load_overrides(path: Path) -> dict:

@@ -115,13 +115,6 @@ class ResultsFile(_Model):
     summary: dict[str, dict[str, Any]] = {}
 
 
-TRACK_DATA = {
-    # what a method reads -> its track; the benchmark itself marks oracles (hidden data)
-    "proxy-tasks": "zero-shot",
-    "expert-inference-states": "adapted",
-}
-
-
 class Card(_Model):
     """A method card: who made the method, where its code is, and what data it uses."""
 
@@ -133,7 +126,7 @@ class Card(_Model):
     code_url: StrictStr = Field(pattern=r"^(https?://\S+|repo:[\w./-]+)$")
     commit: StrictStr = Field(pattern=r"^[0-9a-f]{7,40}$")
     licence: StrictStr = Field(min_length=1, max_length=60)
-    data: list[Literal["proxy-tasks", "expert-inference-states"]] = Field(min_length=1)
+    data: list[Literal["proxy-tasks", "expert-inference-states", "hidden-agent-demos"]] = Field(min_length=1)
     description: StrictStr = Field(default="", max_length=2000)
 
     @field_validator("name")
@@ -144,7 +137,10 @@ class Card(_Model):
 
     @property
     def track(self) -> str:
-        """``adapted`` if the method reads the expert's inference-task states, else ``zero-shot``."""
+        """``adapted`` if the method reads the expert's inference-task states, else ``zero-shot``
+        (``oracle`` where the card itself says it reads the hidden demos)."""
+        if "hidden-agent-demos" in self.data:
+            return "oracle"
         return "adapted" if "expert-inference-states" in self.data else "zero-shot"
 
 

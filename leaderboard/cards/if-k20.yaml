@@ -1,0 +1,12 @@
+# Method card of the leaderboard entry if-k20 (leaderboard/SCHEMA.md)
+name: if-k20
+method: if
+version: 0.1.0
+authors:
+- xdio_bench maintainers
+code_url: repo:baselines/invariant_features.py
+commit: f6017f4e44efc4afdcae9e2cada18844895d884d
+licence: MIT
+data:
+- proxy-tasks
+description: 'Invariant feature space baseline (Gupta et al., 2017), reimplemented. Setting: K20.'

@@ -1,0 +1,13 @@
+# Method card of the leaderboard entry self-demo-locomotion (leaderboard/SCHEMA.md)
+name: self-demo-locomotion
+method: self-demo
+version: 0.1.0
+authors:
+- xdio_bench maintainers
+code_url: repo:xdio_bench/references.py
+commit: add966b7a3e78b5949aaed86f726c7b6344180ee
+licence: MIT
+data:
+- proxy-tasks
+- hidden-agent-demos
+description: 'Upper bound: BCO on the agent domain''s own hidden demos of the inference tasks (an oracle).'

@@ -1,0 +1,81 @@
+"""Re-run verification: do sampled runs of an entry come out the same on this machine?
+
+``xdio-bench verify ENTRY --rerun K`` draws K finished (task, seed) runs with a seeded generator,
+re-runs each from the entry's ``method_spec`` with the entry's settings and BCO configuration, and
+compares every per-episode return. On one platform (same CPU kind, torch, MuJoCo, numpy) a run is
+deterministic: every network and stream is seeded and torch runs single-threaded, so the returns
+agree bit for bit (measured: max |Δ| = 0 on the shipped moment-matching and identity entries).
+The tolerance is therefore tight, :data:`RETURN_TOLERANCE` relative to the return scale: loose
+enough for last-bit differences of a float reduction order, far below any change of a policy
+(one episode step of a different action moves a return by ~1e-3 or more).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from xdio_bench.leaderboard.validate import Entry
+
+RETURN_TOLERANCE = 1e-6
+
+
+@dataclass
+class RerunOutcome:
+    task: str
+    seed: int
+    max_abs_diff: float      # over every episode of every inference task
+    recorded_score: float
+    rerun_score: float | None
+    seconds: float
+    error: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None and self.max_abs_diff <= RETURN_TOLERANCE * max(1.0, abs(self.recorded_score))
+
+
+def sample_runs(entry: Entry, k: int, seed: int = 0, task: str | None = None) -> list[tuple[str, int]]:
+    """K distinct finished (task, seed) runs of ``entry``, drawn with ``seed`` (printed, so anyone
+    can redraw the same sample)."""
+    runs = sorted((r["task"], r["seed"]) for r in entry.results["runs"] if r["status"] == "ok"
+                  and (task is None or task in (r["task"], r["task"].split("/")[1].rsplit("-v", 1)[0])))
+    if not runs:
+        raise ValueError(f"entry {entry.name!r} has no finished run" + (f" on {task}" if task else ""))
+    k = min(k, len(runs))
+    picks = np.random.default_rng(seed).choice(len(runs), size=k, replace=False)
+    return [runs[i] for i in sorted(picks)]
+
+
+def rerun(entry: Entry, picks: list[tuple[str, int]],
+          on_done: Callable[[RerunOutcome], None] | None = None) -> list[RerunOutcome]:
+    """Re-run each (task, seed) of ``picks`` and compare its returns with the entry's."""
+    from xdio_bench.evaluation.bco import BCOConfig
+    from xdio_bench.evaluation.protocol import run
+    from xdio_bench.methods import resolve_method
+
+    method = resolve_method(entry.results["method_spec"])
+    settings = entry.settings
+    recorded = {(r["task"], r["seed"]): r for r in entry.results["runs"]}
+    outcomes = []
+    for task, seed in picks:
+        bco = {k: tuple(v) if isinstance(v, list) else v for k, v in entry.results["config"]["bco"][task].items()}
+        start = time.perf_counter()
+        result = run(method, task, seed, num_proxy=settings.get("num_proxy"), num_demos=settings.get("num_demos"),
+                     config=BCOConfig(**bco))
+        old = recorded[(task, seed)]
+        if result.status != "ok":
+            outcome = RerunOutcome(task, seed, float("inf"), old["score"], None, time.perf_counter() - start,
+                                   f"rerun {result.status}: {result.error}")
+        else:
+            diffs = [np.max(np.abs(np.asarray(result.inference[s]["returns"]) - np.asarray(old["inference"][s]["returns"])))
+                     for s in old["inference"]]
+            outcome = RerunOutcome(task, seed, float(max(diffs)), old["score"], result.score,
+                                   time.perf_counter() - start)
+        outcomes.append(outcome)
+        if on_done:
+            on_done(outcome)
+    return outcomes

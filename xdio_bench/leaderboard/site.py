@@ -1,0 +1,299 @@
+"""The static web board: ``xdio-bench leaderboard --html DIR``.
+
+Plain files (HTML, SVG, CSV, JSON, one small vanilla-JS file), so the board opens from
+``file://`` and from any static host. Pages come from the jinja2 templates beside this module
+(``templates/``); figures are matplotlib SVGs; every number is the recomputed one of
+:mod:`xdio_bench.leaderboard.validate`. Renders of an entry (``--media DIR``:
+``DIR/<entry>/*.mp4|*.gif|*.png``, the convention of ``xdio-bench render``) are copied onto its page.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import shutil
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from xdio_bench._io import atomic_write_bytes
+from xdio_bench.leaderboard.board import Board, table_rows, task_ids, trivial_tasks
+from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry
+
+HERE = Path(__file__).parent
+MEDIA_SUFFIXES = (".mp4", ".gif", ".png", ".webm")
+TRACK_COLOURS = {"zero-shot": "#1f77b4", "adapted": "#d62728", "oracle": "#7f7f7f", "unknown": "#9467bd"}
+TAU = np.linspace(-0.25, 1.25, 121)
+
+
+def short(task: str) -> str:
+    """``xDIO/M-R2R-v0`` -> ``M-R2R-v0``."""
+    return task.split("/")[1]
+
+
+def _env():
+    import jinja2
+
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(HERE / "templates"),
+                             autoescape=jinja2.select_autoescape(["html", "j2"]),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
+    env.filters["short"] = short
+    env.filters["f2"] = lambda v: "" if v is None else f"{v:.2f}"
+    env.filters["f3"] = lambda v: "" if v is None else f"{v:.3f}"
+    env.filters["pct"] = lambda v: "" if v is None else f"{v:.0%}"
+    return env
+
+
+# --- figures ----------------------------------------------------------------------------------
+
+def _svg(fig) -> bytes:
+    import matplotlib.pyplot as plt
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
+    plt.close(fig)
+    return buffer.getvalue()
+
+
+def task_figure(board: Board, task: str) -> bytes | None:
+    """IQM with its 95 % interval of every default-setting entry on ``task`` (oracles in grey,
+    cells shown but not ranked hollow)."""
+    import matplotlib.pyplot as plt
+
+    rows = [(n, e) for n, e in board.entries.items() if e.default_setting
+            and "mean" in e.summary.get(task, {})]
+    if not rows:
+        return None
+    rows.sort(key=lambda item: item[1].summary[task]["iqm"])
+    fig, ax = plt.subplots(figsize=(5.5, 0.32 * len(rows) + 0.9))
+    for i, (name, e) in enumerate(rows):
+        row, colour = e.summary[task], TRACK_COLOURS[e.track]
+        ax.plot([row["iqm_ci_low"], row["iqm_ci_high"]], [i, i], color=colour, lw=2)
+        ranked = e.rank_status(task) is None
+        ax.plot(row["iqm"], i, "o", color=colour, mfc=colour if ranked or e.oracle else "white")
+    ax.set_yticks(range(len(rows)), [n for n, _ in rows], fontsize=8)
+    ax.axvline(1.0, color="#bbb", lw=0.8, ls="--")
+    ax.axvline(0.0, color="#bbb", lw=0.8, ls=":")
+    ax.set_xlabel("normalised score: IQM, 95 % CI (1 = expert, 0 = random)")
+    ax.set_title(short(task), fontsize=10)
+    return _svg(fig)
+
+
+def comparable(board: Board) -> tuple[list[str], dict[str, Entry]]:
+    """The tasks that test correspondence learning (no † mark), and the ranked-table entries
+    with runs on every one of them: what the aggregate figures compare."""
+    trivial = trivial_tasks(board)
+    tasks = [t for t in task_ids() if t not in trivial]
+    entries = {n: e for n, e in board.main.items() if tasks and all(t in e.per_seed for t in tasks)}
+    return tasks, entries
+
+
+def profile_figure(tasks: list[str], entries: dict[str, Entry]) -> bytes | None:
+    """Performance profiles (rliable): the fraction of (task, seed, inference task) scores above
+    τ, averaged over tasks."""
+    import matplotlib.pyplot as plt
+
+    if not entries:
+        return None
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
+    for name, e in entries.items():
+        per_task = [np.array(list(e.per_seed[t].values())).ravel() for t in tasks]
+        curve = np.mean([[np.mean(s > tau) for tau in TAU] for s in per_task], axis=0)
+        ax.plot(TAU, curve, label=name)
+    ax.set_xlabel("normalised score τ")
+    ax.set_ylabel("fraction of runs with score > τ")
+    ax.set_title(f"performance profiles over {', '.join(short(t) for t in tasks)}", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    return _svg(fig)
+
+
+def probability_of_improvement(x: np.ndarray, y: np.ndarray) -> float:
+    """P(X > Y) of two samples of per-seed scores (ties count half): the Mann-Whitney U / (n m)."""
+    x, y = np.asarray(x)[:, None], np.asarray(y)[None, :]
+    return float(np.mean((x > y) + 0.5 * (x == y)))
+
+
+def improvement_matrix(tasks: list[str], entries: dict[str, Entry]) -> dict[str, dict[str, float]]:
+    """Average over tasks of P(row > column) on the per-seed task scores (rliable's
+    probability of improvement)."""
+    def seeds(e: Entry, t: str) -> np.ndarray:
+        return np.array([np.mean(v) for v in e.per_seed[t].values()])
+
+    return {a: {b: float(np.mean([probability_of_improvement(seeds(ea, t), seeds(eb, t)) for t in tasks]))
+                for b, eb in entries.items()} for a, ea in entries.items()}
+
+
+def improvement_figure(tasks: list[str], entries: dict[str, Entry]) -> bytes | None:
+    import matplotlib.pyplot as plt
+
+    if len(entries) < 2:
+        return None
+    matrix = improvement_matrix(tasks, entries)
+    names = list(entries)
+    values = np.array([[matrix[a][b] for b in names] for a in names])
+    fig, ax = plt.subplots(figsize=(0.6 * len(names) + 2, 0.5 * len(names) + 1.5))
+    im = ax.imshow(values, cmap="RdBu", vmin=0, vmax=1)
+    for i in range(len(names)):
+        for j in range(len(names)):
+            ax.text(j, i, f"{values[i, j]:.2f}", ha="center", va="center", fontsize=7)
+    ax.set_xticks(range(len(names)), names, rotation=45, ha="right", fontsize=8)
+    ax.set_yticks(range(len(names)), names, fontsize=8)
+    ax.set_title("P(row > column), mean over tasks", fontsize=9)
+    fig.colorbar(im, ax=ax, fraction=0.046)
+    return _svg(fig)
+
+
+def sweep_series(board: Board, key: str, full: int) -> dict[tuple[str, str], list[tuple[int, dict]]]:
+    """(method, task) -> [(value of ``key``, recomputed row)] over the entries that differ from
+    the protocol's setting in ``key`` only, plus the default entry of that method at ``full``."""
+    series: dict[tuple[str, str], list[tuple[int, dict]]] = {}
+    others = {"num_demos", "num_proxy", "alpha_iterations", "overrides"} - {key}
+    for e in board.entries.values():
+        if e.oracle or any(e.settings.get(k) not in (None, 0, {}, 200, 4) for k in others):
+            continue
+        value = e.settings.get(key)
+        if value is None or value == full:
+            continue
+        for task, row in e.summary.items():
+            if "mean" in row:
+                series.setdefault((e.method, task), []).append((int(value), row))
+    for e in board.main.values():
+        for (method, task), points in series.items():
+            if e.method == method and "mean" in e.summary.get(task, {}):
+                points.append((full, e.summary[task]))
+    return {k: sorted(v, key=lambda p: p[0]) for k, v in series.items() if len(v) >= 2}
+
+
+def sweep_figure(board: Board, key: str, full: int, label: str) -> bytes | None:
+    import matplotlib.pyplot as plt
+
+    series = sweep_series(board, key, full)
+    if not series:
+        return None
+    tasks = sorted({t for _, t in series})
+    fig, axes = plt.subplots(1, len(tasks), figsize=(4.8 * len(tasks), 3.4), squeeze=False)
+    for ax, task in zip(axes[0], tasks):
+        for (method, t), points in sorted(series.items()):
+            if t != task:
+                continue
+            xs = [p[0] for p in points]
+            ys = np.array([p[1]["iqm"] for p in points])
+            lo, hi = ys - [p[1]["iqm_ci_low"] for p in points], [p[1]["iqm_ci_high"] for p in points] - ys
+            ax.errorbar(xs, ys, yerr=[lo, hi], marker="o", capsize=3, label=method)
+        if key == "num_demos":
+            ax.set_xscale("log")
+        ax.set_xlabel(label)
+        ax.set_ylabel("IQM normalised score (95 % CI)")
+        ax.set_title(short(task), fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return _svg(fig)
+
+
+# --- pages ------------------------------------------------------------------------------------
+
+def _media(name: str, media: Path | None, out: Path) -> list[dict[str, str]]:
+    """Copy ``media/<name>/*`` renders onto the site; their links (nothing if there are none)."""
+    if media is None or not (Path(media) / name).is_dir():
+        return []
+    found = []
+    for src in sorted((Path(media) / name).iterdir()):
+        if src.is_file() and src.suffix.lower() in MEDIA_SUFFIXES:
+            dest = out / "media" / name / src.name
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, dest)
+            found.append({"href": f"../media/{name}/{src.name}", "name": src.name,
+                          "kind": "video" if src.suffix.lower() in (".mp4", ".webm") else "image"})
+    return found
+
+
+def _cell(e: Entry, task: str, ranks: dict[tuple[str, str], int]) -> dict[str, Any] | None:
+    row = e.summary.get(task)
+    if row is None:
+        return None
+    if "mean" not in row:
+        return {"na": True}
+    return {"na": False, "row": row, "rank": ranks.get((e.name, task)), "why": e.rank_status(task)}
+
+
+def ranks_of(board: Board) -> dict[tuple[str, str], int]:
+    """(entry, task) -> rank by IQM among the ranked cells of that task (1 is best)."""
+    ranks = {}
+    for task in task_ids():
+        cells = sorted(((e.summary[task]["iqm"], n) for n, e in board.main.items()
+                        if e.rank_status(task) is None), reverse=True)
+        ranks.update({(n, task): i + 1 for i, (_, n) in enumerate(cells)})
+    return ranks
+
+
+def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
+    """Write the web board into ``out``; return the path of its index.html."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    out = Path(out)
+    (out / "entries").mkdir(parents=True, exist_ok=True)
+    (out / "figures").mkdir(exist_ok=True)
+    env = _env()
+    tasks = task_ids()
+    trivial = trivial_tasks(board)
+    ranks = ranks_of(board)
+
+    figures = []
+    for task in tasks:
+        svg = task_figure(board, task)
+        if svg:
+            path = f"figures/task-{short(task)}.svg"
+            atomic_write_bytes(out / path, svg)
+            figures.append({"src": path, "caption": f"{short(task)}: IQM and 95 % CI per entry (protocol setting; "
+                                                    "hollow: shown, not ranked; grey: oracle)"})
+    agg_tasks, agg_entries = comparable(board)
+    for name, svg, caption in (
+            ("profile", profile_figure(agg_tasks, agg_entries),
+             "Performance profiles over the tasks that test correspondence learning"),
+            ("improvement", improvement_figure(agg_tasks, agg_entries),
+             "Probability of improvement P(row > column) over the same tasks"),
+            ("score-vs-K", sweep_figure(board, "num_demos", 200, "inference demos K"),
+             "Score against the number of inference demos K"),
+            ("score-vs-M", sweep_figure(board, "num_proxy", 4, "proxy tasks M"),
+             "Score against the number of proxy tasks M")):
+        if svg:
+            atomic_write_bytes(out / f"figures/{name}.svg", svg)
+            figures.append({"src": f"figures/{name}.svg", "caption": caption})
+
+    rows = table_rows(board)
+    atomic_write_bytes(out / "leaderboard.json", (json.dumps(rows, indent=1) + "\n").encode())
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]) if rows else ["entry"])
+    writer.writeheader()
+    writer.writerows(rows)
+    atomic_write_bytes(out / "leaderboard.csv", buffer.getvalue().encode())
+    for asset in ("board.js", "board.css"):
+        atomic_write_bytes(out / asset, (HERE / "static" / asset).read_bytes())
+
+    groups = [("main", "Protocol setting", board.main), ("oracle", "Oracles (hidden data; never ranked)", board.oracles),
+              ("other", "Other settings (not ranked)", board.other)]
+    table = []
+    for group, _, entries in groups:
+        for name, e in entries.items():
+            table.append({"name": name, "e": e, "group": group,
+                          "cells": [_cell(e, t, ranks) for t in tasks]})
+    index = env.get_template("index.html.j2").render(
+        tasks=tasks, trivial=trivial, table=table, figures=figures, invalid=board.invalid,
+        min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks)
+    atomic_write_bytes(out / "index.html", index.encode())
+
+    page = env.get_template("entry.html.j2")
+    for name, e in board.entries.items():
+        seeds = {t: sorted(e.per_seed[t].items()) for t in tasks if t in e.per_seed}
+        splits = {t: list(next(r["inference"] for r in e.results["runs"] if r["task"] == t and r["status"] == "ok"))
+                  for t in seeds}
+        failed = [r for r in e.results["runs"] if r["status"] != "ok"]
+        html = page.render(e=e, name=name, tasks=[t for t in tasks if t in e.summary], seeds=seeds, splits=splits,
+                           cells={t: _cell(e, t, ranks) for t in tasks}, failed=failed,
+                           media=_media(name, media, out), provenance=e.results["provenance"])
+        atomic_write_bytes(out / "entries" / f"{name}.html", html.encode())
+    return out / "index.html"
