@@ -62,16 +62,32 @@ def _tiny_results(tmp_path):
     return out
 
 
+def write_card(folder, name: str, method: str, data: str = "proxy-tasks") -> str:
+    """A valid method card for entry ``name`` (leaderboard/SCHEMA.md)."""
+    path = folder / f"{name}.card.yaml"
+    path.write_text(f"name: {name}\nmethod: {method}\nversion: '1.0'\nauthors: [Tester]\n"
+                    f"code_url: https://example.org/code\ncommit: '0123abc'\nlicence: MIT\ndata: [{data}]\n")
+    return str(path)
+
+
 def test_submit_and_leaderboard(tmp_path):
     out = _tiny_results(tmp_path)
     board = tmp_path / "board"
-    assert runner.invoke(app, ["submit", str(out), "--board", str(board)]).exit_code == 0
-    assert (board / "moment-matching.json").exists()
+    card = write_card(tmp_path, "moment-matching", "moment-matching")
+    result = runner.invoke(app, ["submit", str(out), "--card", card, "--board", str(board)])
+    assert result.exit_code == 0, result.output
+    assert (board / "results" / "moment-matching.json").exists() and (board / "cards" / "moment-matching.yaml").exists()
     table = runner.invoke(app, ["leaderboard", "--board", str(board)])
     # a run with BCO overrides (the tiny config) is not the protocol's setting: listed, not ranked
     main, other = table.output.split("Other settings")
     assert table.exit_code == 0 and "moment-matching" not in main
     assert "| moment-matching (overrides eval_episodes=2" in other and "n=2" in other
+
+
+def _submit(out, tmp_path):
+    card = write_card(tmp_path, "moment-matching", "moment-matching")
+    return runner.invoke(app, ["submit", str(out), "--card", card, "--board", str(tmp_path / "b")],
+                         env={"COLUMNS": "300"})
 
 
 def test_submit_rejects_a_tampered_results_file(tmp_path):
@@ -82,19 +98,19 @@ def test_submit_rejects_a_tampered_results_file(tmp_path):
     results = json.loads(original)
     results["summary"]["xDIO/V-R2R-v0"]["mean"] += 0.5  # a claimed score the runs do not support
     out.write_text(json.dumps(results))
-    result = runner.invoke(app, ["submit", str(out), "--board", str(tmp_path / "b")], env={"COLUMNS": "300"})
+    result = _submit(out, tmp_path)
     assert result.exit_code == 2 and "does not follow from its runs" in result.output
     results["summary"]["xDIO/V-R2R-v0"]["mean"] -= 0.5
     results["dataset_hashes"]["Reacher2/wall-E.npz"] = "0" * 64
     out.write_text(json.dumps(results))
-    result = runner.invoke(app, ["submit", str(out), "--board", str(tmp_path / "b")], env={"COLUMNS": "300"})
-    assert result.exit_code == 2 and "Reacher2/wall-E.npz is not the one" in result.output
+    result = _submit(out, tmp_path)
+    assert result.exit_code == 2 and "dataset_hashes.Reacher2/wall-E.npz is not the dataset" in result.output
     results = json.loads(original)
     key = next(iter(results["runs"][1]["dataset_hashes"]))
     results["runs"][1]["dataset_hashes"][key] = "0" * 64  # one stale run; the file's own list is right
     out.write_text(json.dumps(results))
-    result = runner.invoke(app, ["submit", str(out), "--board", str(tmp_path / "b")], env={"COLUMNS": "300"})
-    assert result.exit_code == 2 and f"run xDIO/V-R2R-v0 seed 1 was built from a {key}" in result.output
+    result = _submit(out, tmp_path)
+    assert result.exit_code == 2 and f"(xDIO/V-R2R-v0 seed 1): was built from a {key}" in result.output
 
 
 def _tiny_sweep(tmp_path, *args: str) -> list[str]:
@@ -110,16 +126,15 @@ def test_merge_drop_stale_leaves_out_the_runs_of_rebuilt_data(tmp_path):
     key = next(iter(results["runs"][1]["dataset_hashes"]))
     results["runs"][1]["dataset_hashes"][key] = "0" * 64  # as if built before the file was rebuilt
     out.write_text(json.dumps(results))
-    board = str(tmp_path / "b")
     kept, dropped = tmp_path / "kept.json", tmp_path / "dropped.json"
     assert runner.invoke(app, ["merge", str(out), "--out", str(kept)]).exit_code == 0
-    assert runner.invoke(app, ["submit", str(kept), "--board", board]).exit_code == 2  # the stale run stays
+    assert _submit(kept, tmp_path).exit_code == 2  # the stale run stays
     result = runner.invoke(app, ["merge", str(out), "--drop-stale", "--out", str(dropped)], env={"COLUMNS": "300"})
     assert result.exit_code == 0 and "left out 1 stale run(s)" in result.output and "V-R2R-v0 seed 1" in result.output
     merged = json.loads(dropped.read_text())
     assert [r["seed"] for r in merged["runs"]] == [0] and merged["summary"]["xDIO/V-R2R-v0"]["n_seeds"] == 1
     assert merged["dropped_stale"] == [{"task": "xDIO/V-R2R-v0", "seed": 1}]
-    assert runner.invoke(app, ["submit", str(dropped), "--board", board]).exit_code == 0
+    assert _submit(dropped, tmp_path).exit_code == 0
 
 
 def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):
@@ -143,45 +158,52 @@ def test_sweep_seed_start_runs_only_its_seeds(tmp_path):
     assert sorted(r["seed"] for r in json.loads((tmp_path / "identity.json").read_text())["runs"]) == [3, 4]
 
 
+def _entry(name, method, means, oracle=False, **settings):
+    """A validated-looking entry with the given per-task means (one seed, one split)."""
+    from xdio_bench.leaderboard import Entry
+
+    config = {"settings": {"num_demos": None, "num_proxy": None, "alpha_iterations": 0, "overrides": {}, **settings}}
+    summary = {task: {"mean": m, "std": 0.0, "iqm": m, "iqm_ci_low": m, "iqm_ci_high": m, "success_rate": 1.0,
+                      "n_seeds": 1, "n_failed": 0, "map_error": None} for task, m in means.items()}
+    return Entry(name, {"method": method, "config": config, "runs": []}, None, oracle, summary,
+                 {task: {0: [m]} for task, m in means.items()})
+
+
 def test_leaderboard_marks_tasks_a_no_learning_reference_solves():
-    from xdio_bench.leaderboard import render_markdown, trivial_tasks
+    from xdio_bench.leaderboard import Board, render_markdown, trivial_tasks
 
-    def entry(method, mean, k=None):
-        return {"method": method, "config": {"settings": {"num_demos": k}},
-                "summary": {"xDIO/V-R2R-v0": {"mean": mean, "std": 0.0, "success_rate": 1.0, "n_seeds": 1},
-                            "xDIO/M-R2R-v0": {"mean": 0.2, "std": 0.0, "success_rate": 0.1, "n_seeds": 1}}}
-
-    entries = {"self-demo-k200": entry("self-demo", 1.0, 200), "moment-matching": entry("moment-matching", 0.97),
-               "self-demo-k5": entry("self-demo", 0.1, 5)}
-    entries["self-demo-k200"]["summary"]["xDIO/M-R2R-v0"]["mean"] = 1.0
-    assert trivial_tasks(entries) == {"xDIO/V-R2R-v0": "moment-matching"}
-    assert "V-R2R-v0 †" in render_markdown(entries) and "M-R2R-v0 †" not in render_markdown(entries)
+    v, m = "xDIO/V-R2R-v0", "xDIO/M-R2R-v0"
+    board = Board({"self-demo-k200": _entry("self-demo-k200", "self-demo", {v: 1.0, m: 1.0}, True, num_demos=200),
+                   "moment-matching": _entry("moment-matching", "moment-matching", {v: 0.97, m: 0.2}),
+                   "self-demo-k5": _entry("self-demo-k5", "self-demo", {v: 0.1, m: 0.2}, True, num_demos=5)})
+    assert trivial_tasks(board) == {v: "moment-matching"}
+    assert "V-R2R-v0 †" in render_markdown(board) and "M-R2R-v0 †" not in render_markdown(board)
 
 
 def test_leaderboard_ranks_only_the_protocols_own_setting():
-    from xdio_bench.leaderboard import render_markdown
+    from xdio_bench.leaderboard import Board, render_markdown
 
-    def entry(method, **settings):
-        return {"method": method, "config": {"settings": {"num_demos": None, "num_proxy": None,
-                                                          "alpha_iterations": 0, "overrides": {}, **settings}},
-                "summary": {"xDIO/M-R2R-v0": {"mean": 0.5, "std": 0.0, "success_rate": 0.5, "n_seeds": 1}}}
-
-    table = render_markdown({"cca": entry("cca"), "cca-m1": entry("cca", num_proxy=1),
-                             "xdio-k5": entry("xdio", num_demos=5), "xdio-alpha2": entry("xdio", alpha_iterations=2)})
+    m = {"xDIO/M-R2R-v0": 0.5}
+    table = render_markdown(Board({"cca": _entry("cca", "cca", m), "cca-m1": _entry("cca-m1", "cca", m, num_proxy=1),
+                                   "xdio-k5": _entry("xdio-k5", "xdio", m, num_demos=5),
+                                   "xdio-alpha2": _entry("xdio-alpha2", "xdio", m, alpha_iterations=2)}))
     main, other = table.split("Other settings")
+    main = main.split("| entry |", 1)[1]
     assert "| cca |" in main and "M=1" not in main and "xdio" not in main
-    assert "| cca (M=1) |" in other and "| xdio (K=5) |" in other and "| xdio (BCO(α)=2) |" in other
+    assert "| cca-m1 (M=1) |" in other and "| xdio-k5 (K=5) |" in other and "| xdio-alpha2 (BCO(α)=2) |" in other
 
 
 def test_the_shipped_leaderboard_validates_and_its_table_is_current():
-    """Every entry in leaderboard/results stands on the shipped datasets (a rebuilt dataset makes
-    the runs built from the old one fail here until they are rerun), and leaderboard/README.md is
-    the table those entries render to."""
+    """Every entry in leaderboard/ (results and card) validates with every figure recomputed (a
+    rebuilt dataset makes the runs built from the old one fail here until they are rerun), and
+    leaderboard/README.md is the table those entries render to."""
     from pathlib import Path
 
     from xdio_bench.leaderboard import collect, render_markdown
 
     root = Path(__file__).resolve().parents[1] / "leaderboard"
-    entries = collect(root / "results")
-    assert entries, "no shipped leaderboard entries"
-    assert (root / "README.md").read_text() == render_markdown(entries)
+    board = collect(root)
+    assert board.entries, "no shipped leaderboard entries"
+    assert not board.invalid, board.invalid
+    assert {p.stem for p in (root / "cards").glob("*.yaml")} == set(board.entries), "a card without an entry"
+    assert (root / "README.md").read_text() == render_markdown(board)

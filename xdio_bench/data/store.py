@@ -74,7 +74,8 @@ def verify_references(root: Path | None = None, manifest: dict[str, Any] | None 
                            "rebuild with `xdio-bench data build`)")
     size = path.stat().st_size
     if size != pin.get("bytes", size):
-        raise DatasetError(f"{path}: size {size} B, manifest says {pin['bytes']} B")
+        raise DatasetError(f"{path}: size {size} B, manifest says {pin['bytes']} B (the reference "
+                           "returns were modified)")
     digest = sha256_file(path)
     if digest != pin["sha256"]:
         raise DatasetError(f"{path}: sha256 {digest[:12]}… does not match the manifest's "

@@ -59,9 +59,10 @@ def paths(root: Path, name: str) -> tuple[Path, Path]:
 
 def load_entry(root: Path, name: str) -> Entry:
     results, card = paths(root, name)
-    if not card.exists():
+    entry = validate(results, card if card.exists() else None, name)
+    if entry.card is None:
         raise EntryError(f"{card}: the entry {name!r} has no method card")
-    return validate(results, card, name)
+    return entry
 
 
 def collect(root: Path) -> Board:
@@ -95,7 +96,7 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
         if not card_file.exists():
             raise EntryError(f"no method card for {name!r} on the board: pass --card CARD.yaml")
     card = parse_card(Path(card_file))
-    name = check_name(name or card.name)
+    name = check_name(card.name if name is None else name)
     target, card_target = paths(root, name)
     entry = validate(results_file, card_file, name)
     replaced = None

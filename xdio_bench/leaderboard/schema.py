@@ -10,14 +10,15 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
-from typing import Any, Literal, Optional
+from typing import Annotated, Any, Literal, Optional
 
 import yaml
 from pydantic import (
+    AllowInfNan,
     BaseModel,
     ConfigDict,
     Field,
-    FiniteFloat,
+    Strict,
     StrictBool,
     StrictInt,
     StrictStr,
@@ -34,6 +35,10 @@ MAX_CARD_BYTES = 64 * 1024
 # Entry names become file names and URLs: a slug, never a path.
 NAME_PATTERN = r"^[a-z0-9][a-z0-9._-]{0,63}$"
 SHA256 = r"^[0-9a-f]{64}$"
+
+
+# A number, finite, never a string or a bool ("1.0" and true are refused, not coerced).
+FiniteFloat = Annotated[float, Strict(), AllowInfNan(False)]
 
 
 class EntryError(ResultsError):

@@ -109,13 +109,13 @@ class Entry:
         return None
 
 
-def expected_bco(task: CrossDomainTask, settings: dict[str, Any]) -> dict[str, Any]:
+def expected_bco(task: CrossDomainTask, settings: dict[str, Any], where: str = "") -> dict[str, Any]:
     """The BCO configuration that ``settings`` imply on ``task`` (JSON form)."""
     overrides = {k: tuple(v) if isinstance(v, list) else v for k, v in settings.get("overrides", {}).items()}
     fields = set(BCOConfig.__dataclass_fields__)
     unknown = sorted(set(overrides) - fields)
     if unknown:
-        raise EntryError(f"config.settings.overrides: unknown BCO settings {unknown}")
+        raise EntryError(f"{where}: config.settings.overrides: unknown BCO settings {unknown}")
     config = replace(default_config(task.domain("agent").family),
                      alpha_iterations=settings.get("alpha_iterations", 0), **overrides)
     return normalise(config.to_dict())
@@ -171,7 +171,7 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
         if run.task not in raw["config"]["bco"]:
             raise EntryError(f"{where}: config.bco has no entry for {run.task}")
         bco = normalise(raw["config"]["bco"][run.task])
-        want = expected_bco(task, settings)
+        want = expected_bco(task, settings, where)
         if bco != want:
             diff = sorted(k for k in set(bco) | set(want) if bco.get(k) != want.get(k))
             raise EntryError(f"{where}: config.bco.{run.task}.{diff[0]} is {bco.get(diff[0])!r}, but "
@@ -215,7 +215,9 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
     if any(r.hidden_data for r in model.runs):
         oracle = True
     recomputed = summarise_runs(raw["runs"])
-    claimed = raw.get("summary") or {}
+    # The board shows only recomputed figures; a file may omit its summary, but one it claims
+    # must be the one its runs give.
+    claimed = raw.get("summary") or {task_id: recomputed[task_id] for task_id in recomputed}
     for task_id in sorted(set(claimed) | set(recomputed)):
         if task_id not in recomputed:
             raise EntryError(f"{where}: summary.{task_id}: a summary row for a task with no runs")
@@ -245,7 +247,7 @@ def validate(path: Path, card_path: Path | None = None, name: str | None = None)
     path = Path(path)
     raw, model = parse_results(path)
     entry = check_results(path, raw, model)
-    entry.name = check_name(name or path.stem)
+    entry.name = check_name(path.stem if name is None else name)
     if card_path is not None:
         card = parse_card(Path(card_path))
         if card.name != entry.name:
