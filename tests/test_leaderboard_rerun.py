@@ -1,0 +1,62 @@
+"""Re-run verification of a shipped entry: one cheap run (moment-matching on V-R2W, ~20 s)."""
+
+from __future__ import annotations
+
+import copy
+import re
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+from typer.testing import CliRunner
+
+from xdio_bench.cli import app
+from xdio_bench.evaluation.results import summarise_runs
+from xdio_bench.evaluation.scoring import normalised_score
+from xdio_bench.data.store import shipped_references
+
+ROOT = Path(__file__).resolve().parents[1] / "leaderboard"
+runner = CliRunner()
+
+
+def test_sampling_is_seeded_and_printed():
+    from xdio_bench.leaderboard import load_entry
+    from xdio_bench.leaderboard.rerun import sample_runs
+
+    entry = load_entry(ROOT, "moment-matching")
+    assert sample_runs(entry, 3, seed=7) == sample_runs(entry, 3, seed=7)
+    assert sample_runs(entry, 3, seed=7) != sample_runs(entry, 3, seed=8)
+    assert all(t == "xDIO/V-R2W-v0" for t, _ in sample_runs(entry, 4, task="V-R2W"))
+
+
+def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tmp_path):
+    """An entry whose V-R2W returns were shifted by 0.5 with every figure made to follow (so it
+    passes validation) is caught by re-running: the rerun gives the shipped returns back, which
+    differ from the entry's by exactly the shift."""
+    results = json.loads((ROOT / "results" / "moment-matching.json").read_text())
+    tampered = copy.deepcopy(results)
+    refs = shipped_references()["tasks"]["xDIO/V-R2W-v0"]["write-C"]
+    for r in tampered["runs"]:
+        if r["task"] == "xDIO/V-R2W-v0":
+            split = r["inference"]["write-C"]
+            split["returns"] = [x + 0.5 for x in split["returns"]]
+            split["mean_return"] = float(np.mean(split["returns"]))
+            split["score"] = normalised_score(split["mean_return"], refs["random"]["mean_return"],
+                                              refs["expert"]["mean_return"])
+            r["score"] = split["score"]
+    tampered["summary"] = summarise_runs(tampered["runs"])
+    board = tmp_path / "board"
+    (board / "results").mkdir(parents=True)
+    (board / "cards").mkdir()
+    (board / "results" / "moment-matching.json").write_text(json.dumps(tampered))
+    shutil.copy(ROOT / "cards" / "moment-matching.yaml", board / "cards")
+    result = runner.invoke(app, ["verify", "moment-matching", "--board", str(board)], env={"COLUMNS": "300"})
+    assert result.exit_code == 0 and "valid (40 runs" in result.output  # validation alone cannot tell
+    result = runner.invoke(app, ["verify", "moment-matching", "--board", str(board), "--rerun", "1",
+                                 "--task", "V-R2W"], env={"COLUMNS": "300"})
+    assert result.exit_code == 1, result.output
+    assert "re-running 1 run(s) drawn with --sample-seed 0: V-R2W-v0 seed" in result.output
+    print(result.output)
+    assert re.search(r"DIFFERENT max \|Δ return\| 0\.5 \(score recorded", result.output), result.output
+    assert "0/1 re-runs reproduce" in result.output
