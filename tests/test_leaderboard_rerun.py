@@ -57,6 +57,25 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
                                  "--task", "V-R2W"], env={"COLUMNS": "300"})
     assert result.exit_code == 1, result.output
     assert "re-running 1 run(s) drawn with --sample-seed 0: V-R2W-v0 seed" in result.output
-    print(result.output)
     assert re.search(r"DIFFERENT max \|Δ return\| 0\.5 \(score recorded", result.output), result.output
     assert "0/1 re-runs reproduce" in result.output
+
+
+def test_the_inverse_model_does_not_depend_on_which_task_ran_first():
+    """V-R2W (write-C, 300-step episodes) and D-R2R (corner-NE) share the agent Reacher2: a
+    process that ran D-R2R first reused its inverse model for V-R2W, so a V-R2W run alone gave
+    other returns (found by `verify --rerun`). Both now explore in the same fixed task."""
+    import torch
+
+    from xdio_bench.evaluation import protocol
+    from xdio_bench.evaluation.bco import BCOConfig
+    from xdio_bench.tasks import get_task
+
+    tiny = BCOConfig(exploration_steps=500, inverse_steps=20, policy_steps=20, eval_episodes=1)
+    weights = []
+    for name in ("V-R2W", "D-R2R"):
+        protocol._INVERSE_CACHE.clear()
+        model = protocol.inverse_model_for(get_task(name), 0, tiny)
+        weights.append(torch.cat([p.detach().ravel() for p in model.model.parameters()]))
+    protocol._INVERSE_CACHE.clear()
+    assert torch.equal(weights[0], weights[1])

@@ -418,14 +418,14 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
     found = load_entry(board, entry) if not path.suffix == ".json" else validate(path, card)
     n_runs = len(found.results["runs"])
     console.print(f"{found.name}: valid ({n_runs} runs, track {found.track}; every score recomputed from "
-                  "its returns and the shipped references)", highlight=False)
+                  "its returns and the shipped references)", highlight=False, soft_wrap=True)
     for note in found.notes:
-        console.print(f"  note: {note}", highlight=False)
+        console.print(f"  note: {note}", highlight=False, soft_wrap=True)
     if rerun <= 0:
         return
     picks = sample_runs(found, rerun, sample_seed, task)
     console.print(f"re-running {len(picks)} run(s) drawn with --sample-seed {sample_seed}: "
-                  + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks), highlight=False)
+                  + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks), highlight=False, soft_wrap=True)
     start = time.perf_counter()
 
     def report(o) -> None:
@@ -433,12 +433,12 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
         rerun_score = "—" if o.rerun_score is None else f"{o.rerun_score:.6f}"
         console.print(f"  {o.task.split('/')[1]} seed {o.seed}: {verdict} max |Δ return| {o.max_abs_diff:.3g} "
                       f"(score recorded {o.recorded_score:.6f}, rerun {rerun_score}; {o.seconds:.0f} s)"
-                      + (f" {o.error}" if o.error else ""), highlight=False)
+                      + (f" {o.error}" if o.error else ""), highlight=False, soft_wrap=True)
 
     outcomes = rerun_runs(found, picks, report)
     bad = [o for o in outcomes if not o.ok]
     console.print(f"{len(outcomes) - len(bad)}/{len(outcomes)} re-runs reproduce the entry (tolerance "
-                  f"{RETURN_TOLERANCE:g} relative; {time.perf_counter() - start:.0f} s)", highlight=False)
+                  f"{RETURN_TOLERANCE:g} relative; {time.perf_counter() - start:.0f} s)", highlight=False, soft_wrap=True)
     if bad:
         raise typer.Exit(1)
 

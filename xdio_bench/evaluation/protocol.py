@@ -73,13 +73,19 @@ def map_error(expert_env, agent_env, expert_states: np.ndarray, mapped_states: n
 
 # Inverse models depend only on (agent domain, seed, config): one per process is enough.
 _INVERSE_CACHE: dict[tuple, InverseModel] = {}
+# The domain task the agent explores in for its inverse model, per family: fixed, so that the
+# model does not depend on which task of that agent domain a process happened to run first
+# (V-R2W's write-C, 300 steps, explores differently from corner-NE, 100 steps). These are the
+# tasks every shipped entry's sweep explored in (D-R2R and M-A2A / M-A2C's first inference task).
+EXPLORATION_TASK = {"reacher": "corner-NE", "locomotion": "arc-45"}
 
 
 def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> InverseModel:
     key = (task.agent, seed, config.exploration_steps, config.inverse_hidden, config.inverse_steps,
            config.learning_rate, config.batch_size)
     if key not in _INVERSE_CACHE:
-        env = task.make(domain="agent", task=task.inference_splits[0])
+        agent = task.domain("agent")
+        env = agent.make(EXPLORATION_TASK.get(agent.family, next(iter(agent.tasks))))
         body = env.unwrapped.state_structure.body
         rng = np.random.default_rng([seed, 0x1D])
         data = Transitions.from_episodes(explore(env, config.exploration_steps, seed), body)
