@@ -392,3 +392,18 @@ def test_a_yaml_card_is_read_with_safe_load(tmp_path, base):
     path = tmp_path / "evil.yaml"
     path.write_text("!!python/object/apply:os.system ['echo pwned']\n")
     refused(submit(tmp_path, base, card_path=path), "evil.yaml: not readable YAML")
+
+
+def test_a_card_of_repository_code_names_the_commit_the_runs_ran_at(tmp_path, base):
+    refused(submit(tmp_path, base, card_path=card(tmp_path, code_url="repo:xdio_bench/references.py", commit="abcdef0")),
+            "commit: 'abcdef0' is not the commit this benchmark's code ran at")
+    good = base["provenance"]["git_commit"].removesuffix("-dirty")[:12]
+    assert submit(tmp_path, base, card_path=card(tmp_path, code_url="repo:xdio_bench/references.py", commit=good)).exit_code == 0
+
+
+def test_a_card_that_declares_hidden_data_is_an_oracle(tmp_path, base):
+    from xdio_bench.leaderboard import collect
+
+    assert submit(tmp_path, base, card_path=card(tmp_path, data=["proxy-tasks", "hidden-agent-demos"])).exit_code == 0
+    board = collect(tmp_path / "board")
+    assert board.entries["mine"].oracle and not board.main

@@ -109,3 +109,21 @@ def test_the_default_out_stays_inside_results(tmp_path, monkeypatch):
     assert result.exit_code == 0, result.output
     written = [p for p in tmp_path.rglob("*.json")]
     assert [p.relative_to(tmp_path) for p in written] == [Path("results/escaped-method.json")]
+
+
+@pytest.mark.slow  # two real processes, ~15-30 s on the shared 2-core machine
+def test_two_processes_sharing_one_out_lose_no_run(tmp_path):
+    """Two `eval` processes started together on one --out (different seeds): both load the file
+    before either has written, so without the lock and merge the last writer drops the other's run."""
+    import subprocess
+    import sys
+
+    (tmp_path / "tiny.yaml").write_text(TINY_YAML)
+    out = tmp_path / "shared.json"
+    procs = [subprocess.Popen([sys.executable, "-m", "xdio_bench.cli", "eval", "identity", "--task", "D-R2R",
+                               "--seeds", "1", "--seed-start", str(seed), "--config", str(tmp_path / "tiny.yaml"),
+                               "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+             for seed in (0, 1)]
+    for p in procs:
+        assert p.wait(timeout=300) == 0, p.stderr.read().decode()[-2000:]
+    assert sorted(r["seed"] for r in json.loads(out.read_text())["runs"]) == [0, 1]

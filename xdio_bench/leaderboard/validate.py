@@ -254,5 +254,11 @@ def validate(path: Path, card_path: Path | None = None, name: str | None = None)
             raise EntryError(f"{card_path}: name: {card.name!r} is not the entry's name {entry.name!r}")
         if card.method != entry.method:
             raise EntryError(f"{card_path}: method: {card.method!r} is not the results' method {entry.method!r}")
+        commit = (entry.results["provenance"].get("git_commit") or "").removesuffix("-dirty")
+        if card.code_url.startswith("repo:") and not commit.startswith(card.commit):
+            raise EntryError(f"{card_path}: commit: {card.commit!r} is not the commit this benchmark's code "
+                             f"ran at ({commit or 'none recorded'}); code in this repository is named by that commit")
         entry.card = card
+        if card.track == "oracle":
+            entry.oracle = True  # the card says it reads hidden data: never ranked either way
     return entry
