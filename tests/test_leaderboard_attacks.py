@@ -127,7 +127,7 @@ def test_a_figure_that_does_not_follow_is_refused(tmp_path, base, attack):
         "summary-row-without-runs": "summary.xDIO/M-A2A-v0: a summary row for a task with no runs",
         "summary-n-seeds": "n_seeds: file says 10000",
         "removed-run-hash": "dataset_hashes lacks Reacher2/corner-NE.npz, a file this run reads",
-        "removed-file-hash": "",
+        "removed-file-hash": "entry.json: dataset_hashes lacks Reacher2/corner-NE.npz, which run",
         "non-default-config": "config.bco.xDIO/V-R2R-v0.policy_steps is 400000, but config.settings imply 4000",
         "fewer-episodes": "49 returns and 50 successes, the configuration evaluates 50 episodes",
         "unknown-task": "runs.0.task 'xDIO/Q-R2R-v0' is not a task of this benchmark",
@@ -154,8 +154,7 @@ def test_a_figure_that_does_not_follow_is_refused(tmp_path, base, attack):
     elif attack == "removed-run-hash":
         del run["dataset_hashes"]["Reacher2/corner-NE.npz"]
     elif attack == "removed-file-hash":
-        # the file-level list is informative; each run's own list is what is checked
-        del results["dataset_hashes"]["Reacher2/corner-NE.npz"]
+        del results["dataset_hashes"]["Reacher2/corner-NE.npz"]  # the file's list must hold every run's
     elif attack == "non-default-config":
         results["config"]["bco"][V]["policy_steps"] = 400_000
     elif attack == "fewer-episodes":
@@ -166,11 +165,7 @@ def test_a_figure_that_does_not_follow_is_refused(tmp_path, base, attack):
         run["inference"]["inference-9"] = run["inference"].pop("inference-3")
     elif attack == "other-method-run":
         run["method"] = "cca"
-    result = submit(tmp_path, results)
-    if attack == "removed-file-hash":
-        assert result.exit_code == 0, result.output  # harmless: nothing is read from that list
-        return
-    refused(result, needle)
+    refused(submit(tmp_path, results), needle)
     nothing_written(tmp_path)
 
 

@@ -187,6 +187,9 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
         missing = sorted(dataset_keys(task, run.seed, settings.get("num_proxy")) - set(run.dataset_hashes))
         if missing:
             raise EntryError(f"{at}: dataset_hashes lacks {missing[0]}, a file this run reads")
+        unlisted = sorted(k for k in run.dataset_hashes if model.dataset_hashes.get(k) != run.dataset_hashes[k])
+        if unlisted:
+            raise EntryError(f"{where}: dataset_hashes lacks {unlisted[0]}, which run {run.task} seed {run.seed} read")
         if list(run.inference) != list(task.inference_splits) and set(run.inference) != set(task.inference_splits):
             raise EntryError(f"{at}: inference splits {sorted(run.inference)} are not {list(task.inference_splits)}")
         n_episodes = want["eval_episodes"]
