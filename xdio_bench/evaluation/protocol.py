@@ -85,7 +85,8 @@ def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> In
            config.learning_rate, config.batch_size)
     if key not in _INVERSE_CACHE:
         agent = task.domain("agent")
-        env = agent.make(EXPLORATION_TASK.get(agent.family, next(iter(agent.tasks))))
+        explore_in = EXPLORATION_TASK.get(agent.family)
+        env = agent.make(explore_in if explore_in in agent.tasks else next(iter(agent.tasks)))
         body = env.unwrapped.state_structure.body
         rng = np.random.default_rng([seed, 0x1D])
         data = Transitions.from_episodes(explore(env, config.exploration_steps, seed), body)
