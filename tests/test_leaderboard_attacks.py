@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import copy
 import json
-import os
 from pathlib import Path
 
 import pytest
@@ -402,3 +401,20 @@ def test_a_card_that_declares_hidden_data_is_an_oracle(tmp_path, base):
     assert submit(tmp_path, base, card_path=card(tmp_path, data=["proxy-tasks", "hidden-agent-demos"])).exit_code == 0
     board = collect(tmp_path / "board")
     assert board.entries["mine"].oracle and not board.main
+
+
+def test_an_eval_under_a_re_pinned_data_root_with_halved_references_is_refused(tmp_path, tmp_data_root):
+    """The whole attack: halve the gap in a data root, re-pin its manifest so that eval runs
+    (the scores double), and submit: the runs say which references scored them."""
+    from xdio_bench.data.builder import pin_references
+
+    path = tmp_data_root / REFERENCES
+    path.write_text(json.dumps(_halve_gap(json.loads(path.read_text()))))
+    pin_references(tmp_data_root)
+    assert runner.invoke(app, ["data", "verify"]).exit_code == 0  # consistent with itself
+    (tmp_path / "tiny.yaml").write_text("exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\neval_episodes: 2\n")
+    out = tmp_path / "mm.json"
+    result = runner.invoke(app, ["eval", "moment-matching", "--task", "V-R2R", "--seeds", "1",
+                                 "--config", str(tmp_path / "tiny.yaml"), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    refused(submit(tmp_path, out), "(xDIO/V-R2R-v0 seed 0): was scored with other reference returns")

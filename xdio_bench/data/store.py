@@ -92,6 +92,15 @@ def load_references(root: Path | None = None) -> dict[str, Any]:
         raise DatasetError(f"{path}: not valid JSON ({e})") from None
 
 
+def reference_digest(task_references: dict[str, Any]) -> str:
+    """sha256 of one task's reference returns (canonical JSON): what a run records it was scored
+    with, so that a run scored under another data root's references is named as such."""
+    import hashlib
+    import json
+
+    return hashlib.sha256(json.dumps(task_references, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
 def shipped_hashes() -> dict[str, str]:
     """File key -> sha256 of the datasets shipped in the package (what results are judged by)."""
     return installed_hashes(SHIPPED_ROOT)

@@ -9,7 +9,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from xdio_bench.data.store import load_references
+from xdio_bench.data.store import load_references, reference_digest
 from xdio_bench.evaluation.bco import (
     BCOConfig,
     InverseModel,
@@ -109,6 +109,7 @@ class RunResult:
     total_seconds: float | None = None
     dataset_hashes: dict[str, str] = field(default_factory=dict)
     hidden_data: bool = False  # the benchmark handed the method's run the agent's hidden demos
+    references_sha256: str | None = None  # digest of the task's reference returns it was scored with
 
 
 def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
@@ -126,6 +127,7 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     problem, hidden = build_problem(task, seed=seed, num_proxy=num_proxy, num_demos=num_demos)
     result.dataset_hashes = hidden.dataset_hashes
     references = load_references()["tasks"][task.env_id]
+    result.references_sha256 = reference_digest(references)
     oracle = bool(getattr(method, "oracle", False))
     result.hidden_data = oracle
     try:

@@ -79,6 +79,7 @@ class Run(_Model):
     total_seconds: Optional[FiniteFloat] = Field(default=None, ge=0.0)
     dataset_hashes: dict[str, str] = {}
     hidden_data: Optional[StrictBool] = None  # recorded by the benchmark since the leaderboard v2
+    references_sha256: Optional[str] = Field(default=None, pattern=SHA256)  # ditto
 
     @field_validator("dataset_hashes")
     @classmethod

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 import xdio_bench
-from xdio_bench.data.store import shipped_hashes, shipped_references, shipped_references_sha256
+from xdio_bench.data.store import reference_digest, shipped_hashes, shipped_references, shipped_references_sha256
 from xdio_bench.evaluation.bco import BCOConfig, default_config
 from xdio_bench.evaluation.problem import dataset_keys
 from xdio_bench.evaluation.results import normalise, summarise_runs
@@ -161,6 +161,8 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
         task = known.get(run.task)
         if task is None:
             raise EntryError(f"{where}: runs.{i}.task {run.task!r} is not a task of this benchmark")
+        if run.task not in references:
+            raise EntryError(f"{where}: runs.{i}: the package ships no reference returns for {run.task}")
         if run.method != model.method:
             raise EntryError(f"{at}: method {run.method!r} is not the file's {model.method!r}")
         if (run.task, run.seed) in seen:
@@ -180,6 +182,9 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
             if shipped.get(key) != digest:
                 raise EntryError(f"{at}: was built from a {key} that is not the one this benchmark "
                                  "ships (rerun it)")
+        if run.references_sha256 is not None and run.references_sha256 != reference_digest(references[run.task]):
+            raise EntryError(f"{at}: was scored with other reference returns (sha256 {run.references_sha256[:12]}…) "
+                             "than the ones this benchmark ships (an override data root?)")
         if run.status != "ok":
             if not run.error:
                 raise EntryError(f"{at}: status {run.status} without an error")
