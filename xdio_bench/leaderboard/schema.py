@@ -170,7 +170,7 @@ def _read_limited(path: Path, limit: int) -> bytes:
 
 
 def _no_constant(token: str) -> Any:
-    raise ValueError(f"non-standard JSON token {token} (write strict JSON)")
+    raise ValueError(f"non-standard JSON token {token}")
 
 
 def parse_results(path: Path) -> tuple[dict[str, Any], ResultsFile]:
