@@ -202,6 +202,13 @@ def test_a_method_spec_that_cannot_be_resolved_is_refused(tmp_path, base):
     refused(submit(tmp_path, results), "method_spec 'nowhere_pkg.mod:Hidden' cannot be resolved here")
 
 
+@pytest.mark.parametrize("spec", ["antigravity:X", "os:system", "json.decoder:JSONDecoder"])
+def test_a_method_spec_in_the_standard_library_is_not_imported(tmp_path, base, spec):
+    results = copy.deepcopy(base)
+    results["method_spec"] = spec
+    refused(submit(tmp_path, results), "names a standard-library module, not a method")
+
+
 def test_an_oracle_is_shown_apart_and_never_ranked(tmp_path):
     from xdio_bench.leaderboard import collect, render_markdown
 

@@ -123,8 +123,15 @@ def expected_bco(task: CrossDomainTask, settings: dict[str, Any], where: str = "
 
 def method_is_oracle(method_spec: str, method: str, where: str) -> bool:
     """Resolve ``method_spec`` and read its ``oracle`` attribute; its name must be ``method``."""
+    import sys
+
     from xdio_bench.methods import resolve_method
 
+    top = method_spec.partition(":")[0].split(".")[0]
+    if ":" in method_spec and top in sys.stdlib_module_names:
+        # resolving imports the module: a results file must not make the validator import
+        # `antigravity` or `os`; a method lives in a package of its own
+        raise EntryError(f"{where}: method_spec {method_spec!r} names a standard-library module, not a method")
     try:
         resolved = resolve_method(method_spec)
     except Exception as e:  # the method's own import may raise anything: report, do not crash
