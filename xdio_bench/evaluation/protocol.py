@@ -9,7 +9,7 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from xdio_bench.data.store import load_references
+from xdio_bench.data.store import load_references, reference_digest
 from xdio_bench.evaluation.bco import (
     BCOConfig,
     InverseModel,
@@ -26,6 +26,9 @@ from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
 from xdio_bench.seeding import seed_everything
 from xdio_bench.tasks import CrossDomainTask, get_task
+
+
+FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 
 class MapError(ValueError):
@@ -48,6 +51,11 @@ def apply_map(state_map: StateMap, problem: AlignmentProblem, trajectories: list
                        f"expected {(len(states), a.body_dim)}")
     if not np.all(np.isfinite(mapped)):
         raise MapError(f"{method} on {problem.task}: the map returned NaN or inf")
+    if np.abs(mapped).max(initial=0.0) > FLOAT32_MAX:
+        # finite in float64 but not in the float32 the states are stored as: the imitation step's
+        # statistics overflow to NaN, so the run could not be scored
+        raise MapError(f"{method} on {problem.task}: the map returned values beyond float32 range "
+                       f"(|x| up to {np.abs(mapped).max():.3g})")
     full = np.concatenate([mapped, states[:, e.goal]], axis=1)
     return np.split(full, np.cumsum(lengths)[:-1])
 
@@ -66,13 +74,20 @@ def map_error(expert_env, agent_env, expert_states: np.ndarray, mapped_states: n
 
 # Inverse models depend only on (agent domain, seed, config): one per process is enough.
 _INVERSE_CACHE: dict[tuple, InverseModel] = {}
+# The domain task the agent explores in for its inverse model, per family: fixed, so that the
+# model does not depend on which task of that agent domain a process happened to run first
+# (V-R2W's write-C, 300 steps, explores differently from corner-NE, 100 steps). These are the
+# tasks every shipped entry's sweep explored in (D-R2R and M-A2A / M-A2C's first inference task).
+EXPLORATION_TASK = {"reacher": "corner-NE", "locomotion": "arc-45"}
 
 
 def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> InverseModel:
     key = (task.agent, seed, config.exploration_steps, config.inverse_hidden, config.inverse_steps,
            config.learning_rate, config.batch_size)
     if key not in _INVERSE_CACHE:
-        env = task.make(domain="agent", task=task.inference_splits[0])
+        agent = task.domain("agent")
+        explore_in = EXPLORATION_TASK.get(agent.family)
+        env = agent.make(explore_in if explore_in in agent.tasks else next(iter(agent.tasks)))
         body = env.unwrapped.state_structure.body
         rng = np.random.default_rng([seed, 0x1D])
         data = Transitions.from_episodes(explore(env, config.exploration_steps, seed), body)
@@ -129,6 +144,8 @@ class RunResult:
     fit_seconds: float | None = None
     total_seconds: float | None = None
     dataset_hashes: dict[str, str] = field(default_factory=dict)
+    hidden_data: bool = False  # the benchmark handed the method's run the agent's hidden demos
+    references_sha256: str | None = None  # digest of the task's reference returns it was scored with
 
 
 def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
@@ -146,7 +163,9 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     problem, hidden = build_problem(task, seed=seed, num_proxy=num_proxy, num_demos=num_demos)
     result.dataset_hashes = hidden.dataset_hashes
     references = load_references()["tasks"][task.env_id]
-    oracle = getattr(method, "oracle", False)
+    result.references_sha256 = reference_digest(references)
+    oracle = bool(getattr(method, "oracle", False))
+    result.hidden_data = oracle
     try:
         fit_start = time.perf_counter()
         state_map = fit_map(method, problem, seed)
@@ -167,6 +186,9 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
             env.close()
             ref = references[split]
             returns = [e.episode_return for e in episodes]
+            if not all(np.isfinite(returns)):
+                raise MapError(f"{method.name} on {task.env_id}: the imitation of the mapped demos "
+                               f"gave a non-finite return on {split}")
             result.inference[split] = {
                 "returns": returns,
                 "successes": [e.success for e in episodes],
