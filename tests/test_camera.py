@@ -102,3 +102,11 @@ def test_a_camera_state_sets_the_arm_it_shows():
     for state in np.concatenate(load_trajectories("Reacher2Camera", "corner-NW").states[:3])[::7]:
         env.set_body_state(state[:8], goal=state[8:])
         np.testing.assert_allclose(env._get_obs(), state, atol=1e-5)  # float32 data
+
+
+def test_the_ground_truth_ceiling_is_never_ranked():
+    """A privileged method (it reads both domains' physics) is an oracle to the board."""
+    from xdio_bench.leaderboard.validate import method_is_oracle
+
+    assert method_is_oracle("ground-truth", "ground-truth", "x") is True
+    assert method_is_oracle("moment-matching", "moment-matching", "x") is False

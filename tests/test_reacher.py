@@ -44,13 +44,11 @@ def test_geometry_matches_spec():
 @pytest.mark.parametrize("domain", ARMS)
 def test_reset_distribution(domain):
     env = get_domain(domain).make()
-    offset = env.base_angle_offset
     for seed in range(20):
         obs, _ = env.reset(seed=seed)
         n = env.n_links
-        angles = obs[:n].copy()
-        angles[0] -= offset
-        assert np.all(np.abs(angles) <= 0.1) and np.all(np.abs(obs[n : 2 * n]) <= 0.005)
+        joints = env.joint_states(obs[env.state_structure.body])[0]  # the observation's inverse
+        assert np.all(np.abs(joints[:n]) <= 0.1) and np.all(np.abs(joints[n:]) <= 0.005 + 1e-12)
 
 
 def test_reaching_the_goal_terminates():

@@ -183,7 +183,7 @@ def render_markdown(board: Board) -> str:
         lines.append(f"† {task.split('/')[1]}: `{method}` (no learning) scores within {TRIVIAL_MARGIN} of "
                      "self-demo — this task does not test correspondence learning.")
     if board.oracles:
-        lines += ["", "Oracles (the benchmark handed them the agent's hidden demos; the ceiling, never ranked):", ""]
+        lines += ["", "Oracles and ceilings (handed the agent's hidden demos, or reading both domains' physics; never ranked):", ""]
         lines += _table(board.oracles, {}, label=True)
     if board.other:
         lines += ["", "Other settings (the figures' variations of K and M; not ranked with the table above):", ""]

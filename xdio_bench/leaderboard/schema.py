@@ -132,7 +132,7 @@ class Card(_Model):
     code_url: StrictStr = Field(pattern=r"^(https?://\S+|repo:[\w./-]+)$")
     commit: StrictStr = Field(pattern=r"^[0-9a-f]{7,40}$")
     licence: StrictStr = Field(min_length=1, max_length=60)
-    data: list[Literal["proxy-tasks", "expert-inference-states", "hidden-agent-demos"]] = Field(min_length=1)
+    data: list[Literal["proxy-tasks", "expert-inference-states", "hidden-agent-demos", "privileged-physics"]] = Field(min_length=1)
     description: StrictStr = Field(default="", max_length=2000)
 
     @field_validator("name")
@@ -144,8 +144,9 @@ class Card(_Model):
     @property
     def track(self) -> str:
         """``adapted`` if the method reads the expert's inference-task states, else ``zero-shot``
-        (``oracle`` where the card itself says it reads the hidden demos)."""
-        if "hidden-agent-demos" in self.data:
+        (``oracle`` where the card itself says it reads the hidden demos, or the domains' physics:
+        a ceiling such as ``ground-truth``)."""
+        if "hidden-agent-demos" in self.data or "privileged-physics" in self.data:
             return "oracle"
         return "adapted" if "expert-inference-states" in self.data else "zero-shot"
 

@@ -274,7 +274,7 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     for asset in ("board.js", "board.css"):
         atomic_write_bytes(out / asset, (HERE / "static" / asset).read_bytes())
 
-    groups = [("main", "Protocol setting", board.main), ("oracle", "Oracles (hidden data; never ranked)", board.oracles),
+    groups = [("main", "Protocol setting", board.main), ("oracle", "Oracles and ceilings (hidden data or privileged physics; never ranked)", board.oracles),
               ("other", "Other settings (not ranked)", board.other)]
     table = []
     for group, _, entries in groups:

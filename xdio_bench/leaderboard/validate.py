@@ -96,7 +96,7 @@ class Entry:
         if row is None or "mean" not in row:
             return "no scored runs"
         if self.oracle:
-            return "oracle (hidden data)"
+            return "oracle (hidden data or privileged physics)"
         if not self.default_setting:
             return "other settings"
         if row["n_failed"]:
@@ -122,7 +122,8 @@ def expected_bco(task: CrossDomainTask, settings: dict[str, Any], where: str = "
 
 
 def method_is_oracle(method_spec: str, method: str, where: str) -> bool:
-    """Resolve ``method_spec`` and read its ``oracle`` attribute; its name must be ``method``."""
+    """Resolve ``method_spec`` and read its ``oracle`` attribute (handed the hidden demos) or its
+    ``privileged`` one (reads the domains' physics: a ceiling); its name must be ``method``."""
     import sys
 
     from xdio_bench.methods import resolve_method
@@ -141,7 +142,7 @@ def method_is_oracle(method_spec: str, method: str, where: str) -> bool:
     if resolved.name != method:
         raise EntryError(f"{where}: method_spec {method_spec!r} resolves to method {resolved.name!r}, "
                          f"the file says {method!r}")
-    return bool(getattr(resolved, "oracle", False))
+    return bool(getattr(resolved, "oracle", False) or getattr(resolved, "privileged", False))
 
 
 def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
