@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: d5c04b5e9bb0c7581a5fb89932f0ab2a63b96fe4
+commit: 94af28940b927c4e16a7922823a2810cc2bed63a
 licence: MIT
 data:
 - proxy-tasks

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/invariant_features.py
-commit: add966b7a3e78b5949aaed86f726c7b6344180ee
+commit: 94af28940b927c4e16a7922823a2810cc2bed63a
 licence: MIT
 data:
 - proxy-tasks

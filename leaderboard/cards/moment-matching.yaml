@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 59c1b7610d0f7d0c2af7849fd869763365155663
+commit: 94af28940b927c4e16a7922823a2810cc2bed63a
 licence: MIT
 data:
 - proxy-tasks

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 44fcb38a6cb7f54e2dc622f265c161c3e9a4ce2c
+commit: 94af28940b927c4e16a7922823a2810cc2bed63a
 licence: MIT
 data:
 - proxy-tasks

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 044156d5e3e69a9bef9c982e4008aff30da3a4ba
+commit: 94af28940b927c4e16a7922823a2810cc2bed63a
 licence: MIT
 data:
 - proxy-tasks
