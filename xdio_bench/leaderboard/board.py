@@ -23,6 +23,10 @@ RESULTS_DIR, CARDS_DIR = "results", "cards"
 TRIVIAL_MARGIN = 0.05
 # The references that learn nothing (xdio_bench/references.py).
 NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts")
+# A task tests correspondence learning where the best state map (the ceiling) beats every map
+# that learns nothing by at least this much.
+HEADROOM_MARGIN = 0.3
+CEILING_REFERENCE = "ground-truth"
 
 
 @dataclass
@@ -102,7 +106,8 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
     replaced = None
     if target.exists() or card_target.exists():
         if not replace:
-            raise EntryError(f"{target}: an entry named {name!r} exists; pass --replace to replace it")
+            held = target if target.exists() else card_target
+            raise EntryError(f"{held}: an entry named {name!r} exists; pass --replace to replace it")
         try:
             old = validate(target, None, name)
             replaced = (f"{name}: {old.method}, {len(old.results['runs'])} runs, created "
@@ -137,6 +142,36 @@ def trivial_tasks(board: Board) -> dict[str, str]:
             if "mean" in row and task in top and row["mean"] >= top[task] - TRIVIAL_MARGIN:
                 out[task] = e.method
     return out
+
+
+def headroom(board: Board) -> dict[str, dict[str, Any]]:
+    """Per task: the floor (``random``), the best learning-free reference that applies (the
+    no-learning references and ``random``), the ceiling (``ground-truth``, the best state map,
+    where the task has one; else self-demo, an upper bound on it), and whether the ceiling
+    clears the best learning-free map by HEADROOM_MARGIN. Recomputed means, default settings."""
+    def means(method: str, pool: dict[str, Entry]) -> dict[str, float]:
+        out: dict[str, float] = {}
+        for e in pool.values():
+            if e.method == method and e.default_setting:
+                out.update({t: row["mean"] for t, row in e.summary.items() if "mean" in row})
+        return out
+
+    everyone = board.entries
+    floor, ceiling, self_demo = means("random", everyone), means(CEILING_REFERENCE, everyone), means("self-demo", everyone)
+    free = {m: means(m, everyone) for m in (*NO_LEARNING_REFERENCES, "random")}
+    rows = {}
+    for task in task_ids():
+        scored = {m: v[task] for m, v in free.items() if task in v}
+        top = ceiling.get(task, self_demo.get(task))
+        if not scored or top is None:
+            continue
+        best = max(scored, key=scored.get)
+        rows[task] = {"floor": floor.get(task), "best_no_learning": best, "best_no_learning_score": scored[best],
+                      "ceiling": top, "ceiling_from": CEILING_REFERENCE if task in ceiling else "self-demo",
+                      "self_demo": self_demo.get(task), "headroom": top - scored[best],
+                      # without a ceiling, self-demo only bounds it: the verdict stays open
+                      "tests_correspondence": (top - scored[best] >= HEADROOM_MARGIN) if task in ceiling else None}
+    return rows
 
 
 def cell_text(entry: Entry, task: str) -> str:
@@ -182,6 +217,21 @@ def render_markdown(board: Board) -> str:
     for task, method in sorted(trivial.items()):
         lines.append(f"† {task.split('/')[1]}: `{method}` (no learning) scores within {TRIVIAL_MARGIN} of "
                      "self-demo — this task does not test correspondence learning.")
+    room = headroom(board)
+    if room:
+        def num(x: float | None) -> str:
+            return "—" if x is None else f"{x:.2f}"
+
+        lines += ["", f"Headroom (mean scores): a task tests correspondence learning where its ceiling beats "
+                  f"the best learning-free map by ≥ {HEADROOM_MARGIN}. Ceiling: `{CEILING_REFERENCE}` "
+                  "(the exact state map, privileged) where the task has one, else self-demo (an upper bound).", "",
+                  "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
+                  "|---|---|---|---|---|---|---|"]
+        for task, r in room.items():
+            lines.append(f"| {task.split('/')[1]} | {num(r['floor'])} | `{r['best_no_learning']}` "
+                         f"{r['best_no_learning_score']:.2f} | {r['ceiling']:.2f} ({r['ceiling_from']}) | "
+                         f"{num(r['self_demo'])} | {round(r['headroom'], 2) + 0.0:.2f} | "
+                         f"{ {True: 'yes', False: 'no', None: 'no ceiling yet'}[r['tests_correspondence']]} |")
     if board.oracles:
         lines += ["", "Oracles and ceilings (handed the agent's hidden demos, or reading both domains' physics; never ranked):", ""]
         lines += _table(board.oracles, {}, label=True)
