@@ -217,8 +217,9 @@ def test_an_oracle_is_shown_apart_and_never_ranked(tmp_path):
     assert result.exit_code == 0, result.output
     board = collect(tmp_path / "board")
     assert board.entries["sd"].oracle and board.entries["sd"].track == "oracle" and not board.main
-    assert all(board.entries["sd"].rank_status(t) == "oracle (hidden data)" for t in board.entries["sd"].summary)
-    assert "Oracles (the benchmark handed them" in render_markdown(board)
+    assert all(board.entries["sd"].rank_status(t) == "oracle (hidden data or privileged physics)"
+               for t in board.entries["sd"].summary)
+    assert "Oracles and ceilings (handed the agent's hidden demos" in render_markdown(board)
 
 
 def test_a_run_recorded_with_hidden_data_makes_an_oracle(tmp_path, base):
@@ -277,7 +278,7 @@ def test_submit_refuses_to_replace_an_entry_unless_asked(tmp_path, base):
     assert submit(tmp_path, base).exit_code == 0
     refused(submit(tmp_path, base), "an entry named 'mine' exists; pass --replace")
     result = submit(tmp_path, base, "--replace")
-    assert result.exit_code == 0 and "replaced mine: moment-matching, 40 runs" in result.output
+    assert result.exit_code == 0 and f"replaced mine: moment-matching, {len(base['runs'])} runs" in result.output
 
 
 # --- 6. shipped data, robust board, finite numbers, size limit -------------------------------------

@@ -52,7 +52,7 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     (board / "results" / "moment-matching.json").write_text(json.dumps(tampered))
     shutil.copy(ROOT / "cards" / "moment-matching.yaml", board / "cards")
     result = runner.invoke(app, ["verify", "moment-matching", "--board", str(board)], env={"COLUMNS": "300"})
-    assert result.exit_code == 0 and "valid (40 runs" in result.output  # validation alone cannot tell
+    assert result.exit_code == 0 and f"valid ({len(tampered['runs'])} runs" in result.output  # validation alone cannot tell
     result = runner.invoke(app, ["verify", "moment-matching", "--board", str(board), "--rerun", "1",
                                  "--task", "V-R2W"], env={"COLUMNS": "300"})
     assert result.exit_code == 1, result.output
