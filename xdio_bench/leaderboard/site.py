@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from xdio_bench._io import atomic_write_bytes
-from xdio_bench.leaderboard.board import Board, table_rows, task_ids, trivial_tasks
+from xdio_bench.leaderboard.board import HEADROOM_MARGIN, Board, headroom, table_rows, task_ids, trivial_tasks
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry
 
 HERE = Path(__file__).parent
@@ -283,7 +283,7 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
                           "cells": [_cell(e, t, ranks) for t in tasks]})
     index = env.get_template("index.html.j2").render(
         tasks=tasks, trivial=trivial, table=table, figures=figures, invalid=board.invalid,
-        min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks)
+        min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, headroom=headroom(board), margin=HEADROOM_MARGIN)
     atomic_write_bytes(out / "index.html", index.encode())
 
     page = env.get_template("entry.html.j2")
