@@ -225,32 +225,6 @@ def eval_method(
         raise typer.Exit(1)
 
 
-@app.command("sweep")
-@user_errors
-def sweep(
-    method: list[str] = typer.Option(..., "--method", help="method (repeatable): " + METHOD_HELP),
-    task: Optional[list[str]] = typer.Option(None, "--task", help="task (repeatable); default: all"),
-    seeds: int = typer.Option(10, help="number of seeds (seed-start .. seed-start+N-1)"),
-    seed_start: int = typer.Option(0, help="first seed"),
-    num_demos: Optional[int] = typer.Option(None, help="inference demos K"),
-    num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M"),
-    alpha: int = typer.Option(0, help="BCO(alpha) iterations"),
-    out_dir: Path = typer.Option(Path("results"), help="one results file per method in here"),
-    config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides"),
-) -> None:
-    """Run method x task x seed, one results file per method, skipping finished runs: kill it
-    and start it again and it goes on where it stopped. The methods of one seed share its inverse
-    dynamics model (one per agent domain and seed in a process)."""
-    suffix = "".join(f"-{k}{v}" for k, v in (("k", num_demos), ("m", num_proxy), ("alpha", alpha or None))
-                     if v is not None)
-    failed = 0
-    for name in method:
-        out = out_dir / f"{name.replace(':', '.')}{suffix}.json"
-        failed += _evaluate(name, task, seeds, seed_start, num_demos, num_proxy, alpha, out, True, config)
-    if failed:
-        raise typer.Exit(1)
-
-
 def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: int,
               num_demos: Optional[int], num_proxy: Optional[int], alpha: int, out: Optional[Path],
               resume: bool, config: Optional[Path]) -> int:
@@ -328,8 +302,8 @@ def merge(parts: list[Path] = typer.Argument(..., help="results files of one met
           drop_stale: bool = typer.Option(False, help="leave out runs built from a dataset file that "
                                                       "has been rebuilt since (they cannot stand on the "
                                                       "leaderboard; rerun them)")) -> None:
-    """Merge results files of the same method and settings (tasks or seeds run by parallel
-    processes, which must not share one --out) into one."""
+    """Deprecated: `sweep` writes a run store that any number of processes share, and `collect`
+    builds the results files from it. Merges results files of one method and settings into one."""
     from xdio_bench.data.store import installed_hashes
     from xdio_bench.evaluation import results as results_io
 
@@ -432,6 +406,9 @@ def print_summary(results: dict, task_ids: list[str]) -> None:
                      f"{row['success_rate']:.0%}", error)
     console.print(view)
 
+
+# The experiment commands (sweep, suites, collect, store-import, report) live in their package.
+import xdio_bench.experiments.commands  # noqa: E402,F401
 
 if __name__ == "__main__":
     app()

@@ -1,0 +1,101 @@
+"""Results files built from a run store (what ``merge`` and the part files did by hand).
+
+With units (a suite's or a sweep's grid), each entry name gets exactly its units' stored runs;
+without, every (method spec, settings) in the store becomes one file named
+``<method><suffix>.json``. Runs built from since-rebuilt data are stale: listed and left out.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from xdio_bench._io import atomic_write_json
+from xdio_bench.experiments.store import RunStore, StoredRun
+from xdio_bench.experiments.suites import Unit, entry_suffix, method_slug
+
+
+class CollectError(ValueError):
+    """Runs that cannot share one results file (another method, settings or BCO config)."""
+
+
+@dataclass
+class CollectReport:
+    written: dict[str, Path] = field(default_factory=dict)  # entry name -> file
+    stale: list[StoredRun] = field(default_factory=list)
+    missing: dict[str, int] = field(default_factory=dict)   # entry name -> units not in the store
+
+
+def build_results(name: str, runs: list[StoredRun]) -> dict[str, Any]:
+    """One results file (``xdio-bench-results-v1``) from stored runs of one method and settings.
+
+    The file's provenance is this process's (the collector's); each run's own provenance is kept
+    under ``run_provenance`` (grouped: which (task, seed) ran under which)."""
+    from xdio_bench.evaluation.results import new_results, summarise_runs
+    from xdio_bench.tasks import get_task
+
+    first = runs[0]
+    results = new_results(first.method_name, first.method, {"settings": first.settings, "bco": {}})
+    by_provenance: dict[str, list[list[Any]]] = {}
+    for r in runs:
+        if (r.method, r.method_name, r.settings) != (first.method, first.method_name, first.settings):
+            raise CollectError(f"entry {name}: {r.path} is of {r.method} {r.settings}, "
+                               f"not {first.method} {first.settings}")
+        task_id = get_task(r.task).env_id
+        if results["config"]["bco"].setdefault(task_id, r.bco) != r.bco:
+            raise CollectError(f"entry {name}: {r.path} ran another BCO config on {r.task} than "
+                               "other runs of it (rerun them, or collect into another folder)")
+        by_provenance.setdefault(json.dumps(r.provenance, sort_keys=True), []).append([task_id, r.seed])
+    results["runs"] = sorted((r.run for r in runs), key=lambda run: (run["task"], run["seed"]))
+    results["dataset_hashes"] = {k: v for run in results["runs"] for k, v in run.get("dataset_hashes", {}).items()}
+    results["summary"] = summarise_runs(results["runs"])
+    results["run_provenance"] = [{"provenance": json.loads(p), "runs": sorted(keys)}
+                                 for p, keys in by_provenance.items()]
+    results["updated"] = results["created"]
+    return results
+
+
+def group_runs(store: RunStore, units: list[Unit] | None) -> tuple[dict[str, list[StoredRun]], dict[str, int]]:
+    """Entry name -> its stored runs; and entry name -> how many of its units are not stored."""
+    groups: dict[str, list[StoredRun]] = {}
+    missing: dict[str, int] = {}
+    if units is None:
+        for stored in store.runs():
+            name = method_slug(stored.method) + entry_suffix(stored.settings)
+            groups.setdefault(name, []).append(stored)
+        owners: dict[str, tuple] = {}
+        for name, runs in groups.items():
+            for r in runs:
+                owner = (r.method, json.dumps(r.settings, sort_keys=True))
+                if owners.setdefault(name, owner) != owner:
+                    raise CollectError(f"entry {name}: runs of {owners[name][0]} {owners[name][1]} and of "
+                                       f"{owner[0]} {owner[1]} share a name; collect with --suite")
+        return groups, missing
+    for unit in units:
+        stored = store.get(unit)
+        if stored is None:
+            missing[unit.entry] = missing.get(unit.entry, 0) + 1
+        else:
+            groups.setdefault(unit.entry, []).append(stored)
+    return groups, missing
+
+
+def collect(store: RunStore, out_dir: Path, units: list[Unit] | None = None,
+            current_hashes: dict[str, str] | None = None) -> CollectReport:
+    """Write one results file per entry into ``out_dir`` from ``store`` (stale runs left out)."""
+    from xdio_bench.data.store import installed_hashes
+
+    current = installed_hashes() if current_hashes is None else current_hashes
+    groups, missing = group_runs(store, units)
+    report = CollectReport(missing=missing)
+    for name, runs in sorted(groups.items()):
+        fresh = [r for r in runs if not r.stale(current)]
+        report.stale += [r for r in runs if r.stale(current)]
+        if not fresh:
+            continue
+        path = Path(out_dir) / f"{name}.json"
+        atomic_write_json(path, build_results(name, fresh))
+        report.written[name] = path
+    return report

@@ -1,0 +1,173 @@
+"""The experiment commands of ``xdio-bench`` (``sweep``, ``suites``, ``collect``, ``store-import``,
+``report``): thin typer wrappers over :mod:`xdio_bench.experiments`; registered on the app by
+``xdio_bench.cli`` (imported at its end)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.table import Table
+
+from xdio_bench.cli import METHOD_HELP, UserError, app, console, err_console, load_overrides, print_summary, user_errors
+
+SUITE_HELP = ("a shipped suite (table1, table2, figures, self-demo, upper-bound, paper, smoke) or a YAML "
+              "file of one; --suite alone lists them")
+
+
+def _print_suites() -> None:
+    from xdio_bench.experiments.suites import available_suites, expand, load_suite
+
+    view = Table(title="Suites (xdio-bench sweep --suite NAME [--method M]; or a YAML file of the same schema)")
+    for col in ("suite", "runs", "description"):
+        view.add_column(col)
+    for name, description in available_suites().items():
+        view.add_row(name, str(len(expand(load_suite(name)))), description)
+    console.print(view)
+
+
+@app.command("suites")
+@user_errors
+def suites() -> None:
+    """List the shipped suites (the paper's grids) with their number of runs."""
+    _print_suites()
+
+
+@app.command("sweep")
+@user_errors
+def sweep(
+    suite: Optional[str] = typer.Option(None, "--suite", help=SUITE_HELP),
+    method: Optional[list[str]] = typer.Option(None, "--method", help="method (repeatable): " + METHOD_HELP
+                                               + "; with --suite it replaces the suite's methods"),
+    task: Optional[list[str]] = typer.Option(None, "--task", help="task (repeatable); default: all, or "
+                                             "the suite's; with --suite it keeps only these"),
+    seeds: Optional[int] = typer.Option(None, help="number of seeds, from --seed-start (default 10, or the suite's)"),
+    seed_start: int = typer.Option(0, help="first seed"),
+    num_demos: Optional[int] = typer.Option(None, help="inference demos K (not with --suite)"),
+    num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M (not with --suite)"),
+    alpha: int = typer.Option(0, help="BCO(alpha) iterations (not with --suite)"),
+    config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides (laid over the suite's)"),
+    store: Optional[Path] = typer.Option(None, help="the run store (default OUT_DIR/store); any number "
+                                         "of sweeps may share one"),
+    out_dir: Path = typer.Option(Path("results"), help="results files built from the store, one per entry"),
+    workers: Optional[int] = typer.Option(None, min=1, help="run on a local Ray with this many CPUs "
+                                          "(default: in this process, no Ray)"),
+    address: Optional[str] = typer.Option(None, help="run on a running Ray cluster: auto or HOST:PORT"),
+) -> None:
+    """Run a grid (a suite, or methods x tasks x seeds) into a run store, skipping what it holds,
+    then build the results files from the store. Kill it anywhere and start it again: finished
+    runs are kept, the rest run."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from xdio_bench.evaluation.results import load_results
+    from xdio_bench.experiments import suites as S
+    from xdio_bench.experiments.collect import collect
+    from xdio_bench.experiments.executor import run_units
+    from xdio_bench.experiments.store import RunStore
+    from xdio_bench.methods import resolve_method
+
+    if suite in ("", "list"):
+        _print_suites()
+        return
+    overrides = load_overrides(config) if config else {}
+    seed_list = list(range(seed_start, seed_start + seeds)) if seeds is not None else None
+    if seeds is not None and seeds < 1:
+        raise UserError(f"--seeds must be at least 1, got {seeds}")
+    if suite is not None:
+        if num_demos is not None or num_proxy is not None or alpha:
+            raise UserError("--num-demos, --num-proxy and --alpha come from the suite; write a suite file to vary them")
+        units = S.expand(S.load_suite(suite), methods=method or None, tasks=task, seeds=seed_list,
+                         overrides=overrides)
+    else:
+        if not method:
+            raise UserError("give --suite NAME (`--suite list` lists them) or --method")
+        from xdio_bench.cli import available_tasks
+
+        tasks = task or [t.name for t in available_tasks()]
+        units = S.grid(method, tasks, seed_list or list(range(10)),
+                       S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha), overrides)
+    if not units:
+        raise UserError("the grid is empty (no group of the suite takes --method, or --task matches none)")
+    for name in sorted({u.method for u in units}):
+        resolve_method(name)  # an unknown method fails here, before anything runs
+    run_store = RunStore(store or out_dir / "store")
+
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=err_console) as progress:
+        bar = progress.add_task("runs", total=None)
+
+        def started(n: int) -> None:
+            progress.update(bar, total=n, description=f"{n} runs ({len(units) - n} stored)")
+
+        def done(unit, outcome, error) -> None:
+            progress.advance(bar)
+            if error is not None:
+                err_console.print(f"[red]error:[/] {unit.method} {unit.task} seed {unit.seed}: {error}",
+                                  highlight=False, soft_wrap=True)
+            elif outcome["run"]["status"] != "ok":
+                err_console.print(f"[yellow]{outcome['run']['status']}:[/] {outcome['run']['error']}",
+                                  highlight=False, soft_wrap=True)
+
+        report = run_units(units, run_store, workers=workers, address=address, on_start=started, on_done=done)
+    if report.stale:
+        err_console.print(f"{len(report.stale)} stored run(s) were built from datasets since rebuilt; rerun them")
+    built = collect(run_store, out_dir, units)
+    failed = 0
+    for name, path in built.written.items():
+        results = load_results(path)
+        print_summary(results, list(results["summary"]))
+        failed += sum(r["status"] == "failed" for r in results["runs"])
+    console.print(f"{report.ran} run(s) done, {report.skipped} already stored in {run_store.root}; "
+                  f"results: {', '.join(str(p) for p in built.written.values()) or 'none'}")
+    if failed or report.errors:
+        err_console.print(f"[red]{failed + len(report.errors)} run(s) failed[/]")
+        raise typer.Exit(1)
+
+
+@app.command("collect")
+@user_errors
+def collect_results(store: Path = typer.Argument(..., help="the run store"),
+                    out: Path = typer.Option(..., "--out", help="folder of the results files to build"),
+                    suite: Optional[str] = typer.Option(None, help="name the entries as this suite does, with "
+                                                        "exactly its runs (e.g. paper, into leaderboard/results)")) -> None:
+    """Build results files (one per entry) from a run store, leaving out and listing stale runs
+    (built from datasets rebuilt since). Replaces `merge` and the part files."""
+    from xdio_bench.experiments.collect import CollectError, collect
+    from xdio_bench.experiments.store import RunStore
+    from xdio_bench.experiments.suites import expand, load_suite
+
+    if not store.is_dir():
+        raise UserError(f"store {store}: not a folder" if store.exists() else f"store {store}: no such folder")
+    units = expand(load_suite(suite)) if suite else None
+    try:
+        report = collect(RunStore(store), out, units)
+    except CollectError as e:
+        raise UserError(str(e)) from None
+    for name, path in report.written.items():
+        console.print(f"{path}", highlight=False)
+    if report.stale:
+        runs = ", ".join(f"{r.method} {r.task} seed {r.seed}" for r in report.stale)
+        err_console.print(f"left out {len(report.stale)} stale run(s), built from since-rebuilt data: {runs}",
+                          highlight=False, soft_wrap=True)
+    if report.missing:
+        err_console.print("not in the store yet: " + ", ".join(f"{n} ({k} runs)" for n, k in sorted(report.missing.items())),
+                          highlight=False, soft_wrap=True)
+    console.print(f"{len(report.written)} results file(s) in {out}")
+
+
+@app.command("store-import")
+@user_errors
+def store_import(files: list[Path] = typer.Argument(..., help="results files (e.g. leaderboard/results/*.json)"),
+                 store: Path = typer.Option(..., help="the run store"),
+                 overwrite: bool = typer.Option(False, help="replace runs the store already holds")) -> None:
+    """Put the runs of results files into a run store (to continue a sweep from shipped entries)."""
+    from xdio_bench.evaluation.results import ResultsError
+    from xdio_bench.experiments.store import RunStore, import_results
+
+    try:
+        added, kept = import_results(files, RunStore(store), overwrite)
+    except ResultsError as e:
+        raise UserError(str(e)) from None
+    console.print(f"{added} run(s) stored, {kept} already there: {store}")
+

@@ -1,0 +1,257 @@
+"""Experiment grids as data: a *suite* is a YAML file of groups, each a product of methods ×
+tasks × seeds × settings, expanded into :class:`Unit` s (one run each).
+
+The paper's grids ship as package data (``suites/*.yaml``); a user's grid is a YAML file of the
+same schema. ``--method`` replaces the methods of every group that takes new methods, so
+``sweep --suite table1 --method my_pkg.mod:Mine`` runs the paper's tasks, seeds and settings for
+a new method.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal, Optional, Union
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+SUITES_DIR = Path(__file__).resolve().parent / "suites"
+
+
+class SuiteError(ValueError):
+    """A suite that does not exist, is not readable YAML, or does not follow the schema."""
+
+
+class Setting(BaseModel):
+    """One protocol setting: inference demos K, proxy tasks M, BCO(α) rounds."""
+
+    model_config = ConfigDict(extra="forbid")
+    num_demos: Optional[int] = Field(None, ge=1, le=200)
+    num_proxy: Optional[int] = Field(None, ge=1, le=4)
+    alpha_iterations: int = Field(0, ge=0)
+
+
+class Group(BaseModel):
+    """methods × tasks × seeds × settings, with optional BCO overrides and an entry-name template
+    (``{method}``: the method spec with ':' as '.'; ``{suffix}``: -k<K>, -m<M>, -alpha<N>)."""
+
+    model_config = ConfigDict(extra="forbid")
+    description: str = ""
+    methods: list[str] = Field(min_length=1)
+    tasks: Union[Literal["all"], list[str]] = "all"
+    seeds: Union[int, list[int]] = 10
+    settings: list[Setting] = Field(default_factory=lambda: [Setting()], min_length=1)
+    bco: dict[str, Any] = Field(default_factory=dict)
+    entry: str = "{method}{suffix}"
+    new_methods: bool = True  # False: a reference group (self-demo) that --method leaves out
+
+    @field_validator("seeds")
+    @classmethod
+    def _seeds(cls, v: Union[int, list[int]]) -> Union[int, list[int]]:
+        if isinstance(v, int) and v < 1:
+            raise ValueError("a seed count must be at least 1")
+        if isinstance(v, list) and (not v or any(s < 0 for s in v)):
+            raise ValueError("a seed list must be non-empty and non-negative")
+        return v
+
+    @field_validator("bco")
+    @classmethod
+    def _bco(cls, v: dict[str, Any]) -> dict[str, Any]:
+        return check_overrides(v)
+
+    @field_validator("entry")
+    @classmethod
+    def _entry(cls, v: str) -> str:
+        try:
+            name = v.format(method="m", suffix="")
+        except (KeyError, IndexError, ValueError) as e:
+            raise ValueError(f"entry template {v!r}: only {{method}} and {{suffix}} ({e})") from None
+        if not re.fullmatch(r"[A-Za-z0-9._-]+", name):
+            raise ValueError(f"entry template {v!r} makes no safe file name")
+        return v
+
+
+class Suite(BaseModel):
+    """A named list of groups, plus other suites it includes (by name or relative path)."""
+
+    model_config = ConfigDict(extra="forbid")
+    name: str
+    description: str = ""
+    include: list[str] = Field(default_factory=list)
+    groups: list[Group] = Field(default_factory=list)
+
+
+def check_overrides(overrides: dict[str, Any]) -> dict[str, Any]:
+    """BCO overrides must name fields of BCOConfig; lists stay lists (JSON form)."""
+    import dataclasses
+
+    from xdio_bench.evaluation.bco import BCOConfig
+
+    fields = [f.name for f in dataclasses.fields(BCOConfig)]
+    unknown = [k for k in overrides if k not in fields]
+    if unknown:
+        raise ValueError(f"unknown BCO settings {unknown}; valid: {', '.join(fields)}")
+    return {k: list(v) if isinstance(v, tuple) else v for k, v in overrides.items()}
+
+
+def settings_dict(setting: Setting, overrides: dict[str, Any]) -> dict[str, Any]:
+    """The ``config.settings`` of a results file (what ``eval`` writes), in JSON form."""
+    return {"num_demos": setting.num_demos, "num_proxy": setting.num_proxy,
+            "alpha_iterations": setting.alpha_iterations,
+            "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in sorted(overrides.items())}}
+
+
+def settings_hash(settings: dict[str, Any]) -> str:
+    """A short, stable hash of a settings dict (sorted-key JSON): part of a run's store key."""
+    return hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:12]
+
+
+def entry_suffix(settings: dict[str, Any]) -> str:
+    """-k<K>, -m<M>, -alpha<N>: the file-name suffix ``sweep`` has always used."""
+    pairs = (("k", settings.get("num_demos")), ("m", settings.get("num_proxy")),
+             ("alpha", settings.get("alpha_iterations") or None))
+    return "".join(f"-{k}{v}" for k, v in pairs if v is not None)
+
+
+def method_slug(spec: str) -> str:
+    """A method spec as a file-name part (``pkg.mod:Cls`` -> ``pkg.mod.Cls``)."""
+    slug = re.sub(r"[^A-Za-z0-9._-]", ".", spec)
+    if slug != spec.replace(":", "."):  # odd characters: keep distinct specs distinct
+        slug += "-" + hashlib.sha256(spec.encode()).hexdigest()[:8]
+    return slug
+
+
+@dataclass(frozen=True)
+class Unit:
+    """One run: method spec, task (short name), seed, settings; and the entry it belongs to."""
+
+    method: str
+    task: str
+    seed: int
+    settings_json: str  # canonical JSON of the settings dict (hashable)
+    entry: str
+
+    @property
+    def settings(self) -> dict[str, Any]:
+        return json.loads(self.settings_json)
+
+    @property
+    def settings_hash(self) -> str:
+        return settings_hash(self.settings)
+
+    @property
+    def key(self) -> tuple[str, str, int, str]:
+        return (self.method, self.task, self.seed, self.settings_hash)
+
+
+def make_unit(method: str, task: str, seed: int, settings: dict[str, Any], entry: str | None = None) -> Unit:
+    from xdio_bench.tasks import get_task
+
+    task = get_task(task).name  # an unknown task: ValueError naming it
+    template = entry or "{method}{suffix}"
+    name = template.format(method=method_slug(method), suffix=entry_suffix(settings))
+    return Unit(method, task, seed, json.dumps(settings, sort_keys=True), name)
+
+
+def available_suites() -> dict[str, str]:
+    """Suite name -> its description, for every suite shipped in the package."""
+    out = {}
+    for path in sorted(SUITES_DIR.glob("*.yaml")):
+        try:
+            out[path.stem] = load_suite(path).description
+        except SuiteError as e:  # a broken shipped suite is a bug; list it rather than hide it
+            out[path.stem] = f"(invalid: {e})"
+    return out
+
+
+def _suite_path(name: str, base: Path | None = None) -> Path:
+    candidate = Path(name)
+    if name.endswith((".yaml", ".yml")) or candidate.exists():
+        path = candidate if candidate.is_absolute() or base is None else base / candidate
+        if not path.exists() and candidate.exists():
+            path = candidate
+        if not path.is_file():
+            raise SuiteError(f"suite file {name}: no such file")
+        return path
+    path = SUITES_DIR / f"{name}.yaml"
+    if not path.exists():
+        raise SuiteError(f"unknown suite {name!r}; valid: {', '.join(p.stem for p in sorted(SUITES_DIR.glob('*.yaml')))}"
+                         ", or a YAML file")
+    return path
+
+
+def load_suite(name: str | Path, _seen: tuple[Path, ...] = ()) -> Suite:
+    """A shipped suite by name, or a user's YAML file, validated; includes are merged in."""
+    path = _suite_path(str(name)).resolve()
+    if path in _seen:
+        raise SuiteError(f"{path}: includes itself (through {' -> '.join(p.name for p in _seen)})")
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
+        raise SuiteError(f"{path}: not a readable YAML file ({' '.join(str(e).split())})") from None
+    if not isinstance(raw, dict):
+        raise SuiteError(f"{path}: a suite is a mapping with name, groups (and include); got {type(raw).__name__}")
+    raw.setdefault("name", path.stem)
+    try:
+        suite = Suite.model_validate(raw)
+    except ValidationError as e:
+        problems = "; ".join(f"{'.'.join(str(p) for p in err['loc']) or 'suite'}: {err['msg']}"
+                             for err in e.errors())
+        raise SuiteError(f"{path}: {problems}") from None
+    from xdio_bench.tasks import get_task
+
+    for i, group in enumerate(suite.groups):
+        for t in [] if group.tasks == "all" else group.tasks:
+            try:
+                get_task(t)
+            except ValueError as e:
+                raise SuiteError(f"{path}: groups.{i}.tasks: {e}") from None
+    groups = []
+    for inc in suite.include:
+        target = _suite_path(inc, path.parent) if inc.endswith((".yaml", ".yml")) else inc
+        groups += load_suite(target, (*_seen, path)).groups
+    return suite.model_copy(update={"groups": groups + suite.groups})
+
+
+def _seeds(spec: Union[int, list[int]]) -> list[int]:
+    return list(range(spec)) if isinstance(spec, int) else sorted(set(spec))
+
+
+def expand(suite: Suite, methods: list[str] | None = None, tasks: list[str] | None = None,
+           seeds: list[int] | None = None, overrides: dict[str, Any] | None = None) -> list[Unit]:
+    """The suite's runs, in order and without duplicates. ``methods`` replaces every new-methods
+    group's methods (reference groups are left out); ``tasks`` keeps only those tasks; ``seeds``
+    replaces every group's seeds; ``overrides`` (BCO) are laid over every group's."""
+    from xdio_bench.tasks import TASKS, get_task
+
+    keep = {get_task(t).name for t in tasks} if tasks else None
+    units: dict[tuple, Unit] = {}
+    for group in suite.groups:
+        if methods and not group.new_methods:
+            continue
+        names = list(TASKS) if group.tasks == "all" else [get_task(t).name for t in group.tasks]
+        bco = {**group.bco, **check_overrides(overrides or {})}
+        for method in methods or group.methods:
+            for setting in group.settings:
+                settings = settings_dict(setting, bco)
+                for task in names:
+                    if keep is not None and task not in keep:
+                        continue
+                    for seed in seeds if seeds is not None else _seeds(group.seeds):
+                        unit = make_unit(method, task, seed, settings, group.entry)
+                        units.setdefault(unit.key, unit)
+    return list(units.values())
+
+
+def grid(methods: list[str], tasks: list[str], seeds: list[int], setting: Setting,
+         overrides: dict[str, Any] | None = None) -> list[Unit]:
+    """An ad-hoc grid (``sweep --method … --task …`` without ``--suite``) as units."""
+    try:
+        group = Group(methods=methods, tasks=tasks, seeds=seeds, settings=[setting], bco=overrides or {})
+    except ValidationError as e:
+        raise SuiteError("; ".join(err["msg"] for err in e.errors())) from None
+    return expand(Suite(name="sweep", groups=[group]))
