@@ -411,4 +411,6 @@ def print_summary(results: dict, task_ids: list[str]) -> None:
 import xdio_bench.experiments.commands  # noqa: E402,F401
 
 if __name__ == "__main__":
-    app()
+    from xdio_bench.cli import app as _app  # the module's own copy, on which the experiment commands are
+
+    _app()

@@ -1,0 +1,232 @@
+"""Experiments as data (xdio_bench.experiments): suites, the run store, collect, the executors
+(in-process and Ray), and what survives killed workers, killed drivers and concurrent writers."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from xdio_bench.cli import app
+from xdio_bench.experiments.collect import collect
+from xdio_bench.experiments.executor import run_units
+from xdio_bench.experiments.store import RunStore, import_results
+from xdio_bench.experiments.suites import Setting, expand, grid, load_suite
+
+ROOT = Path(__file__).resolve().parents[1]
+BOARD = ROOT / "leaderboard" / "results"
+XDIO_BENCH = str(Path(sys.executable).parent / "xdio-bench")
+TINY = {"exploration_steps": 1000, "inverse_steps": 50, "policy_steps": 50, "eval_episodes": 2}
+runner = CliRunner()
+
+
+def _tiny_config(tmp_path: Path) -> str:
+    path = tmp_path / "tiny.yaml"
+    path.write_text("".join(f"{k}: {v}\n" for k, v in TINY.items()))
+    return str(path)
+
+
+def _stored(store: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(store)): p.read_bytes() for p in sorted(store.glob("runs/*/*/*/seed-*.json"))}
+
+
+def test_the_paper_suite_names_every_shipped_entry_with_its_method_and_settings():
+    """`paper` declares exactly the leaderboard's entries, each with the entry's method spec and
+    settings, on the tasks its runs cover and at least the seeds they hold."""
+    units = expand(load_suite("paper"))
+    entries = {u.entry for u in units}
+    assert entries == {p.stem for p in BOARD.glob("*.json")}
+    for path in BOARD.glob("*.json"):
+        shipped = json.loads(path.read_text())
+        mine = [u for u in units if u.entry == path.stem]
+        assert {(u.method, json.dumps(u.settings, sort_keys=True)) for u in mine} == \
+            {(shipped["method_spec"], json.dumps(shipped["config"]["settings"], sort_keys=True))}
+        held = {(r["task"].split("/")[1].removesuffix("-v0"), r["seed"]) for r in shipped["runs"]}
+        declared = {(u.task, u.seed) for u in mine}
+        assert held <= declared and {t for t, _ in held} == {t for t, _ in declared}, path.stem
+
+
+def test_method_replaces_a_suites_methods_and_leaves_out_its_reference_groups():
+    units = expand(load_suite("table1"), methods=["my_pkg.mod:Mine"])
+    assert {u.method for u in units} == {"my_pkg.mod:Mine"} and {u.entry for u in units} == {"my_pkg.mod.Mine"}
+    assert {u.task for u in units} == {"V-R2R", "V-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C"}
+    assert len(units) == 60  # 6 tasks x 10 seeds, once each though three groups name the arms
+    figures = expand(load_suite("figures"), methods=["mine"], tasks=["M-R2R"], seeds=[0])
+    assert sorted(u.entry for u in figures) == ["mine-k20", "mine-k5", "mine-m1", "mine-m2", "mine-m3"]
+
+
+def test_a_suite_may_say_all_tasks(tmp_path):
+    from xdio_bench.tasks import TASKS
+
+    path = tmp_path / "mine.yaml"
+    path.write_text("name: mine\ngroups:\n  - methods: [identity]\n    tasks: all\n    seeds: [3]\n")
+    assert [u.task for u in expand(load_suite(path))] == list(TASKS)
+
+
+def test_suites_lists_what_ships():
+    for args in (["suites"], ["sweep", "--suite", "list"]):
+        result = runner.invoke(app, args, env={"COLUMNS": "200"})
+        assert result.exit_code == 0 and "table1" in result.output and "figures" in result.output
+
+
+MALFORMED = {
+    "unknown suite": (None, "unknown suite 'no-such-suite'"),
+    "not YAML": ("groups: [\n", "not a readable YAML file"),
+    "not a mapping": ("- 1\n- 2\n", "a suite is a mapping"),
+    "unknown key": ("groups:\n  - methods: [identity]\n    colour: red\n", "groups.0.colour: Extra inputs"),
+    "no methods": ("groups:\n  - methods: []\n", "groups.0.methods"),
+    "bad seeds": ("groups:\n  - methods: [identity]\n    seeds: 0\n", "a seed count must be at least 1"),
+    "unknown task": ("groups:\n  - methods: [identity]\n    tasks: [V-R2X]\n", "unknown task 'V-R2X'"),
+    "unknown BCO setting": ("groups:\n  - methods: [identity]\n    bco: {epochs: 3}\n", "unknown BCO settings"),
+    "K out of range": ("groups:\n  - methods: [identity]\n    settings: [{num_demos: 500}]\n", "num_demos"),
+    "includes itself": ("include: [self.yaml]\ngroups: []\n", "includes itself"),
+}
+
+
+@pytest.mark.parametrize("case", list(MALFORMED))
+def test_a_malformed_suite_is_one_red_line_and_exit_2(tmp_path, case):
+    text, message = MALFORMED[case]
+    target = "no-such-suite"
+    if text is not None:
+        target = str(tmp_path / "self.yaml")
+        Path(target).write_text(text)
+    result = runner.invoke(app, ["sweep", "--suite", target, "--out-dir", str(tmp_path)], env={"COLUMNS": "400"})
+    assert result.exit_code == 2, result.output
+    assert message in result.output and "Traceback" not in result.output
+    assert result.output.strip().startswith("error:") and len(result.output.strip().splitlines()) == 1
+
+
+def test_a_store_that_is_a_file_and_a_missing_store_are_user_errors(tmp_path):
+    afile = tmp_path / "store"
+    afile.write_text("")
+    for args in (["sweep", "--method", "identity", "--task", "D-R2R", "--store", str(afile)],
+                 ["collect", str(afile), "--out", str(tmp_path / "o")],
+                 ["collect", str(tmp_path / "nothing"), "--out", str(tmp_path / "o")]):
+        result = runner.invoke(app, args, env={"COLUMNS": "400"})
+        assert result.exit_code == 2 and "Traceback" not in result.output, result.output
+        assert str(afile) in result.output or "nothing" in result.output
+
+
+def test_collect_rebuilds_an_entry_from_its_imported_runs_and_leaves_out_stale_ones(tmp_path):
+    """store-import a shipped entry, collect it back: the same runs, summary and configuration,
+    and it passes the leaderboard's validation; a run whose data changed since is listed and
+    left out, as `merge --drop-stale` did."""
+    from xdio_bench.leaderboard import validate
+
+    store, out = tmp_path / "store", tmp_path / "out"
+    result = runner.invoke(app, ["store-import", str(BOARD / "cca-k5.json"), "--store", str(store)])
+    assert result.exit_code == 0 and "10 run(s) stored" in result.output, result.output
+    assert "0 run(s) stored, 10 already there" in runner.invoke(
+        app, ["store-import", str(BOARD / "cca-k5.json"), "--store", str(store)]).output
+    result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures"], env={"COLUMNS": "400"})
+    assert result.exit_code == 0, result.output
+    assert "not in the store yet:" in result.output and "cca-k20 (10 runs)" in result.output
+    assert sorted(p.name for p in out.glob("*.json")) == ["cca-k5.json"]
+    built, shipped = validate(out / "cca-k5.json"), json.loads((BOARD / "cca-k5.json").read_text())
+    for key in ("method", "method_spec", "config", "summary", "dataset_hashes"):
+        assert built[key] == shipped[key], key
+    assert built["runs"] == sorted(shipped["runs"], key=lambda r: (r["task"], r["seed"]))
+
+    seed3 = next(store.glob("runs/cca/M-R2R/*/seed-3.json"))
+    record = json.loads(seed3.read_text())
+    record["run"]["dataset_hashes"][next(iter(record["run"]["dataset_hashes"]))] = "0" * 64
+    seed3.write_text(json.dumps(record))
+    result = runner.invoke(app, ["collect", str(store), "--out", str(out)], env={"COLUMNS": "400"})
+    assert result.exit_code == 0 and "left out 1 stale run(s)" in result.output and "M-R2R seed 3" in result.output
+    assert [r["seed"] for r in validate(out / "cca-k5.json")["runs"]] == [0, 1, 2, 4, 5, 6, 7, 8, 9]
+
+
+def test_sweep_stores_each_run_once_and_a_rerun_runs_nothing(tmp_path):
+    args = ["sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "2", "--config", _tiny_config(tmp_path),
+            "--out-dir", str(tmp_path)]
+    first = runner.invoke(app, args)
+    assert first.exit_code == 0, first.output
+    stored = _stored(tmp_path / "store")
+    assert len(stored) == 2
+    again = runner.invoke(app, args)
+    assert again.exit_code == 0 and "0 run(s) done, 2 already stored" in again.output
+    assert _stored(tmp_path / "store") == stored
+
+
+def test_two_sweeps_in_two_processes_share_one_store(tmp_path):
+    """Two OS processes sweep overlapping seeds (0-1 and 1-2) into one store at once: the store
+    holds the union, one file per run, and the built file has each seed once."""
+    common = [XDIO_BENCH, "sweep", "--method", "identity", "--task", "D-R2R", "--config", _tiny_config(tmp_path),
+              "--store", str(tmp_path / "store")]
+    procs = [subprocess.Popen([*common, "--seed-start", start, "--seeds", "2", "--out-dir", str(tmp_path / f"o{start}")],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) for start in ("0", "1")]
+    outputs = [p.communicate(timeout=300)[0] for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], outputs
+    assert sorted(_stored(tmp_path / "store")) == [f"runs/identity/D-R2R/{h}/seed-{s}.json"
+                                                  for h in [Path(next(iter(_stored(tmp_path / 'store')))).parts[3]]
+                                                  for s in (0, 1, 2)]
+    report = collect(RunStore(tmp_path / "store"), tmp_path / "all")
+    runs = json.loads(report.written["identity"].read_text())["runs"]
+    assert [r["seed"] for r in runs] == [0, 1, 2]
+
+
+def _units(seeds: list[int], method: str = "identity"):
+    return grid([method], ["D-R2R"], seeds, Setting(), TINY)
+
+
+def test_ray_with_two_workers_runs_a_grid_into_the_store(tmp_path):
+    """A local Ray (2 CPUs) runs two units, one task each; the driver stores both; the runs
+    are those the in-process executor produces (same per-episode returns)."""
+    store = RunStore(tmp_path / "ray")
+    seen: list[int] = []
+    report = run_units(_units([0, 1]), store, workers=2, on_done=lambda u, o, e: seen.append(u.seed))
+    assert report.ran == 2 and not report.errors and sorted(seen) == [0, 1]
+    local = RunStore(tmp_path / "local")
+    run_units(_units([1]), local)
+    ray_run, local_run = store.get(_units([1])[0]).run, local.get(_units([1])[0]).run
+    assert ray_run["inference"] == local_run["inference"]
+
+
+@pytest.mark.slow
+def test_ray_retries_a_run_whose_worker_is_killed(tmp_path, monkeypatch):
+    """kill -9 of the worker process mid-run (the method's first fit SIGKILLs its own process):
+    Ray retries the task on a new worker and the run completes and is stored."""
+    marker = tmp_path / "killed"
+    monkeypatch.setenv("XDIO_TEST_KILL_MARKER", str(marker))
+    store = RunStore(tmp_path / "store")
+    units = _units([0], method="kill_once:KillOnce")
+    report = run_units(units, store, workers=1)
+    assert marker.exists(), "the worker was never killed"
+    assert report.ran == 1 and not report.errors, report.errors
+    assert store.get(units[0]).run["status"] == "ok"
+
+
+@pytest.mark.slow
+def test_a_killed_driver_loses_no_finished_run_and_its_restart_duplicates_none(tmp_path):
+    """kill -9 of a Ray sweep's driver once it has stored a run; the restart keeps every stored
+    file byte for byte, runs only the rest, and the store ends with one file per run."""
+    store = tmp_path / "store"
+    args = [XDIO_BENCH, "sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "4",
+            "--config", _tiny_config(tmp_path), "--store", str(store), "--out-dir", str(tmp_path)]
+    driver = subprocess.Popen([*args, "--workers", "1"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              start_new_session=True)
+    deadline = time.time() + 240
+    while not _stored(store) and time.time() < deadline and driver.poll() is None:
+        time.sleep(0.2)
+    os.kill(driver.pid, signal.SIGKILL)
+    driver.wait()
+    before = _stored(store)
+    assert 1 <= len(before) < 4, f"{len(before)} runs stored before the kill"
+    time.sleep(2)  # Ray's reaper ends the dead driver's local cluster
+    restart = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    assert restart.returncode == 0, restart.stdout + restart.stderr
+    assert f"{4 - len(before)} run(s) done, {len(before)} already stored" in restart.stdout
+    after = _stored(store)
+    assert len(after) == 4 and all(after[k] == v for k, v in before.items())
+    assert [r["seed"] for r in json.loads((tmp_path / "identity.json").read_text())["runs"]] == [0, 1, 2, 3]
+    try:  # Ray's agents of the dead driver's cluster outlive it in its session: end them
+        os.killpg(driver.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
