@@ -230,3 +230,42 @@ def test_a_killed_driver_loses_no_finished_run_and_its_restart_duplicates_none(t
         os.killpg(driver.pid, signal.SIGKILL)
     except ProcessLookupError:
         pass
+
+
+def test_report_rebuilds_docs_results_md_byte_for_byte_from_the_shipped_entries():
+    """docs/results.md is what the entries give (intro + generated tables + analysis); the
+    entries are read through load_results here (the leaderboard test validates them fully)."""
+    from xdio_bench.experiments.report import load_board, results_doc
+
+    entries = load_board(BOARD, validate=False)
+    assert results_doc(entries, ROOT / "docs") == (ROOT / "docs" / "results.md").read_text()
+
+
+def test_report_paired_compares_two_entries_seed_by_seed():
+    result = runner.invoke(app, ["report", "paired", "xdio", "cyclegan", "--task", "M-R2R", "--board", str(BOARD)])
+    assert result.exit_code == 0, result.output
+    assert result.output == "M-R2R: xdio − cyclegan = +0.017 [-0.037, +0.059] (xdio better on 7/10 seeds)\n"
+    missing = runner.invoke(app, ["report", "paired", "xdio", "nope", "--task", "M-R2R", "--board", str(BOARD)],
+                            env={"COLUMNS": "300"})
+    assert missing.exit_code == 2 and "nope.json: no such leaderboard entry" in missing.output
+
+
+def test_report_without_its_prose_files_is_a_user_error(tmp_path):
+    result = runner.invoke(app, ["report", "--docs", str(tmp_path), "--board", str(BOARD)], env={"COLUMNS": "300"})
+    assert result.exit_code == 2 and "results_intro.md: no such file" in result.output
+
+
+@pytest.mark.slow
+def test_report_command_writes_results_md_and_the_figures(tmp_path):
+    """`xdio-bench report` (every entry validated) into a copy of docs/: the same results.md."""
+    import shutil
+
+    docs = tmp_path / "docs"
+    docs.mkdir()
+    for name in ("results_intro.md", "results_analysis.md"):
+        shutil.copy(ROOT / "docs" / name, docs / name)
+    result = runner.invoke(app, ["report", "--board", str(BOARD), "--docs", str(docs),
+                                 "--readme", str(tmp_path / "README.md")])
+    assert result.exit_code == 0, result.output
+    assert (docs / "results.md").read_bytes() == (ROOT / "docs" / "results.md").read_bytes()
+    assert sorted(p.name for p in (docs / "figures").glob("*.png")) == ["score_vs_num_demos.png", "score_vs_num_proxy.png"]

@@ -57,8 +57,13 @@ def build_results(name: str, runs: list[StoredRun]) -> dict[str, Any]:
     return results
 
 
-def group_runs(store: RunStore, units: list[Unit] | None) -> tuple[dict[str, list[StoredRun]], dict[str, int]]:
-    """Entry name -> its stored runs; and entry name -> how many of its units are not stored."""
+def group_runs(store: RunStore, units: list[Unit] | None, any_task: bool = False
+               ) -> tuple[dict[str, list[StoredRun]], dict[str, int]]:
+    """Entry name -> its stored runs; and entry name -> how many of its units are not stored.
+
+    An entry is (method spec, settings, the tasks of its units): it holds every stored run of
+    those, whatever the seed (``any_task``: on any task, as an ad-hoc sweep's file accumulates
+    the tasks of every sweep into it). Without units, each (method, settings) is an entry."""
     groups: dict[str, list[StoredRun]] = {}
     missing: dict[str, int] = {}
     if units is None:
@@ -73,22 +78,31 @@ def group_runs(store: RunStore, units: list[Unit] | None) -> tuple[dict[str, lis
                     raise CollectError(f"entry {name}: runs of {owners[name][0]} {owners[name][1]} and of "
                                        f"{owner[0]} {owner[1]} share a name; collect with --suite")
         return groups, missing
+    specs: dict[str, tuple[str, str, set[str]]] = {}
     for unit in units:
-        stored = store.get(unit)
-        if stored is None:
+        method, settings, tasks = specs.setdefault(unit.entry, (unit.method, unit.settings_json, set()))
+        if (method, settings) != (unit.method, unit.settings_json):
+            raise CollectError(f"entry {unit.entry}: both {method} {settings} and {unit.method} "
+                               f"{unit.settings_json}; give the suite's groups distinct entry names")
+        tasks.add(unit.task)
+        if not store.path(unit).exists():
             missing[unit.entry] = missing.get(unit.entry, 0) + 1
-        else:
-            groups.setdefault(unit.entry, []).append(stored)
+    for name, (method, settings, tasks) in specs.items():
+        for task in [None] if any_task else sorted(tasks):
+            groups.setdefault(name, []).extend(store.runs(method, json.loads(settings), task))
+        if not groups[name]:
+            del groups[name]
     return groups, missing
 
 
 def collect(store: RunStore, out_dir: Path, units: list[Unit] | None = None,
-            current_hashes: dict[str, str] | None = None) -> CollectReport:
-    """Write one results file per entry into ``out_dir`` from ``store`` (stale runs left out)."""
+            current_hashes: dict[str, str] | None = None, any_task: bool = False) -> CollectReport:
+    """Write one results file per entry into ``out_dir`` from ``store`` (stale runs left out);
+    entries as :func:`group_runs` makes them."""
     from xdio_bench.data.store import installed_hashes
 
     current = installed_hashes() if current_hashes is None else current_hashes
-    groups, missing = group_runs(store, units)
+    groups, missing = group_runs(store, units, any_task)
     report = CollectReport(missing=missing)
     for name, runs in sorted(groups.items()):
         fresh = [r for r in runs if not r.stale(current)]

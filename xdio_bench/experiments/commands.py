@@ -10,7 +10,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from xdio_bench.cli import METHOD_HELP, UserError, app, console, err_console, load_overrides, print_summary, user_errors
+from xdio_bench.cli import BOARD, METHOD_HELP, UserError, app, console, err_console, load_overrides, print_summary, user_errors
 
 SUITE_HELP = ("a shipped suite (table1, table2, figures, self-demo, upper-bound, paper, smoke) or a YAML "
               "file of one; --suite alone lists them")
@@ -77,8 +77,12 @@ def sweep(
     if suite is not None:
         if num_demos is not None or num_proxy is not None or alpha:
             raise UserError("--num-demos, --num-proxy and --alpha come from the suite; write a suite file to vary them")
-        units = S.expand(S.load_suite(suite), methods=method or None, tasks=task, seeds=seed_list,
-                         overrides=overrides)
+        chosen = S.load_suite(suite)
+        units = S.expand(chosen, methods=method or None, tasks=task, seeds=seed_list, overrides=overrides)
+        # The files are built from every stored run of the entries this sweep touches, on all
+        # of their tasks (a --task or --seeds subset must not shrink a results file).
+        touched = {u.entry for u in units}
+        entries = [u for u in S.expand(chosen, methods=method or None, overrides=overrides) if u.entry in touched]
     else:
         if not method:
             raise UserError("give --suite NAME (`--suite list` lists them) or --method")
@@ -87,6 +91,7 @@ def sweep(
         tasks = task or [t.name for t in available_tasks()]
         units = S.grid(method, tasks, seed_list or list(range(10)),
                        S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha), overrides)
+        entries = units
     if not units:
         raise UserError("the grid is empty (no group of the suite takes --method, or --task matches none)")
     for name in sorted({u.method for u in units}):
@@ -112,7 +117,7 @@ def sweep(
         report = run_units(units, run_store, workers=workers, address=address, on_start=started, on_done=done)
     if report.stale:
         err_console.print(f"{len(report.stale)} stored run(s) were built from datasets since rebuilt; rerun them")
-    built = collect(run_store, out_dir, units)
+    built = collect(run_store, out_dir, entries, any_task=suite is None)
     failed = 0
     for name, path in built.written.items():
         results = load_results(path)
@@ -129,8 +134,9 @@ def sweep(
 @user_errors
 def collect_results(store: Path = typer.Argument(..., help="the run store"),
                     out: Path = typer.Option(..., "--out", help="folder of the results files to build"),
-                    suite: Optional[str] = typer.Option(None, help="name the entries as this suite does, with "
-                                                        "exactly its runs (e.g. paper, into leaderboard/results)")) -> None:
+                    suite: Optional[str] = typer.Option(None, help="build this suite's entries (e.g. paper, "
+                                                        "into leaderboard/results): each holds every stored run of "
+                                                        "its method, settings and tasks")) -> None:
     """Build results files (one per entry) from a run store, leaving out and listing stale runs
     (built from datasets rebuilt since). Replaces `merge` and the part files."""
     from xdio_bench.experiments.collect import CollectError, collect
@@ -171,3 +177,63 @@ def store_import(files: list[Path] = typer.Argument(..., help="results files (e.
         raise UserError(str(e)) from None
     console.print(f"{added} run(s) stored, {kept} already there: {store}")
 
+
+
+report_app = typer.Typer(help="docs/results.md, its figures and the leaderboard table, from the entries.")
+app.add_typer(report_app, name="report")
+
+
+@report_app.callback(invoke_without_command=True)
+@user_errors
+def report(ctx: typer.Context,
+           board: Path = typer.Option(BOARD, help="leaderboard entries folder"),
+           docs: Path = typer.Option(Path("docs"), help="holds results_intro.md and results_analysis.md; "
+                                     "results.md and figures/ are written here"),
+           readme: Path = typer.Option(BOARD.parent / "README.md", help="the leaderboard table"),
+           figures: bool = typer.Option(True, help="redraw docs/figures/*.png"),
+           check: bool = typer.Option(False, help="write nothing; exit 1 if results.md or the leaderboard "
+                                      "table differ from what the entries give")) -> None:
+    """Rebuild docs/results.md (byte for byte from the entries), the K and M figures and
+    leaderboard/README.md, every entry checked as `submit` checks it."""
+    from xdio_bench.evaluation.results import ResultsError
+    from xdio_bench.experiments.report import load_board, results_doc, write_report
+    from xdio_bench.leaderboard import render_markdown
+
+    if ctx.invoked_subcommand is not None:
+        return
+    for name in ("results_intro.md", "results_analysis.md"):
+        if not (docs / name).is_file():
+            raise UserError(f"{docs / name}: no such file (--docs is the folder holding it)")
+    try:
+        if check:
+            entries = load_board(board)
+            stale = [str(p) for p, text in ((docs / "results.md", results_doc(entries, docs)),
+                                            (readme, render_markdown(entries)))
+                     if not p.exists() or p.read_text() != text]
+            if stale:
+                err_console.print(f"[red]out of date:[/] {', '.join(stale)} (run `xdio-bench report`)", highlight=False)
+                raise typer.Exit(1)
+            console.print("results.md and the leaderboard table are current")
+            return
+        written = write_report(board, docs, readme, figures)
+    except ResultsError as e:
+        raise UserError(str(e)) from None
+    console.print("written: " + ", ".join(str(p) for p in written), highlight=False)
+
+
+@report_app.command("paired")
+@user_errors
+def paired(a: str = typer.Argument(..., help="entry A (e.g. xdio)"), b: str = typer.Argument(..., help="entry B"),
+           task: str = typer.Option(..., help="task, e.g. M-R2R"),
+           board: Path = typer.Option(BOARD, help="leaderboard entries folder")) -> None:
+    """Paired seed-by-seed comparison of two entries on one task: the mean per-seed difference
+    A − B, its 95 % bootstrap interval (10 000 resamples of the seeds) and A's wins."""
+    from xdio_bench.evaluation.results import ResultsError
+    from xdio_bench.experiments.report import paired_difference, per_seed_scores
+
+    try:
+        d = paired_difference(per_seed_scores(board, a, task), per_seed_scores(board, b, task))
+    except ResultsError as e:
+        raise UserError(str(e)) from None
+    typer.echo(f"{task}: {a} − {b} = {d['mean']:+.3f} [{d['ci_low']:+.3f}, {d['ci_high']:+.3f}] "
+               f"({a} better on {d['wins']}/{d['n_seeds']} seeds)")

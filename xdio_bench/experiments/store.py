@@ -86,12 +86,16 @@ class RunStore:
         })
         return path
 
-    def runs(self) -> Iterator[StoredRun]:
-        """Every stored run (temp files of writes in progress start with '.' and are skipped)."""
+    def runs(self, method: str | None = None, settings: dict[str, Any] | None = None,
+             task: str | None = None) -> Iterator[StoredRun]:
+        """Every stored run, or those of one method spec / settings / task (read from their
+        folders only). Temp files of writes in progress start with '.' and are skipped."""
         base = self.root / "runs"
         if not base.is_dir():
             return
-        for path in sorted(base.glob("*/*/*/seed-*.json")):
+        pattern = "/".join((method_slug(method) if method else "*", task or "*",
+                            settings_hash(settings) if settings is not None else "*", "seed-*.json"))
+        for path in sorted(base.glob(pattern), key=lambda p: (p.parent, int(p.stem.split("-")[1]))):
             yield self._read(path)
 
     def todo(self, units: list[Unit], current_hashes: dict[str, str]) -> tuple[list[Unit], list[StoredRun]]:
