@@ -135,7 +135,7 @@ def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):
 
 
 def test_sweep_seed_start_runs_only_its_seeds(tmp_path):
-    """Two sweeps over disjoint seeds (as scripts/rerun_task.sh runs them side by side)."""
+    """Two sweeps over disjoint seeds (as parallel sweeps run them side by side)."""
     import json
 
     args = _tiny_sweep(tmp_path, "--method", "identity", "--seed-start", "3", "--seeds", "2")
