@@ -74,6 +74,8 @@ def sweep(
     seed_list = list(range(seed_start, seed_start + seeds)) if seeds is not None else None
     if seeds is not None and seeds < 1:
         raise UserError(f"--seeds must be at least 1, got {seeds}")
+    if suite is not None and seed_start and seeds is None:
+        raise UserError("--seed-start with --suite needs --seeds (how many from there)")
     if suite is not None:
         if num_demos is not None or num_proxy is not None or alpha:
             raise UserError("--num-demos, --num-proxy and --alpha come from the suite; write a suite file to vary them")
@@ -89,7 +91,7 @@ def sweep(
         from xdio_bench.cli import available_tasks
 
         tasks = task or [t.name for t in available_tasks()]
-        units = S.grid(method, tasks, seed_list or list(range(10)),
+        units = S.grid(method, tasks, seed_list or list(range(seed_start, seed_start + 10)),
                        S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha), overrides)
         entries = units
     if not units:

@@ -28,6 +28,10 @@ FORWARDED_VARS = ("XDIO_BENCH_DATA", "MUJOCO_GL")
 MAX_RETRIES = 3
 
 
+class ExecutorError(ValueError):
+    """The executor asked for cannot run here (Ray not installed)."""
+
+
 @dataclass
 class SweepReport:
     """What a sweep did: units asked for, run, skipped (stored), stale reruns, harness errors."""
@@ -146,8 +150,11 @@ def _run_on_ray(todo: list[Unit], finish: Callable[[Unit, Any, Any], None], work
                 address: str | None, max_retries: int) -> None:
     import logging
 
-    import ray
-    from ray.exceptions import RayError
+    try:
+        import ray
+        from ray.exceptions import RayError
+    except ImportError:
+        raise ExecutorError("--workers and --address run on Ray: pip install 'xdio-bench[ray]'") from None
 
     started = False
     if not ray.is_initialized():
