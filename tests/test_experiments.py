@@ -269,3 +269,21 @@ def test_report_command_writes_results_md_and_the_figures(tmp_path):
     assert result.exit_code == 0, result.output
     assert (docs / "results.md").read_bytes() == (ROOT / "docs" / "results.md").read_bytes()
     assert sorted(p.name for p in (docs / "figures").glob("*.png")) == ["score_vs_num_demos.png", "score_vs_num_proxy.png"]
+
+
+BAD_ARGS = {
+    "neither suite nor method": (["sweep", "--task", "V-R2R"], "give --suite NAME"),
+    "K out of range": (["sweep", "--method", "cca", "--task", "M-R2R", "--num-demos", "500"], "--num-demos:"),
+    "K with a suite": (["sweep", "--suite", "smoke", "--num-demos", "5"], "come from the suite"),
+    "seed start alone with a suite": (["sweep", "--suite", "smoke", "--seed-start", "3"], "needs --seeds"),
+    "unknown method": (["sweep", "--suite", "smoke", "--method", "no_such_pkg:M"], "cannot import module"),
+    "suite keeps no task": (["sweep", "--suite", "table2", "--task", "V-R2R"], "the grid is empty"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_ARGS))
+def test_bad_sweep_arguments_are_one_red_line_and_exit_2(tmp_path, case):
+    args, message = BAD_ARGS[case]
+    result = runner.invoke(app, [*args, "--out-dir", str(tmp_path)], env={"COLUMNS": "400"})
+    assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output, result.output
+    assert not (tmp_path / "store").exists()

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Optional
 
 import typer
+from pydantic import ValidationError
 from rich.table import Table
 
 from xdio_bench.cli import BOARD, METHOD_HELP, UserError, app, console, err_console, load_overrides, print_summary, user_errors
@@ -76,24 +77,21 @@ def sweep(
         raise UserError(f"--seeds must be at least 1, got {seeds}")
     if suite is not None and seed_start and seeds is None:
         raise UserError("--seed-start with --suite needs --seeds (how many from there)")
-    if suite is not None:
-        if num_demos is not None or num_proxy is not None or alpha:
-            raise UserError("--num-demos, --num-proxy and --alpha come from the suite; write a suite file to vary them")
-        chosen = S.load_suite(suite)
-        units = S.expand(chosen, methods=method or None, tasks=task, seeds=seed_list, overrides=overrides)
-        # The files are built from every stored run of the entries this sweep touches, on all
-        # of their tasks (a --task or --seeds subset must not shrink a results file).
-        touched = {u.entry for u in units}
-        entries = [u for u in S.expand(chosen, methods=method or None, overrides=overrides) if u.entry in touched]
-    else:
+    tasks = task
+    if suite is None:
         if not method:
             raise UserError("give --suite NAME (`--suite list` lists them) or --method")
         from xdio_bench.cli import available_tasks
 
         tasks = task or [t.name for t in available_tasks()]
-        units = S.grid(method, tasks, seed_list or list(range(seed_start, seed_start + 10)),
-                       S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha), overrides)
-        entries = units
+        seed_list = seed_list or list(range(seed_start, seed_start + 10))
+    try:
+        setting = S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha)
+    except ValidationError as e:
+        raise UserError("; ".join(f"--{str(err['loc'][0]).replace('_', '-')}: {err['msg']}"
+                                  for err in e.errors())) from None
+    chosen = S.plan(suite, method or None, tasks, seed_list, setting, overrides)
+    units = chosen.units
     if not units:
         raise UserError("the grid is empty (no group of the suite takes --method, or --task matches none)")
     for name in sorted({u.method for u in units}):
@@ -118,8 +116,8 @@ def sweep(
 
         report = run_units(units, run_store, workers=workers, address=address, on_start=started, on_done=done)
     if report.stale:
-        err_console.print(f"{len(report.stale)} stored run(s) were built from datasets since rebuilt; rerun them")
-    built = collect(run_store, out_dir, entries, any_task=suite is None)
+        err_console.print(f"{len(report.stale)} stored run(s) were built from datasets since rebuilt: ran them again")
+    built = collect(run_store, out_dir, chosen.entries, any_task=chosen.any_task)
     failed = 0
     for name, path in built.written.items():
         results = load_results(path)

@@ -255,3 +255,32 @@ def grid(methods: list[str], tasks: list[str], seeds: list[int], setting: Settin
     except ValidationError as e:
         raise SuiteError("; ".join(err["msg"] for err in e.errors())) from None
     return expand(Suite(name="sweep", groups=[group]))
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What a sweep runs (``units``) and which units name the results files it then builds
+    (``entries``: every unit of the entries it touches, whatever ``--task``/``--seeds`` chose;
+    ``any_task``: an ad-hoc grid's files gather the method's runs on every task)."""
+
+    units: list[Unit]
+    entries: list[Unit]
+    any_task: bool
+
+
+def plan(suite: str | Path | None, methods: list[str] | None, tasks: list[str] | None,
+         seeds: list[int] | None, setting: Setting, overrides: dict[str, Any]) -> Plan:
+    """A sweep's plan: a suite (narrowed by ``tasks`` / ``seeds``, its methods replaced by
+    ``methods``), or the ad-hoc grid methods × tasks × seeds at ``setting``."""
+    if suite is None:
+        if not methods or not tasks or not seeds:
+            raise SuiteError("an ad-hoc sweep needs methods, tasks and seeds")
+        units = grid(methods, tasks, seeds, setting, overrides)
+        return Plan(units, units, any_task=True)
+    if setting != Setting():
+        raise SuiteError("K, M and alpha come from the suite; write a suite file to vary them")
+    chosen = load_suite(suite)
+    units = expand(chosen, methods=methods, tasks=tasks, seeds=seeds, overrides=overrides)
+    touched = {u.entry for u in units}
+    entries = [u for u in expand(chosen, methods=methods, overrides=overrides) if u.entry in touched]
+    return Plan(units, entries, any_task=False)
