@@ -287,3 +287,13 @@ def test_bad_sweep_arguments_are_one_red_line_and_exit_2(tmp_path, case):
     result = runner.invoke(app, [*args, "--out-dir", str(tmp_path)], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output, result.output
     assert not (tmp_path / "store").exists()
+
+
+def test_an_unreadable_stored_run_is_named_in_one_line(tmp_path):
+    store = tmp_path / "store"
+    import_results([BOARD / "cca-k5.json"], RunStore(store))
+    victim = next(store.glob("runs/cca/M-R2R/*/seed-4.json"))
+    victim.write_text('{"format": "xdio-bench-run-v1", "key": ')  # a half-copied file
+    result = runner.invoke(app, ["collect", str(store), "--out", str(tmp_path / "o")], env={"COLUMNS": "400"})
+    assert result.exit_code == 2 and f"{victim}: not a readable stored run" in result.output, result.output
+    assert "Traceback" not in result.output
