@@ -297,3 +297,4 @@ def test_an_unreadable_stored_run_is_named_in_one_line(tmp_path):
     result = runner.invoke(app, ["collect", str(store), "--out", str(tmp_path / "o")], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and f"{victim}: not a readable stored run" in result.output, result.output
     assert "Traceback" not in result.output
+

@@ -159,8 +159,11 @@ def _run_on_ray(todo: list[Unit], finish: Callable[[Unit, Any, Any], None], work
     started = False
     if not ray.is_initialized():
         if address is not None:
-            ray.init(address=address, runtime_env=ray_runtime_env(local=False), logging_level=logging.WARNING,
-                     log_to_driver=False)
+            try:
+                ray.init(address=address, runtime_env=ray_runtime_env(local=False), logging_level=logging.WARNING,
+                         log_to_driver=False)
+            except (ConnectionError, ValueError, RuntimeError) as e:
+                raise ExecutorError(f"--address {address}: no Ray cluster there ({' '.join(str(e).split())})") from None
         else:
             ray.init(num_cpus=workers, include_dashboard=False, runtime_env=ray_runtime_env(local=True),
                      logging_level=logging.WARNING, log_to_driver=False)
