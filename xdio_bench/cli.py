@@ -307,6 +307,8 @@ def merge(parts: list[Path] = typer.Argument(..., help="results files of one met
     from xdio_bench.data.store import installed_hashes
     from xdio_bench.evaluation import results as results_io
 
+    err_console.print("[yellow]deprecated:[/] parallel sweeps share a run store (`sweep --store`); "
+                      "`collect` builds the results files from it (docs/sweeps.md)", highlight=False)
     try:
         merged = results_io.merge_results(parts, later_wins, installed_hashes() if drop_stale else None)
     except results_io.ResultsError as e:

@@ -165,7 +165,8 @@ def _run_on_ray(todo: list[Unit], finish: Callable[[Unit, Any, Any], None], work
             except (ConnectionError, ValueError, RuntimeError) as e:
                 raise ExecutorError(f"--address {address}: no Ray cluster there ({' '.join(str(e).split())})") from None
         else:
-            ray.init(num_cpus=workers, include_dashboard=False, runtime_env=ray_runtime_env(local=True),
+            # address="local": a new Ray of our own, even where `ray start` left a cluster running
+            ray.init(address="local", num_cpus=workers, include_dashboard=False, runtime_env=ray_runtime_env(local=True),
                      logging_level=logging.WARNING, log_to_driver=False)
         started = True
     try:
