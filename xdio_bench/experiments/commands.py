@@ -14,7 +14,7 @@ from rich.table import Table
 from xdio_bench.cli import BOARD, METHOD_HELP, UserError, app, console, err_console, load_overrides, print_summary, user_errors
 
 SUITE_HELP = ("a shipped suite (table1, table2, figures, self-demo, upper-bound, paper, smoke) or a YAML "
-              "file of one; --suite alone lists them")
+              "file of one; `--suite list` (or `xdio-bench suites`) lists them")
 
 
 def _print_suites() -> None:
