@@ -11,7 +11,9 @@ import typer
 from pydantic import ValidationError
 from rich.table import Table
 
-from xdio_bench.cli import BOARD, METHOD_HELP, UserError, app, console, err_console, load_overrides, print_summary, user_errors
+from xdio_bench.cli import BOARD as BOARD_ROOT, METHOD_HELP, UserError, app, console, err_console, load_overrides, print_summary, user_errors
+
+BOARD = BOARD_ROOT / "results"  # the entries' results files (leaderboard/results)
 
 SUITE_HELP = ("a shipped suite (table1, table2, figures, self-demo, upper-bound, paper, smoke) or a YAML "
               "file of one; `--suite list` (or `xdio-bench suites`) lists them")
@@ -189,15 +191,14 @@ def report(ctx: typer.Context,
            board: Path = typer.Option(BOARD, help="leaderboard entries folder"),
            docs: Path = typer.Option(Path("docs"), help="holds results_intro.md and results_analysis.md; "
                                      "results.md and figures/ are written here"),
-           readme: Path = typer.Option(BOARD.parent / "README.md", help="the leaderboard table"),
+           readme: Path = typer.Option(BOARD_ROOT / "README.md", help="the leaderboard table"),
            figures: bool = typer.Option(True, help="redraw docs/figures/*.png"),
            check: bool = typer.Option(False, help="write nothing; exit 1 if results.md or the leaderboard "
                                       "table differ from what the entries give")) -> None:
     """Rebuild docs/results.md (byte for byte from the entries), the K and M figures and
     leaderboard/README.md, every entry checked as `submit` checks it."""
     from xdio_bench.evaluation.results import ResultsError
-    from xdio_bench.experiments.report import load_board, results_doc, write_report
-    from xdio_bench.leaderboard import render_markdown
+    from xdio_bench.experiments.report import leaderboard_table, load_board, results_doc, write_report
 
     if ctx.invoked_subcommand is not None:
         return
@@ -208,7 +209,7 @@ def report(ctx: typer.Context,
         if check:
             entries = load_board(board)
             stale = [str(p) for p, text in ((docs / "results.md", results_doc(entries, docs)),
-                                            (readme, render_markdown(entries)))
+                                            (readme, leaderboard_table(board)))
                      if not p.exists() or p.read_text() != text]
             if stale:
                 err_console.print(f"[red]out of date:[/] {', '.join(stale)} (run `xdio-bench report`)", highlight=False)

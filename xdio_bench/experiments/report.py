@@ -28,13 +28,26 @@ Entries = dict[str, dict[str, Any]]
 
 
 def load_board(board: Path, validate: bool = True) -> Entries:
-    """Entry name -> results, for every ``*.json`` in ``board``: checked as ``submit`` checks
-    them (``validate``), or only read through ``load_results`` (format checked)."""
-    from xdio_bench.evaluation.results import load_results
-    from xdio_bench.leaderboard import validate as check
+    """Entry name -> results, for every ``*.json`` in ``board`` (``leaderboard/results``): checked
+    as ``submit`` checks them, with every summary the recomputed one (``validate``; an invalid
+    entry is an error), or only read through ``load_results`` (format checked)."""
+    from xdio_bench.evaluation.results import ResultsError, load_results
+    from xdio_bench.leaderboard import collect
 
-    load = check if validate else load_results
-    return {p.stem: load(p) for p in sorted(Path(board).glob("*.json"))}
+    if not validate:
+        return {p.stem: load_results(p) for p in sorted(Path(board).glob("*.json"))}
+    checked = collect(Path(board).parent)
+    if checked.invalid:
+        name, reason = sorted(checked.invalid.items())[0]
+        raise ResultsError(f"entry {name} is not valid: {reason}")
+    return {name: {**e.results, "summary": e.summary} for name, e in sorted(checked.entries.items())}
+
+
+def leaderboard_table(board: Path) -> str:
+    """leaderboard/README.md as the board renders it (``board``: ``leaderboard/results``)."""
+    from xdio_bench.leaderboard import collect, render_markdown
+
+    return render_markdown(collect(Path(board).parent))
 
 
 def _entry(entries: Entries, name: str) -> Optional[dict[str, Any]]:
@@ -212,7 +225,6 @@ def plot(entries: Entries, letter: str, full_value: int, xlabel: str, path: Path
 def write_report(board: Path, docs: Path, leaderboard_readme: Path | None, figures: bool = True) -> list[Path]:
     """Rewrite docs/results.md, the figures and the leaderboard table from the entries."""
     from xdio_bench._io import atomic_write_bytes
-    from xdio_bench.leaderboard import render_markdown
 
     entries = load_board(board)
     written = [Path(docs) / "results.md"]
@@ -222,7 +234,7 @@ def write_report(board: Path, docs: Path, leaderboard_readme: Path | None, figur
             if (p := plot(entries, letter, full, label, Path(docs) / "figures" / name)) is not None:
                 written.append(p)
     if leaderboard_readme is not None:
-        atomic_write_bytes(leaderboard_readme, render_markdown(entries).encode())
+        atomic_write_bytes(leaderboard_readme, leaderboard_table(board).encode())
         written.append(leaderboard_readme)
     return written
 
