@@ -56,8 +56,8 @@ def test_the_paper_suite_names_every_shipped_entry_with_its_method_and_settings(
 def test_method_replaces_a_suites_methods_and_leaves_out_its_reference_groups():
     units = expand(load_suite("table1"), methods=["my_pkg.mod:Mine"])
     assert {u.method for u in units} == {"my_pkg.mod:Mine"} and {u.entry for u in units} == {"my_pkg.mod.Mine"}
-    assert {u.task for u in units} == {"V-R2R", "V-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C"}
-    assert len(units) == 60  # 6 tasks x 10 seeds, once each though three groups name the arms
+    assert {u.task for u in units} == {"V-R2R", "V-R2W", "VC-R2R", "VC-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C"}
+    assert len(units) == 80  # 8 tasks x 10 seeds, once each though three groups name the arms
     figures = expand(load_suite("figures"), methods=["mine"], tasks=["M-R2R"], seeds=[0])
     assert sorted(u.entry for u in figures) == ["mine-k20", "mine-k5", "mine-m1", "mine-m2", "mine-m3"]
 
@@ -129,7 +129,7 @@ def test_collect_rebuilds_an_entry_from_its_imported_runs_and_leaves_out_stale_o
     assert result.exit_code == 0, result.output
     assert "not in the store yet:" in result.output and "cca-k20 (10 runs)" in result.output
     assert sorted(p.name for p in out.glob("*.json")) == ["cca-k5.json"]
-    built, shipped = validate(out / "cca-k5.json"), json.loads((BOARD / "cca-k5.json").read_text())
+    built, shipped = validate(out / "cca-k5.json").results, json.loads((BOARD / "cca-k5.json").read_text())
     for key in ("method", "method_spec", "config", "summary", "dataset_hashes"):
         assert built[key] == shipped[key], key
     assert built["runs"] == sorted(shipped["runs"], key=lambda r: (r["task"], r["seed"]))
@@ -140,7 +140,7 @@ def test_collect_rebuilds_an_entry_from_its_imported_runs_and_leaves_out_stale_o
     seed3.write_text(json.dumps(record))
     result = runner.invoke(app, ["collect", str(store), "--out", str(out)], env={"COLUMNS": "400"})
     assert result.exit_code == 0 and "left out 1 stale run(s)" in result.output and "M-R2R seed 3" in result.output
-    assert [r["seed"] for r in validate(out / "cca-k5.json")["runs"]] == [0, 1, 2, 4, 5, 6, 7, 8, 9]
+    assert [r["seed"] for r in validate(out / "cca-k5.json").results["runs"]] == [0, 1, 2, 4, 5, 6, 7, 8, 9]
 
 
 def test_sweep_stores_each_run_once_and_a_rerun_runs_nothing(tmp_path):
