@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import signal
@@ -298,3 +299,26 @@ def test_an_unreadable_stored_run_is_named_in_one_line(tmp_path):
     assert result.exit_code == 2 and f"{victim}: not a readable stored run" in result.output, result.output
     assert "Traceback" not in result.output
 
+
+
+@pytest.mark.parametrize("clash", ["other-configuration", "runs-the-store-lacks"])
+def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path, clash):
+    """A results file of the same name but another configuration (an `eval` into results/ beside
+    a sweep's entry), or holding runs the store lacks, is refused in one line and left as it was."""
+    store, out = tmp_path / "store", tmp_path / "out"
+    assert runner.invoke(app, ["store-import", str(BOARD / "cca-k5.json"), "--store", str(store)]).exit_code == 0
+    out.mkdir()
+    there = json.loads((BOARD / "cca-k5.json").read_text())
+    if clash == "other-configuration":
+        there["config"]["settings"]["num_demos"] = None  # `eval cca` at the protocol's K
+        expected = "holds results of another method or configuration"
+    else:
+        extra = copy.deepcopy(there["runs"][0])
+        extra["seed"] = 99
+        there["runs"].append(extra)
+        expected = "holds 1 run(s) the store lacks (xDIO/M-R2R-v0 seed 99"
+    before = json.dumps(there)
+    (out / "cca-k5.json").write_text(before)
+    result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures"], env={"COLUMNS": "400"})
+    assert result.exit_code == 2 and expected in result.output, result.output
+    assert (out / "cca-k5.json").read_text() == before

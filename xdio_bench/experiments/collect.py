@@ -110,6 +110,35 @@ def collect(store: RunStore, out_dir: Path, units: list[Unit] | None = None,
         if not fresh:
             continue
         path = Path(out_dir) / f"{name}.json"
-        atomic_write_json(path, build_results(name, fresh))
+        built = build_results(name, fresh)
+        if path.exists():
+            _check_replaceable(path, built)
+        atomic_write_json(path, built)
         report.written[name] = path
     return report
+
+
+def _check_replaceable(path: Path, built: dict[str, Any]) -> None:
+    """A results file is rewritten from the store only if it holds the same method, settings
+    and BCO configurations and no run the store lacks: otherwise the rewrite would lose runs
+    (an ``eval`` into ``results/`` beside a sweep's entry of the same name, say)."""
+    from xdio_bench.evaluation.results import ResultsError, load_results, normalise
+
+    try:
+        old = load_results(path)
+    except ResultsError as e:
+        raise CollectError(f"{path}: exists and is not a results file to rebuild ({e}); move it") from None
+    same = (old.get("method") == built["method"]
+            and normalise(old.get("config", {}).get("settings")) == normalise(built["config"]["settings"])
+            and all(normalise(old.get("config", {}).get("bco", {}).get(t, bco)) == normalise(bco)
+                    for t, bco in built["config"]["bco"].items()))
+    if not same:
+        raise CollectError(f"{path}: holds results of another method or configuration than the store's "
+                           f"entry {built['method']} {built['config']['settings']}; collect into another "
+                           "--out-dir, or move the file")
+    have = {(r["task"], r["seed"]) for r in built["runs"]}
+    lost = sorted((r["task"], r["seed"]) for r in old["runs"] if (r["task"], r["seed"]) not in have)
+    if lost:
+        task, seed = lost[0]
+        raise CollectError(f"{path}: holds {len(lost)} run(s) the store lacks ({task} seed {seed}, …); "
+                           f"`xdio-bench store-import {path}` them into the store first")

@@ -119,7 +119,12 @@ def sweep(
         report = run_units(units, run_store, workers=workers, address=address, on_start=started, on_done=done)
     if report.stale:
         err_console.print(f"{len(report.stale)} stored run(s) were built from datasets since rebuilt: ran them again")
-    built = collect(run_store, out_dir, chosen.entries, any_task=chosen.any_task)
+    from xdio_bench.experiments.collect import CollectError
+
+    try:
+        built = collect(run_store, out_dir, chosen.entries, any_task=chosen.any_task)
+    except CollectError as e:
+        raise UserError(f"{e} (every run is in the store {run_store.root})") from None
     failed = 0
     for name, path in built.written.items():
         results = load_results(path)
