@@ -100,6 +100,7 @@ def collect(store: RunStore, out_dir: Path, units: list[Unit] | None = None,
     """Write one results file per entry into ``out_dir`` from ``store`` (stale runs left out);
     entries as :func:`group_runs` makes them."""
     from xdio_bench.data.store import installed_hashes
+    from xdio_bench.tasks import get_task
 
     current = installed_hashes() if current_hashes is None else current_hashes
     groups, missing = group_runs(store, units, any_task)
@@ -112,16 +113,17 @@ def collect(store: RunStore, out_dir: Path, units: list[Unit] | None = None,
         path = Path(out_dir) / f"{name}.json"
         built = build_results(name, fresh)
         if path.exists():
-            _check_replaceable(path, built)
+            _check_replaceable(path, built, {(get_task(r.task).env_id, r.seed) for r in runs})
         atomic_write_json(path, built)
         report.written[name] = path
     return report
 
 
-def _check_replaceable(path: Path, built: dict[str, Any]) -> None:
+def _check_replaceable(path: Path, built: dict[str, Any], stored: set[tuple[str, int]]) -> None:
     """A results file is rewritten from the store only if it holds the same method, settings
-    and BCO configurations and no run the store lacks: otherwise the rewrite would lose runs
-    (an ``eval`` into ``results/`` beside a sweep's entry of the same name, say)."""
+    and BCO configurations and no run the store lacks (``stored``: the entry's stored (task id,
+    seed), stale ones included, which are left out on purpose): otherwise the rewrite would lose
+    runs (an ``eval`` into ``results/`` beside a sweep's entry of the same name, say)."""
     from xdio_bench.evaluation.results import ResultsError, load_results, normalise
 
     try:
@@ -136,8 +138,7 @@ def _check_replaceable(path: Path, built: dict[str, Any]) -> None:
         raise CollectError(f"{path}: holds results of another method or configuration than the store's "
                            f"entry {built['method']} {built['config']['settings']}; collect into another "
                            "--out-dir, or move the file")
-    have = {(r["task"], r["seed"]) for r in built["runs"]}
-    lost = sorted((r["task"], r["seed"]) for r in old["runs"] if (r["task"], r["seed"]) not in have)
+    lost = sorted((r["task"], r["seed"]) for r in old["runs"] if (r["task"], r["seed"]) not in stored)
     if lost:
         task, seed = lost[0]
         raise CollectError(f"{path}: holds {len(lost)} run(s) the store lacks ({task} seed {seed}, …); "
