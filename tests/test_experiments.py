@@ -169,8 +169,9 @@ def test_two_sweeps_in_two_processes_share_one_store(tmp_path):
                                                   for h in [Path(next(iter(_stored(tmp_path / 'store')))).parts[3]]
                                                   for s in (0, 1, 2)]
     report = collect(RunStore(tmp_path / "store"), tmp_path / "all")
-    runs = json.loads(report.written["identity"].read_text())["runs"]
-    assert [r["seed"] for r in runs] == [0, 1, 2]
+    (name, path), = report.written.items()  # identity-bco<hash>: the tiny config's budgets
+    assert name.startswith("identity-bco")
+    assert [r["seed"] for r in json.loads(path.read_text())["runs"]] == [0, 1, 2]
 
 
 def _units(seeds: list[int], method: str = "identity"):
@@ -322,3 +323,12 @@ def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path,
     result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures"], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and expected in result.output, result.output
     assert (out / "cca-k5.json").read_text() == before
+
+
+def test_an_entry_off_the_protocols_budgets_never_takes_the_methods_own_file_name():
+    from xdio_bench.experiments.suites import entry_suffix
+
+    assert entry_suffix({"num_demos": None, "overrides": {}}) == ""
+    tiny, other = entry_suffix({"overrides": {"policy_steps": 500}}), entry_suffix({"overrides": {"policy_steps": 600}})
+    assert tiny.startswith("-bco") and other.startswith("-bco") and tiny != other
+    assert entry_suffix({"num_demos": 5, "overrides": {"policy_steps": 500}}) == "-k5" + tiny

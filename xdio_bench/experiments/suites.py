@@ -111,10 +111,16 @@ def settings_hash(settings: dict[str, Any]) -> str:
 
 
 def entry_suffix(settings: dict[str, Any]) -> str:
-    """-k<K>, -m<M>, -alpha<N>: the file-name suffix ``sweep`` has always used."""
+    """-k<K>, -m<M>, -alpha<N>: the file-name suffix ``sweep`` has always used; BCO overrides add
+    -bco<hash>, so that an entry off the protocol's budgets never shares a file name with the
+    method's own (``eval``'s ``results/<method>.json``)."""
     pairs = (("k", settings.get("num_demos")), ("m", settings.get("num_proxy")),
              ("alpha", settings.get("alpha_iterations") or None))
-    return "".join(f"-{k}{v}" for k, v in pairs if v is not None)
+    suffix = "".join(f"-{k}{v}" for k, v in pairs if v is not None)
+    if settings.get("overrides"):
+        digest = hashlib.sha256(json.dumps(settings["overrides"], sort_keys=True).encode()).hexdigest()[:8]
+        suffix += f"-bco{digest}"
+    return suffix
 
 
 def method_slug(spec: str) -> str:
