@@ -140,13 +140,14 @@ def test_merge_drop_stale_leaves_out_the_runs_of_rebuilt_data(tmp_path):
 def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):
     args = _tiny_sweep(tmp_path, "--method", "identity", "--method", "random", "--seeds", "1")
     assert runner.invoke(app, args).exit_code == 0
-    first = (tmp_path / "identity.json").read_text()
+    # the tiny BCO budget names the entries <method>-bco<hash> (never the method's own file)
+    (identity,), (random,) = tmp_path.glob("identity-bco*.json"), tmp_path.glob("random-bco*.json")
+    first = identity.read_text()
     again = runner.invoke(app, args)
     assert again.exit_code == 0
     import json
 
-    assert json.loads((tmp_path / "identity.json").read_text())["runs"] == json.loads(first)["runs"]
-    assert (tmp_path / "random.json").exists()
+    assert json.loads(identity.read_text())["runs"] == json.loads(first)["runs"] and random.exists()
 
 
 def test_sweep_seed_start_runs_only_its_seeds(tmp_path):
@@ -155,7 +156,8 @@ def test_sweep_seed_start_runs_only_its_seeds(tmp_path):
 
     args = _tiny_sweep(tmp_path, "--method", "identity", "--seed-start", "3", "--seeds", "2")
     assert runner.invoke(app, args).exit_code == 0
-    assert sorted(r["seed"] for r in json.loads((tmp_path / "identity.json").read_text())["runs"]) == [3, 4]
+    (identity,) = tmp_path.glob("identity-bco*.json")
+    assert sorted(r["seed"] for r in json.loads(identity.read_text())["runs"]) == [3, 4]
 
 
 def _entry(name, method, means, oracle=False, **settings):

@@ -227,7 +227,8 @@ def test_a_killed_driver_loses_no_finished_run_and_its_restart_duplicates_none(t
     assert f"{4 - len(before)} run(s) done, {len(before)} already stored" in restart.stdout
     after = _stored(store)
     assert len(after) == 4 and all(after[k] == v for k, v in before.items())
-    assert [r["seed"] for r in json.loads((tmp_path / "identity.json").read_text())["runs"]] == [0, 1, 2, 3]
+    (entry,) = tmp_path.glob("identity-bco*.json")  # the tiny config's budgets name the entry
+    assert [r["seed"] for r in json.loads(entry.read_text())["runs"]] == [0, 1, 2, 3]
     try:  # Ray's agents of the dead driver's cluster outlive it in its session: end them
         os.killpg(driver.pid, signal.SIGKILL)
     except ProcessLookupError:
