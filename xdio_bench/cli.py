@@ -268,7 +268,7 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
 
     if out.exists():
         results = results_io.load_results(out)
-        if results["method"] != entry.name or results_io.normalise(results["config"].get("settings")) != settings:
+        if results_io.setting_of(results) != (entry.name, settings):
             raise UserError(f"{out} holds results of another configuration ({results['method']}, "
                             f"{results['config'].get('settings')}); pass another --out or delete it")
         results["config"]["settings"] = settings

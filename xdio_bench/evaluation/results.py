@@ -38,6 +38,12 @@ def normalise(obj: Any) -> Any:
     return json.loads(json.dumps(obj))
 
 
+def setting_of(results: dict[str, Any]) -> tuple[Any, Any]:
+    """(method, settings in JSON form) of a results file: two files (or a file and a run about
+    to be added) hold the same entry exactly when these are equal."""
+    return results.get("method"), normalise(results.get("config", {}).get("settings"))
+
+
 def safe_name(name: str) -> str:
     """A file-name slug of a method name (``pkg.mod:Cls``, ``a/b``): lower-case letters, digits,
     ``.``, ``_`` and ``-`` only, never a path."""
@@ -113,8 +119,7 @@ def add_run(results: dict[str, Any], run: RunResult | None, path: Path) -> None:
     with lock_for(path):
         if Path(path).exists():
             on_disk = load_results(path)
-            if (on_disk.get("method"), normalise(on_disk["config"].get("settings"))) != \
-                    (results["method"], normalise(results["config"].get("settings"))):
+            if setting_of(on_disk) != setting_of(results):
                 raise ResultsError(f"{path}: now holds results of another configuration "
                                    f"({on_disk.get('method')}); not overwritten")
             ours = {(r["task"], r["seed"]) for r in results["runs"]}

@@ -124,14 +124,13 @@ def _check_replaceable(path: Path, built: dict[str, Any], stored: set[tuple[str,
     and BCO configurations and no run the store lacks (``stored``: the entry's stored (task id,
     seed), stale ones included, which are left out on purpose): otherwise the rewrite would lose
     runs (an ``eval`` into ``results/`` beside a sweep's entry of the same name, say)."""
-    from xdio_bench.evaluation.results import ResultsError, load_results, normalise
+    from xdio_bench.evaluation.results import ResultsError, load_results, normalise, setting_of
 
     try:
         old = load_results(path)
     except ResultsError as e:
         raise CollectError(f"{path}: exists and is not a results file to rebuild ({e}); move it") from None
-    same = (old.get("method") == built["method"]
-            and normalise(old.get("config", {}).get("settings")) == normalise(built["config"]["settings"])
+    same = (setting_of(old) == setting_of(built)
             and all(normalise(old.get("config", {}).get("bco", {}).get(t, bco)) == normalise(bco)
                     for t, bco in built["config"]["bco"].items()))
     if not same:

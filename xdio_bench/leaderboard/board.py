@@ -157,8 +157,8 @@ def headroom(board: Board) -> dict[str, dict[str, Any]]:
         return out
 
     everyone = board.entries
-    floor, ceiling, self_demo = means("random", everyone), means(CEILING_REFERENCE, everyone), means("self-demo", everyone)
     free = {m: means(m, everyone) for m in (*NO_LEARNING_REFERENCES, "random")}
+    floor, ceiling, self_demo = free["random"], means(CEILING_REFERENCE, everyone), means("self-demo", everyone)
     rows = {}
     for task in task_ids():
         scored = {m: v[task] for m, v in free.items() if task in v}
