@@ -351,6 +351,45 @@ def render_run(
                       f"{r.seconds:.1f} s: {r.files['mp4']}, .gif, -paths.png", highlight=False)
 
 
+@app.command("diagnose")
+@user_errors
+def diagnose(
+    task: str = typer.Argument(..., help="task, e.g. V-R2R"),
+    seed: int = typer.Option(0, help="the seed of the data draw, the inverse model and BC"),
+    distortion: Optional[list[str]] = typer.Option(None, "--distortion", help="as-is, single-demo, tempo-F, "
+                                                    "noise-F (repeatable; default: the standard nine)"),
+    split: Optional[list[str]] = typer.Option(None, "--split", help="inference split (repeatable; default: all)"),
+    alpha: int = typer.Option(0, help="BCO(alpha) iterations of the imitation step"),
+    out: Path = typer.Option(Path("tolerance"), help="writes OUT/<task>[-alphaN].json"),
+) -> None:
+    """A task's tolerance profile: self-demo through BCO under controlled distortions (tempo,
+    state noise, a single demo), so you see how exact a map must be here (docs/tolerance.md)."""
+    from dataclasses import replace
+
+    from xdio_bench._io import atomic_write_json
+    from xdio_bench.evaluation.bco import default_config
+    from xdio_bench.evaluation.diagnose import DISTORTIONS, check_distortion, profile_rows, tolerance_profile
+    from xdio_bench.evaluation.results import provenance
+    from xdio_bench.tasks import get_task
+
+    the_task = get_task(task)
+    names = [check_distortion(d) for d in (distortion or DISTORTIONS)]
+    config = replace(default_config(the_task.domain("agent").family), alpha_iterations=alpha)
+    target = out / f"{the_task.name}{f'-alpha{alpha}' if alpha else ''}.json"
+    profile = tolerance_profile(the_task, seed=seed, distortions=names, splits=split, config=config,
+                                on_done=lambda d, s: err_console.print(f"{d} {s} done", highlight=False))
+    profile["provenance"] = provenance()
+    atomic_write_json(target, profile, strict=True)
+    view = Table(title=f"{the_task.env_id}: self-demo under distortion (seed {seed}, "
+                       f"{', '.join(profile['splits'])})")
+    for col in ("distortion", "score", "success", "progress"):
+        view.add_column(col)
+    for row in profile_rows(profile):
+        view.add_row(row["distortion"], f"{row['score']:.3f}", f"{row['success_rate']:.0%}", f"{row['progress']:.0%}")
+    console.print(view)
+    console.print(f"profile: {target}", highlight=False)
+
+
 @app.command("merge")
 @user_errors
 def merge(parts: list[Path] = typer.Argument(..., help="results files of one method and settings"),
@@ -504,7 +543,7 @@ def available_tasks() -> list:
 
 def print_summary(results: dict, task_ids: list[str]) -> None:
     view = Table(title=f"{results['method']}: normalised score (1 = expert, 0 = random)")
-    for col in ("task", "seeds", "score mean ± std", "IQM [95% CI]", "success", "map error"):
+    for col in ("task", "seeds", "score mean ± std", "IQM [95% CI]", "success", "progress", "map error"):
         view.add_column(col)
     for task_id in task_ids:
         row = results["summary"].get(task_id)
@@ -512,12 +551,13 @@ def print_summary(results: dict, task_ids: list[str]) -> None:
             continue
         if "mean" not in row:
             reasons = {r["error"] for r in results["runs"] if r["task"] == task_id and r["error"]}
-            view.add_row(task_id.split("/")[1], "0", "—", "—", "—", "; ".join(sorted(reasons))[:60])
+            view.add_row(task_id.split("/")[1], "0", "—", "—", "—", "—", "; ".join(sorted(reasons))[:60])
             continue
         error = f"{100 * row['map_error']:.2f} cm" if row.get("map_error") is not None else "—"
         view.add_row(task_id.split("/")[1], str(row["n_seeds"]), f"{row['mean']:.3f} ± {row['std']:.3f}",
                      f"{row['iqm']:.3f} [{row['iqm_ci_low']:.3f}, {row['iqm_ci_high']:.3f}]",
-                     f"{row['success_rate']:.0%}", error)
+                     f"{row['success_rate']:.0%}",
+                     f"{row['progress']:.0%}" if row.get("progress") is not None else "—", error)
     console.print(view)
 
 

@@ -118,14 +118,25 @@ _BASE_ANGLE_WINDOW_TOP = 2.95
 
 
 class GroundTruthMap:
-    """The ceiling of a viewpoint or dynamics task: the exact kinematic map, from the expert
-    domain's observation back to the joint state of the arm behind it (``joint_states``), then
-    forward to how the agent domain observes that joint state (``observe_joints``).
+    """The ceiling of an arm task: the map a correct method would find, computed from both
+    domains' physics.
 
-    Privileged: it reads both domains' physics, which no method may; its entry is shown apart
-    from the ranked ones, as the best a state map can do under the protocol. It applies where
-    both domains are the same arm seen or driven differently (V-R2R, V-R2W, VC-R2R, VC-R2W,
-    D-R2R); on other tasks it is not applicable."""
+    * The same arm seen or driven differently (V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R): the exact
+      kinematic map, from the expert domain's observation back to the joint state behind it
+      (``joint_states``), then forward to how the agent domain observes it (``observe_joints``).
+    * Two arms of one reach (M-R2R: 3 links -> 2): the fingertip-preserving map. The expert's
+      fingertip, by forward kinematics, is reached by the 2-link agent by inverse kinematics
+      (:func:`two_link_inverse_kinematics`), on the elbow side the agent's own proxy demos use;
+      velocities follow the fingertip's velocity through the agent's Jacobian (damped near the
+      straight arm, where it is singular: every episode starts there).
+
+    * Two legged bodies (M-A2A, M-A2C): no exact map exists (a gait is not a function of the
+      other body's state), so the ceiling is the best per-state regression we know: an MLP
+      fitted on *hidden* time-aligned pairs of every inference task
+      (:func:`time_aligned_regression`).
+
+    Privileged: it reads both domains' physics or hidden data, which no method may; its entry is
+    shown apart from the ranked ones, as the best a state map can do under the protocol."""
 
     name = "ground-truth"
     privileged = True
@@ -135,16 +146,115 @@ class GroundTruthMap:
 
         task = get_task(problem.task)
         expert, agent = task.domain("expert").make(), task.domain("agent").make()
-        same_arm = (all(hasattr(env, "joint_states") for env in (expert, agent))
-                    and expert.n_links == agent.n_links
+        if task.domain("agent").family == "locomotion":
+            return time_aligned_regression(task, problem, seed)
+        if not all(hasattr(env, "joint_states") for env in (expert, agent)):
+            raise MethodError(f"{self.name}: {problem.task}'s domains are not arms (no exact map)")
+        same_arm = (expert.n_links == agent.n_links
                     and np.allclose(expert.link_lengths, agent.link_lengths))
-        if not same_arm:
-            raise MethodError(f"{self.name}: {problem.task}'s domains are not one arm (no exact map)")
+        if not same_arm and agent.n_links != 2:
+            raise MethodError(f"{self.name}: {problem.task}'s agent arm has {agent.n_links} links; "
+                              "the inverse-kinematics map is for 2-link agents")
+
+        if same_arm:
+            def to_agent_joints(body_states: np.ndarray) -> np.ndarray:
+                return expert.joint_states(body_states)
+        else:
+            # The elbow side: the sign of theta2 in most of the agent's own proxy states.
+            theta2 = np.concatenate([t[:, 1] for ts in problem.agent_proxy.values() for t in ts])
+            elbow = 1.0 if np.mean(theta2 > 0) >= 0.5 else -1.0
+
+            def to_agent_joints(body_states: np.ndarray) -> np.ndarray:
+                joints = expert.joint_states(body_states)
+                n = expert.n_links
+                tip, tip_velocity = arm_fingertip_motion(joints[:, :n], joints[:, n:], expert.link_lengths)
+                return two_link_inverse_kinematics(tip, tip_velocity, agent.link_lengths, elbow)
 
         def ground_truth(body_states: np.ndarray) -> np.ndarray:
-            joints = expert.joint_states(body_states)
+            joints = to_agent_joints(body_states)
             top = _BASE_ANGLE_WINDOW_TOP
             joints[:, 0] = top - (top - joints[:, 0]) % (2 * np.pi)
             return agent.observe_joints(joints)
 
         return ground_truth
+
+
+def arm_fingertip_motion(angles: np.ndarray, velocities: np.ndarray,
+                         lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Fingertip position and velocity (n, 2) each of a planar arm at joint ``angles`` (n, k)
+    moving with joint ``velocities`` (n, k): forward kinematics and its Jacobian."""
+    absolute = np.cumsum(angles, axis=1)           # each link's angle in the world
+    absolute_rate = np.cumsum(velocities, axis=1)
+    cos, sin = np.cos(absolute) * lengths, np.sin(absolute) * lengths
+    tip = np.stack([cos.sum(1), sin.sum(1)], axis=1)
+    tip_velocity = np.stack([-(sin * absolute_rate).sum(1), (cos * absolute_rate).sum(1)], axis=1)
+    return tip, tip_velocity
+
+
+# Reach kept inside (1 - margin) of the arm's full length, and the damping of the inverse
+# Jacobian: a straight arm (every start) has a singular Jacobian, where the exact inverse would
+# turn a small fingertip velocity into an unbounded joint velocity.
+_IK_REACH_MARGIN = 1e-3
+_IK_DAMPING = 1e-2
+
+
+def two_link_inverse_kinematics(tip: np.ndarray, tip_velocity: np.ndarray, lengths: np.ndarray,
+                                elbow: float) -> np.ndarray:
+    """Joint angles and velocities (n, 4) of a 2-link arm whose fingertip is at ``tip`` (n, 2)
+    moving with ``tip_velocity`` (n, 2); ``elbow`` (+1 or -1) is the sign of theta2. Points out
+    of reach are pulled onto the reachable annulus."""
+    l1, l2 = float(lengths[0]), float(lengths[1])
+    radius = np.linalg.norm(tip, axis=1)
+    radius = np.clip(radius, abs(l1 - l2) + _IK_REACH_MARGIN, (l1 + l2) * (1 - _IK_REACH_MARGIN))
+    cos2 = np.clip((radius**2 - l1**2 - l2**2) / (2 * l1 * l2), -1.0, 1.0)
+    theta2 = elbow * np.arccos(cos2)
+    theta1 = np.arctan2(tip[:, 1], tip[:, 0]) - np.arctan2(l2 * np.sin(theta2), l1 + l2 * np.cos(theta2))
+    a1, a12 = theta1, theta1 + theta2
+    jacobian = np.empty((len(tip), 2, 2))
+    jacobian[:, 0, 0] = -l1 * np.sin(a1) - l2 * np.sin(a12)
+    jacobian[:, 0, 1] = -l2 * np.sin(a12)
+    jacobian[:, 1, 0] = l1 * np.cos(a1) + l2 * np.cos(a12)
+    jacobian[:, 1, 1] = l2 * np.cos(a12)
+    # Damped least squares: J^T (J J^T + λ² I)^-1 v.
+    gram = jacobian @ jacobian.transpose(0, 2, 1) + _IK_DAMPING**2 * np.eye(2)
+    rates = np.einsum("nji,nj->ni", jacobian, np.linalg.solve(gram, tip_velocity[:, :, None])[:, :, 0])
+    return np.stack([theta1, theta2, rates[:, 0], rates[:, 1]], axis=1)
+
+
+# The regression of the legged ceiling: the locomotion BCO's network size and budget.
+_ALIGNED_HIDDEN = (256, 256)
+_ALIGNED_STEPS = 20_000
+_ALIGNED_SALT = 0xA11
+
+
+def time_aligned_pairs(expert: np.ndarray, agent: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pair every state of ``agent`` (T_A + 1, d_A) with ``expert`` (T_E + 1, d_E) interpolated at
+    the same fraction of its episode: the correspondence "same progress through the demo"."""
+    at = np.linspace(0.0, len(expert) - 1, len(agent))
+    grid = np.arange(len(expert))
+    matched = np.stack([np.interp(at, grid, expert[:, j]) for j in range(expert.shape[1])], axis=1)
+    return matched, agent
+
+
+def time_aligned_regression(task, problem: AlignmentProblem, seed: int) -> StateMap:
+    """The legs' ceiling map: body state of the expert -> body state of the agent, an MLP fitted
+    on demo i of each domain's *hidden* inference datasets paired at the same normalised time
+    (privileged: no method sees the agent's inference data or a pairing)."""
+    from xdio_bench.data.store import load_trajectories
+    from xdio_bench.evaluation.bco import fit_regression
+
+    e_body, a_body = problem.expert_structure.body, problem.agent_structure.body
+    xs, ys = [], []
+    for split in task.inference_splits:
+        domain_task = task.domain_task(split)
+        expert = load_trajectories(task.expert, domain_task).states
+        agent = load_trajectories(task.agent, domain_task).states
+        for e, a in zip(expert, agent):
+            x, y = time_aligned_pairs(np.asarray(e[:, e_body], np.float64), np.asarray(a[:, a_body], np.float64))
+            xs.append(x)
+            ys.append(y)
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    mean, std = y.mean(0), np.maximum(y.std(0), 1e-6)
+    rng = np.random.default_rng([seed, _ALIGNED_SALT])
+    model = fit_regression(x, (y - mean) / std, _ALIGNED_HIDDEN, _ALIGNED_STEPS, 1e-3, 256, rng)
+    return lambda body_states: model.numpy_forward(body_states) * std + mean

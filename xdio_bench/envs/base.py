@@ -18,6 +18,14 @@ from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 ASSETS = Path(__file__).parent / "assets"
 
 
+def closed_fraction(start: float, end: float, radius: float) -> float:
+    """The fraction of the way from ``start`` to within ``radius`` of a goal closed at distance
+    ``end``, clipped to [0, 1]: the graded measure of a reach (an arm's or a body's)."""
+    if end < radius or start <= radius:
+        return 1.0
+    return float(min(max((start - end) / (start - radius), 0.0), 1.0))
+
+
 @dataclass(frozen=True)
 class StateStructure:
     """Layout of a domain's state vector: body dimensions first, then the 2 goal dimensions.

@@ -44,7 +44,7 @@ from typing import Any, Literal, Sequence
 import numpy as np
 from gymnasium import spaces
 
-from xdio_bench.envs.base import StateStructure, XDIOMujocoEnv
+from xdio_bench.envs.base import StateStructure, XDIOMujocoEnv, closed_fraction
 
 # The distance from the torso to a leg's hip in the gymnasium ant: |(0.2, 0.2)|.
 _ANT_HIP_OFFSET = 0.2 * math.sqrt(2.0)
@@ -122,6 +122,14 @@ class LocomotionEnv(XDIOMujocoEnv):
 
     def _fallen_states(self, states: np.ndarray) -> np.ndarray:
         return np.zeros(len(states), dtype=bool)
+
+    def episode_progress(self, states: np.ndarray) -> float:
+        """The graded measure of a recorded episode (states ``(T + 1, dim)``), in [0, 1]: the
+        fraction of the start's distance to the goal radius closed by the last state (a fall
+        counts where the torso came down). A walk that stalls 1 m short scores about 0.15 but
+        closes 0.78 of the way: partial imitation the score hides."""
+        distance = self._distances(np.asarray(states, dtype=np.float64)[[0, -1]])
+        return closed_fraction(float(distance[0]), float(distance[1]), self.goal_radius)
 
     def rewards_from_states(self, states: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, bool, bool]:
         """Per-step rewards, ``terminated`` and ``truncated`` of a recorded episode, recomputed from
@@ -338,6 +346,22 @@ class AntEnv(LocomotionEnv):
         up = 1.0 - 2.0 * (states[:, 4] ** 2 + states[:, 5] ** 2)
         return (z < low) | (z > high) | (up < 0.0)
 
+    def rotate_states(self, states: np.ndarray, angle: float) -> np.ndarray:
+        """Rows of full states turned by ``angle`` (rad) about the goal, the arena's symmetry:
+        torso position, heading and world-frame linear velocity turn; the joints and the
+        body-frame angular velocity do not."""
+        out = np.array(np.atleast_2d(states), dtype=np.float64)
+        c, s = np.cos(angle), np.sin(angle)
+        turn = np.array([[c, s], [-s, c]])
+        nq = self.model.nq
+        out[:, :2] = (out[:, :2] - self.goal) @ turn + self.goal
+        out[:, nq : nq + 2] = out[:, nq : nq + 2] @ turn
+        w, x, y, z = out[:, 3].copy(), out[:, 4].copy(), out[:, 5].copy(), out[:, 6].copy()
+        hw, hz = np.cos(angle / 2.0), np.sin(angle / 2.0)  # yaw quaternion (hw, 0, 0, hz) times q
+        out[:, 3], out[:, 4] = hw * w - hz * z, hw * x - hz * y
+        out[:, 5], out[:, 6] = hw * y + hz * x, hw * z + hz * w
+        return out
+
     def _get_obs(self) -> np.ndarray:
         return np.concatenate([self.data.qpos, self.data.qvel, self.goal])
 
@@ -416,6 +440,12 @@ class HalfCheetahEnv(LocomotionEnv):
 
     def _distances(self, states: np.ndarray) -> np.ndarray:
         return np.abs(states[:, 0])
+
+    def rotate_states(self, states: np.ndarray, angle: float) -> np.ndarray:
+        """The arena's symmetry leaves the cheetah's state as it is: the state is measured
+        along the track, wherever in the world the track lies (the class docstring)."""
+        del angle
+        return np.array(np.atleast_2d(states), dtype=np.float64)
 
     def _get_obs(self) -> np.ndarray:
         return np.concatenate([self.data.qpos, self.data.qvel, self.goal])

@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from xdio_bench.envs.base import StateStructure, XDIOMujocoEnv
+from xdio_bench.envs.base import StateStructure, XDIOMujocoEnv, closed_fraction
 
 DEFAULT_CAMERA_CONFIG = {"trackbodyid": 0, "distance": 1.2, "elevation": -90.0, "azimuth": 90.0}
 
@@ -209,6 +209,33 @@ class ReacherEnv(XDIOMujocoEnv):
             reached[-1] |= terminated
             rewards = np.where(reached, self.vertex_reward, self.step_reward)
         return rewards, terminated, (not terminated) and len(actions) >= self.max_episode_steps
+
+    def rotate_states(self, states: np.ndarray, angle: float) -> np.ndarray:
+        """Rows of full states turned by ``angle`` (rad) about the arm's base: the arena's
+        symmetry (θ1 is invariant, so a turned trajectory is one the arm can perform)."""
+        out = np.array(np.atleast_2d(states), dtype=np.float64)
+        out[:, 0] += angle
+        g = self.state_structure.goal
+        c, s = np.cos(angle), np.sin(angle)
+        out[:, g] = out[:, g] @ np.array([[c, s], [-s, c]])
+        return out
+
+    def episode_progress(self, states: np.ndarray) -> float:
+        """The graded measure of a recorded episode (states ``(T + 1, dim)``), in [0, 1]: for a
+        reach, the fraction of the start's fingertip distance to the goal closed by the last
+        state (1 inside ``goal_radius``); for a trace, the fraction of the letter's vertices
+        reached. It shows partial imitation that a success rate rounds to 0."""
+        states = np.asarray(states, dtype=np.float64)
+        s = self.state_structure
+        tips = self.task_space_position(states[[0, -1]][:, s.body])
+        if self.reward_type == "trace":
+            # The goal dims move on to the next vertex on the step that reaches one.
+            moved = int(np.any(states[1:, s.goal] != states[:-1, s.goal], axis=1).sum())
+            last = np.linalg.norm(tips[1] - states[-1, s.goal]) < self.goal_radius
+            return min(moved + int(last and moved == len(self.goals) - 1), len(self.goals)) / len(self.goals)
+        goal = states[0, s.goal]
+        start, end = (float(np.linalg.norm(tip - goal)) for tip in tips)
+        return closed_fraction(start, end, self.goal_radius)
 
     def _get_obs(self) -> np.ndarray:
         n = self.n_links

@@ -140,6 +140,7 @@ class RunResult:
     inference: dict[str, dict[str, Any]] = field(default_factory=dict)
     score: float | None = None
     success_rate: float | None = None
+    progress: float | None = None  # the graded measure: mean fraction of the way closed (env.episode_progress)
     map_error: float | None = None
     fit_seconds: float | None = None
     total_seconds: float | None = None
@@ -183,6 +184,7 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
                 if err is not None:
                     errors.append(err)
             episodes = evaluate_policy(env, imitation.policy, config.eval_episodes, seed)
+            progress = [env.unwrapped.episode_progress(e.states) for e in episodes]
             env.close()
             ref = references[split]
             returns = [e.episode_return for e in episodes]
@@ -196,11 +198,14 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
                 "success_rate": float(np.mean([e.success for e in episodes])),
                 "score": normalised_score(float(np.mean(returns)), ref["random"]["mean_return"],
                                           ref["expert"]["mean_return"]),
+                "progress": progress,
+                "mean_progress": float(np.mean(progress)),
             }
             if on_inference_done:
                 on_inference_done(split)
         result.score = float(np.mean([r["score"] for r in result.inference.values()]))
         result.success_rate = float(np.mean([r["success_rate"] for r in result.inference.values()]))
+        result.progress = float(np.mean([r["mean_progress"] for r in result.inference.values()]))
         result.map_error = float(np.mean(errors)) if errors else None
     except MapError as e:
         result.status, result.error = "failed", str(e)

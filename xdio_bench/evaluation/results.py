@@ -88,6 +88,9 @@ def summarise_runs(runs: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
             scores = np.array([[r["inference"][s]["score"] for s in splits] for r in ok])
             row.update(summarise(scores))
             row["success_rate"] = float(np.mean([r["success_rate"] for r in ok]))
+            if all(r.get("progress") is not None for r in ok):
+                # recorded since v0.2 (the graded measure); older runs have none, and no key
+                row["progress"] = float(np.mean([r["progress"] for r in ok]))
             errors = [r["map_error"] for r in ok if r["map_error"] is not None]
             row["map_error"] = float(np.mean(errors)) if errors else None
             row["fit_seconds"] = float(np.mean([r["fit_seconds"] for r in ok]))

@@ -8,8 +8,8 @@ reference returns; :mod:`.rerun` re-runs sampled runs from the entry's ``method_
 """
 
 from xdio_bench.leaderboard.board import (
+    HEADROOM_MARGIN,
     NO_LEARNING_REFERENCES,
-    TRIVIAL_MARGIN,
     Board,
     Submitted,
     collect,
@@ -18,12 +18,13 @@ from xdio_bench.leaderboard.board import (
     render_markdown,
     submit,
     table_rows,
+    headroom,
     task_ids,
-    trivial_tasks,
+    untested_tasks,
 )
 from xdio_bench.leaderboard.schema import MAX_ENTRY_BYTES, Card, EntryError, check_name
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, validate
 
-__all__ = ["Board", "Card", "Entry", "EntryError", "MAX_ENTRY_BYTES", "MIN_SEEDS", "NO_LEARNING_REFERENCES",
-           "Submitted", "TRIVIAL_MARGIN", "check_name", "collect", "load_entry", "paths", "render_markdown",
-           "submit", "table_rows", "task_ids", "trivial_tasks", "validate"]
+__all__ = ["Board", "Card", "Entry", "EntryError", "HEADROOM_MARGIN", "MAX_ENTRY_BYTES", "MIN_SEEDS",
+           "NO_LEARNING_REFERENCES", "Submitted", "check_name", "collect", "headroom", "load_entry", "paths",
+           "render_markdown", "submit", "table_rows", "task_ids", "untested_tasks", "validate"]

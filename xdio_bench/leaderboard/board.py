@@ -18,15 +18,14 @@ from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, validate
 from xdio_bench.tasks import TASKS
 
 RESULTS_DIR, CARDS_DIR = "results", "cards"
-# Where a no-learning reference scores within this much of self-demo, the task does not test
-# correspondence learning (SPEC §6), and the table says so beside it.
-TRIVIAL_MARGIN = 0.05
-# The references that learn nothing (xdio_bench/references.py).
+# The references that learn nothing (xdio_bench/references.py), with ``random``, the floor.
 NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts")
-# A task tests correspondence learning where the best state map (the ceiling) beats every map
-# that learns nothing by at least this much.
+# The one rule of what the board ranks (leaderboard/SCHEMA.md):
+# a task tests correspondence learning where the best state map (the ceiling) beats every map
+# that learns nothing by at least this much. A task that does not is shown, never ranked.
 HEADROOM_MARGIN = 0.3
 CEILING_REFERENCE = "ground-truth"
+NOT_TESTING = "the task does not test correspondence (headroom < {margin})"
 
 
 @dataclass
@@ -48,6 +47,18 @@ class Board:
     @property
     def other(self) -> dict[str, Entry]:
         return {n: e for n, e in self.entries.items() if not e.default_setting and not e.oracle}
+
+    def verdicts(self) -> dict[str, bool | None]:
+        """Per task with a headroom row: does it test correspondence (None: no ceiling yet)."""
+        return {task: row["tests_correspondence"] for task, row in headroom(self).items()}
+
+    def rank_status(self, entry: Entry, task: str, verdicts: dict[str, bool | None] | None = None) -> str | None:
+        """None if the (entry, task) cell is ranked, else why it is shown but not ranked: the
+        entry's own reasons (oracle, seeds, failures), or the task's headroom verdict."""
+        why = entry.rank_status(task)
+        if why is None and (self.verdicts() if verdicts is None else verdicts).get(task) is False:
+            return NOT_TESTING.format(margin=HEADROOM_MARGIN)
+        return why
 
 
 def task_ids() -> list[str]:
@@ -125,25 +136,6 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
 
 # --- the Markdown table ---------------------------------------------------------------------
 
-def trivial_tasks(board: Board) -> dict[str, str]:
-    """Tasks where a no-learning reference comes within TRIVIAL_MARGIN of self-demo (the oracle
-    with every demo), computed from the recomputed means."""
-    top: dict[str, float] = {}
-    for e in board.oracles.values():
-        if e.default_setting and e.method == "self-demo":
-            for task, row in e.summary.items():
-                if "mean" in row:
-                    top[task] = row["mean"]
-    out = {}
-    for e in board.entries.values():
-        if e.method not in NO_LEARNING_REFERENCES or not e.default_setting:
-            continue
-        for task, row in e.summary.items():
-            if "mean" in row and task in top and row["mean"] >= top[task] - TRIVIAL_MARGIN:
-                out[task] = e.method
-    return out
-
-
 def headroom(board: Board) -> dict[str, dict[str, Any]]:
     """Per task: the floor (``random``), the best learning-free reference that applies (the
     no-learning references and ``random``), the ceiling (``ground-truth``, the best state map,
@@ -174,6 +166,15 @@ def headroom(board: Board) -> dict[str, dict[str, Any]]:
     return rows
 
 
+def untested_tasks(board: Board) -> dict[str, str]:
+    """Tasks the headroom rule says do not test correspondence (marked †, never ranked), with
+    the reason in words."""
+    return {task: (f"ceiling {r['ceiling']:.2f} ({r['ceiling_from']}) − `{r['best_no_learning']}` "
+                   f"{r['best_no_learning_score']:.2f} (learns nothing) = {round(r['headroom'], 2) + 0.0:.2f} "
+                   f"< {HEADROOM_MARGIN}")
+            for task, r in headroom(board).items() if r["tests_correspondence"] is False}
+
+
 def cell_text(entry: Entry, task: str) -> str:
     row = entry.summary.get(task)
     if row is None:
@@ -182,6 +183,8 @@ def cell_text(entry: Entry, task: str) -> str:
         return "n/a"
     text = (f"{row['iqm']:.2f} [{row['iqm_ci_low']:.2f}, {row['iqm_ci_high']:.2f}] "
             f"({row['success_rate']:.0%}, n={row['n_seeds']})")
+    if row.get("progress") is not None:
+        text += f", {row['progress']:.0%} of the way"
     if row.get("map_error") is not None:
         text += f", {100 * row['map_error']:.1f} cm"
     if entry.default_setting and not entry.oracle and entry.rank_status(task) is not None:
@@ -189,9 +192,9 @@ def cell_text(entry: Entry, task: str) -> str:
     return text
 
 
-def _table(entries: dict[str, Entry], trivial: dict[str, str], label: bool) -> list[str]:
+def _table(entries: dict[str, Entry], untested: dict[str, str], label: bool) -> list[str]:
     tasks = task_ids()
-    lines = ["| entry | track | " + " | ".join(t.split("/")[1] + (" †" if t in trivial else "") for t in tasks) + " |",
+    lines = ["| entry | track | " + " | ".join(t.split("/")[1] + (" †" if t in untested else "") for t in tasks) + " |",
              "|---|---|" + "---|" * len(tasks)]
     for name, e in entries.items():
         title = f"{name} ({e.variation})" if label and e.variation else name
@@ -201,12 +204,12 @@ def _table(entries: dict[str, Entry], trivial: dict[str, str], label: bool) -> l
 
 def render_markdown(board: Board) -> str:
     """leaderboard/README.md: the ranked table, the oracles, the other settings, invalid entries."""
-    trivial = trivial_tasks(board)
+    untested = untested_tasks(board)
     lines = ["# Leaderboard", "",
              "Generated by `xdio-bench leaderboard --out leaderboard/README.md` from the entries in "
              "`results/` and `cards/`; every figure is recomputed from the per-episode returns "
              "(`leaderboard/SCHEMA.md`). The web version: `xdio-bench leaderboard --html DIR`.", ""]
-    lines += _table(board.main, trivial, label=False)
+    lines += _table(board.main, untested, label=False)
     lines += ["",
               "Cells: IQM of the normalised score over (seed, inference task) with its 95 % stratified "
               "bootstrap interval (success rate, number of seeds), and the map's ground-truth error where "
@@ -214,17 +217,19 @@ def render_markdown(board: Board) -> str:
               "the proxy tasks only, `adapted` ones also the expert's inference-task states (method card).",
               f"‡ shown, not ranked: a ranked cell needs seeds 0..N-1 with N ≥ {MIN_SEEDS} and no failed run "
               "(M-A2A's entries have 8 seeds so far)."]
-    for task, method in sorted(trivial.items()):
-        lines.append(f"† {task.split('/')[1]}: `{method}` (no learning) scores within {TRIVIAL_MARGIN} of "
-                     "self-demo — this task does not test correspondence learning.")
+    for task, why in untested.items():
+        lines.append(f"† {task.split('/')[1]}: shown, not ranked — it does not test correspondence "
+                     f"learning: {why}.")
     room = headroom(board)
     if room:
         def num(x: float | None) -> str:
             return "—" if x is None else f"{x:.2f}"
 
-        lines += ["", f"Headroom (mean scores): a task tests correspondence learning where its ceiling beats "
-                  f"the best learning-free map by ≥ {HEADROOM_MARGIN}. Ceiling: `{CEILING_REFERENCE}` "
-                  "(the exact state map, privileged) where the task has one, else self-demo (an upper bound).", "",
+        lines += ["", f"Headroom (mean scores), the board's one rule of what it ranks: a task tests "
+                  f"correspondence learning where its ceiling beats the best learning-free map by ≥ "
+                  f"{HEADROOM_MARGIN}. Ceiling: `{CEILING_REFERENCE}` (the best state map known, privileged: "
+                  "the exact map on the arms, a regression on hidden time-aligned pairs on the legs); "
+                  "without one, self-demo only bounds it and the verdict stays open.", "",
                   "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
                   "|---|---|---|---|---|---|---|"]
         for task, r in room.items():
@@ -247,15 +252,18 @@ def render_markdown(board: Board) -> str:
 def table_rows(board: Board) -> list[dict[str, Any]]:
     """One row per (entry, task) with a scored run: the CSV/JSON download of the web board."""
     rows = []
+    verdicts = board.verdicts()
     for name, e in board.entries.items():
         for task in task_ids():
             row = e.summary.get(task)
             if not row or "mean" not in row:
                 continue
+            why = board.rank_status(e, task, verdicts)
             rows.append({"entry": name, "method": e.method, "track": e.track,
                          "setting": e.variation or "default", "task": task,
                          "iqm": row["iqm"], "iqm_ci_low": row["iqm_ci_low"], "iqm_ci_high": row["iqm_ci_high"],
                          "mean": row["mean"], "std": row["std"], "success_rate": row["success_rate"],
+                         "progress": row.get("progress"),
                          "map_error_m": row["map_error"], "n_seeds": row["n_seeds"], "n_failed": row["n_failed"],
-                         "ranked": e.rank_status(task) is None, "not_ranked_because": e.rank_status(task) or ""})
+                         "ranked": why is None, "not_ranked_because": why or ""})
     return rows

@@ -63,6 +63,9 @@ class Split(_Model):
     mean_return: FiniteFloat
     success_rate: FiniteFloat = Field(ge=0.0, le=1.0)
     score: FiniteFloat
+    # The graded measure per episode (recorded by the benchmark since v0.2; absent before).
+    progress: Optional[list[Annotated[FiniteFloat, Field(ge=0.0, le=1.0)]]] = None
+    mean_progress: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
 
 
 class Run(_Model):
@@ -74,6 +77,7 @@ class Run(_Model):
     inference: dict[str, Split] = {}
     score: Optional[FiniteFloat] = None
     success_rate: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
+    progress: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
     map_error: Optional[FiniteFloat] = Field(default=None, ge=0.0)
     fit_seconds: Optional[FiniteFloat] = Field(default=None, ge=0.0)
     total_seconds: Optional[FiniteFloat] = Field(default=None, ge=0.0)

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from xdio_bench._io import atomic_write_bytes
-from xdio_bench.leaderboard.board import HEADROOM_MARGIN, Board, headroom, table_rows, task_ids, trivial_tasks
+from xdio_bench.leaderboard.board import HEADROOM_MARGIN, Board, headroom, table_rows, task_ids, untested_tasks
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry
 
 HERE = Path(__file__).parent
@@ -71,7 +71,7 @@ def task_figure(board: Board, task: str) -> bytes | None:
     for i, (name, e) in enumerate(rows):
         row, colour = e.summary[task], TRACK_COLOURS[e.track]
         ax.plot([row["iqm_ci_low"], row["iqm_ci_high"]], [i, i], color=colour, lw=2)
-        ranked = e.rank_status(task) is None
+        ranked = board.rank_status(e, task) is None
         ax.plot(row["iqm"], i, "o", color=colour, mfc=colour if ranked or e.oracle else "white")
     ax.set_yticks(range(len(rows)), [n for n, _ in rows], fontsize=8)
     ax.axvline(1.0, color="#bbb", lw=0.8, ls="--")
@@ -82,10 +82,10 @@ def task_figure(board: Board, task: str) -> bytes | None:
 
 
 def comparable(board: Board) -> tuple[list[str], dict[str, Entry]]:
-    """The tasks that test correspondence learning (no † mark), and the ranked-table entries
-    with runs on every one of them: what the aggregate figures compare."""
-    trivial = trivial_tasks(board)
-    tasks = [t for t in task_ids() if t not in trivial]
+    """The tasks the headroom rule says test correspondence learning, and the ranked-table
+    entries with runs on every one of them: what the aggregate figures compare."""
+    verdicts = board.verdicts()
+    tasks = [t for t in task_ids() if verdicts.get(t)]
     entries = {n: e for n, e in board.main.items() if tasks and all(t in e.per_seed for t in tasks)}
     return tasks, entries
 
@@ -210,21 +210,22 @@ def _media(name: str, media: Path | None, out: Path) -> list[dict[str, str]]:
     return found
 
 
-def _cell(e: Entry, task: str, ranks: dict[tuple[str, str], int]) -> dict[str, Any] | None:
+def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) -> dict[str, Any] | None:
     row = e.summary.get(task)
     if row is None:
         return None
     if "mean" not in row:
         return {"na": True}
-    return {"na": False, "row": row, "rank": ranks.get((e.name, task)), "why": e.rank_status(task)}
+    return {"na": False, "row": row, "rank": ranks.get((e.name, task)), "why": board.rank_status(e, task)}
 
 
 def ranks_of(board: Board) -> dict[tuple[str, str], int]:
     """(entry, task) -> rank by IQM among the ranked cells of that task (1 is best)."""
     ranks = {}
+    verdicts = board.verdicts()
     for task in task_ids():
         cells = sorted(((e.summary[task]["iqm"], n) for n, e in board.main.items()
-                        if e.rank_status(task) is None), reverse=True)
+                        if board.rank_status(e, task, verdicts) is None), reverse=True)
         ranks.update({(n, task): i + 1 for i, (_, n) in enumerate(cells)})
     return ranks
 
@@ -239,7 +240,7 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     (out / "figures").mkdir(exist_ok=True)
     env = _env()
     tasks = task_ids()
-    trivial = trivial_tasks(board)
+    untested = untested_tasks(board)
     ranks = ranks_of(board)
 
     figures = []
@@ -280,9 +281,9 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     for group, _, entries in groups:
         for name, e in entries.items():
             table.append({"name": name, "e": e, "group": group,
-                          "cells": [_cell(e, t, ranks) for t in tasks]})
+                          "cells": [_cell(board, e, t, ranks) for t in tasks]})
     index = env.get_template("index.html.j2").render(
-        tasks=tasks, trivial=trivial, table=table, figures=figures, invalid=board.invalid,
+        tasks=tasks, untested=untested, table=table, figures=figures, invalid=board.invalid,
         min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, headroom=headroom(board), margin=HEADROOM_MARGIN)
     atomic_write_bytes(out / "index.html", index.encode())
 
@@ -293,7 +294,7 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
                   for t in seeds}
         failed = [r for r in e.results["runs"] if r["status"] != "ok"]
         html = page.render(e=e, name=name, tasks=[t for t in tasks if t in e.summary], seeds=seeds, splits=splits,
-                           cells={t: _cell(e, t, ranks) for t in tasks}, failed=failed,
+                           cells={t: _cell(board, e, t, ranks) for t in tasks}, failed=failed,
                            media=_media(name, media, out), provenance=e.results["provenance"])
         atomic_write_bytes(out / "entries" / f"{name}.html", html.encode())
     return out / "index.html"

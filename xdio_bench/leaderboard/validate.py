@@ -222,11 +222,22 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
             if not _close(row.success_rate, float(np.mean(row.successes))):
                 raise EntryError(f"{here}.success_rate {row.success_rate!r} is not the rate of its successes "
                                  f"({float(np.mean(row.successes))!r})")
+            if (row.progress is None) != (run.progress is None) or (row.progress is None) != (row.mean_progress is None):
+                raise EntryError(f"{here}: progress, mean_progress and the run's progress come together or not at all")
+            if row.progress is not None:
+                if len(row.progress) != n_episodes:
+                    raise EntryError(f"{here}: {len(row.progress)} progress values, the configuration "
+                                     f"evaluates {n_episodes} episodes")
+                if not _close(row.mean_progress, float(np.mean(row.progress))):
+                    raise EntryError(f"{here}.mean_progress {row.mean_progress!r} is not the mean of its "
+                                     f"progress ({float(np.mean(row.progress))!r})")
         split_scores = [r.score for r in run.inference.values()]
         if not _close(run.score, float(np.mean(split_scores))):
             raise EntryError(f"{at}: score {run.score!r} is not the mean of its splits' scores")
         if not _close(run.success_rate, float(np.mean([r.success_rate for r in run.inference.values()]))):
             raise EntryError(f"{at}: success_rate {run.success_rate!r} is not the mean of its splits'")
+        if run.progress is not None and not _close(run.progress, float(np.mean([r.mean_progress for r in run.inference.values()]))):
+            raise EntryError(f"{at}: progress {run.progress!r} is not the mean of its splits'")
     oracle = method_is_oracle(model.method_spec, model.method, where)
     if any(r.hidden_data for r in model.runs):
         oracle = True
