@@ -171,15 +171,26 @@ def _entry(name, method, means, oracle=False, **settings):
                  {task: {0: [m]} for task, m in means.items()})
 
 
-def test_leaderboard_marks_tasks_a_no_learning_reference_solves():
-    from xdio_bench.leaderboard import Board, render_markdown, trivial_tasks
+def test_the_headroom_rule_is_the_one_rule_of_what_the_board_ranks():
+    """A task whose ceiling beats the best learning-free map by less than HEADROOM_MARGIN is
+    marked †, shown and never ranked; one with room is ranked; one without a ceiling stays open."""
+    from xdio_bench.leaderboard import Board, render_markdown, table_rows, untested_tasks
 
-    v, m = "xDIO/V-R2R-v0", "xDIO/M-R2R-v0"
-    board = Board({"self-demo-k200": _entry("self-demo-k200", "self-demo", {v: 1.0, m: 1.0}, True, num_demos=200),
-                   "moment-matching": _entry("moment-matching", "moment-matching", {v: 0.97, m: 0.2}),
-                   "self-demo-k5": _entry("self-demo-k5", "self-demo", {v: 0.1, m: 0.2}, True, num_demos=5)})
-    assert trivial_tasks(board) == {v: "moment-matching"}
-    assert "V-R2R-v0 †" in render_markdown(board) and "M-R2R-v0 †" not in render_markdown(board)
+    v, vc, m = "xDIO/V-R2R-v0", "xDIO/VC-R2R-v0", "xDIO/M-R2R-v0"
+    board = Board({"ground-truth": _entry("ground-truth", "ground-truth", {v: 1.0, vc: 1.0}, True),
+                   "self-demo-k200": _entry("self-demo-k200", "self-demo", {v: 1.0, vc: 1.0, m: 1.0}, True,
+                                            num_demos=200),
+                   "moment-matching": _entry("moment-matching", "moment-matching", {v: 0.75, vc: 0.69, m: 0.2}),
+                   "cca": _entry("cca", "cca", {v: 0.9, vc: 0.8, m: 0.5})})
+    assert set(untested_tasks(board)) == {v}  # 1.0 - 0.75 < 0.3; VC: 0.31 of room; M: no ceiling yet
+    assert board.verdicts() == {v: False, vc: True, m: None}
+    table = render_markdown(board)
+    assert "V-R2R-v0 †" in table and "VC-R2R-v0 †" not in table and "M-R2R-v0 †" not in table
+    why = {(r["entry"], r["task"]): r["not_ranked_because"] for r in table_rows(board)}
+    assert why[("cca", v)] == "the task does not test correspondence (headroom < 0.3)"
+    # these one-seed fakes are held back by their seeds alone, not by the task
+    assert why[("cca", vc)] == why[("cca", m)] == "1 seeds (ranking needs 10)"
+    assert why[("ground-truth", vc)].startswith("oracle")  # never ranked
 
 
 def test_leaderboard_ranks_only_the_protocols_own_setting():

@@ -426,3 +426,52 @@ def test_an_eval_under_a_re_pinned_data_root_with_halved_references_is_refused(t
                                  "--config", str(tmp_path / "tiny.yaml"), "--out", str(out)])
     assert result.exit_code == 0, result.output
     refused(submit(tmp_path, out), "(xDIO/V-R2R-v0 seed 0): was scored with other reference returns")
+
+
+# --- the graded measure: per-episode progress comes with its means, in [0, 1] -----------------
+
+def _with_progress(results: dict) -> dict:
+    """``results`` with a consistent progress record on every scored run (what eval writes)."""
+    results = copy.deepcopy(results)
+    for r in results["runs"]:
+        if r["status"] == "ok":
+            for split in r["inference"].values():
+                split["progress"] = [1.0 if s else 0.25 for s in split["successes"]]
+                split["mean_progress"] = sum(split["progress"]) / len(split["progress"])
+            r["progress"] = sum(s["mean_progress"] for s in r["inference"].values()) / len(r["inference"])
+    results.pop("summary")  # a file may omit its summary; the board recomputes it
+    return results
+
+
+def test_an_entry_with_progress_is_accepted_and_the_board_shows_it(tmp_path, base):
+    from xdio_bench.leaderboard import validate
+
+    path = tmp_path / "entry.json"
+    path.write_text(json.dumps(_with_progress(base)))
+    entry = validate(path)
+    assert 0.25 <= entry.summary[V]["progress"] <= 1.0
+    assert submit(tmp_path, _with_progress(base)).exit_code == 0
+
+
+@pytest.mark.parametrize("attack", ["mean", "range", "length", "run", "half"])
+def test_progress_that_does_not_follow_is_refused(tmp_path, base, attack):
+    results = _with_progress(base)
+    run = ok_runs(results)[0]
+    split = run["inference"]["inference-0"]
+    needle = {"mean": "mean_progress 0.99 is not the mean of its progress",
+              "range": "progress.3: Input should be less than or equal to 1",
+              "length": "49 progress values, the configuration evaluates 50 episodes",
+              "run": "progress 0.99 is not the mean of its splits'",
+              "half": "progress, mean_progress and the run's progress come together or not at all"}[attack]
+    if attack == "mean":
+        split["mean_progress"] = 0.99
+    elif attack == "range":
+        split["progress"][3] = 1.5
+    elif attack == "length":
+        split["progress"] = split["progress"][:-1]
+    elif attack == "run":
+        run["progress"] = 0.99
+    elif attack == "half":
+        del split["progress"]
+    refused(submit(tmp_path, results), needle)
+    nothing_written(tmp_path)

@@ -193,9 +193,11 @@ def arm_fingertip_motion(angles: np.ndarray, velocities: np.ndarray,
 
 # Reach kept inside (1 - margin) of the arm's full length, and the damping of the inverse
 # Jacobian: a straight arm (every start) has a singular Jacobian, where the exact inverse would
-# turn a small fingertip velocity into an unbounded joint velocity.
+# turn a small fingertip velocity into an unbounded joint velocity. The damping fades out as the
+# elbow bends (|sin theta2| >= _IK_BENT): there the inverse is exact.
 _IK_REACH_MARGIN = 1e-3
 _IK_DAMPING = 1e-2
+_IK_BENT = 0.2
 
 
 def two_link_inverse_kinematics(tip: np.ndarray, tip_velocity: np.ndarray, lengths: np.ndarray,
@@ -215,8 +217,9 @@ def two_link_inverse_kinematics(tip: np.ndarray, tip_velocity: np.ndarray, lengt
     jacobian[:, 0, 1] = -l2 * np.sin(a12)
     jacobian[:, 1, 0] = l1 * np.cos(a1) + l2 * np.cos(a12)
     jacobian[:, 1, 1] = l2 * np.cos(a12)
-    # Damped least squares: J^T (J J^T + λ² I)^-1 v.
-    gram = jacobian @ jacobian.transpose(0, 2, 1) + _IK_DAMPING**2 * np.eye(2)
+    # Damped least squares, J^T (J J^T + λ² I)^-1 v, with λ² fading to 0 on a bent arm.
+    damping = _IK_DAMPING**2 * np.clip(1.0 - (np.sin(theta2) / _IK_BENT) ** 2, 0.0, 1.0)
+    gram = jacobian @ jacobian.transpose(0, 2, 1) + damping[:, None, None] * np.eye(2)
     rates = np.einsum("nji,nj->ni", jacobian, np.linalg.solve(gram, tip_velocity[:, :, None])[:, :, 0])
     return np.stack([theta1, theta2, rates[:, 0], rates[:, 1]], axis=1)
 

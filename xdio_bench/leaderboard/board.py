@@ -56,8 +56,9 @@ class Board:
         """None if the (entry, task) cell is ranked, else why it is shown but not ranked: the
         entry's own reasons (oracle, seeds, failures), or the task's headroom verdict."""
         why = entry.rank_status(task)
-        if why is None and (self.verdicts() if verdicts is None else verdicts).get(task) is False:
-            return NOT_TESTING.format(margin=HEADROOM_MARGIN)
+        untested = (self.verdicts() if verdicts is None else verdicts).get(task) is False
+        if untested and not entry.oracle and why != "no scored runs":
+            return NOT_TESTING.format(margin=HEADROOM_MARGIN)  # the task's reason comes first
         return why
 
 

@@ -1,0 +1,219 @@
+"""What the board needs to say whether a task measures correspondence: the graded measure
+(``episode_progress``), the ceilings (``ground-truth`` on every task family), the tolerance
+profile's distortions (``xdio-bench diagnose``) and the arena's symmetry (``rotate_states``)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from xdio_bench.cli import app
+from xdio_bench.data.store import load_trajectories
+from xdio_bench.envs.base import closed_fraction
+from xdio_bench.evaluation.diagnose import (
+    DistortionError,
+    check_distortion,
+    distort,
+    own_proxy_demos,
+    rate_dims,
+    retime,
+)
+from xdio_bench.evaluation.problem import build_problem
+from xdio_bench.evaluation.protocol import apply_map, map_error
+from xdio_bench.references import GroundTruthMap, arm_fingertip_motion, time_aligned_pairs, two_link_inverse_kinematics
+from xdio_bench.tasks import get_domain, get_task
+
+runner = CliRunner()
+
+
+# --- the graded measure -------------------------------------------------------------------
+
+def test_closed_fraction_is_the_share_of_the_way_to_the_goal_radius():
+    assert closed_fraction(5.0, 5.0, 0.5) == 0.0
+    assert closed_fraction(5.0, 2.75, 0.5) == pytest.approx(0.5)
+    assert closed_fraction(5.0, 0.4, 0.5) == 1.0      # inside the radius: done
+    assert closed_fraction(5.0, 7.0, 0.5) == 0.0      # walked away: nothing closed, never negative
+
+
+def test_progress_of_a_reach_follows_the_fingertip():
+    env = get_domain("Reacher2").make("corner-NE")
+    demo = load_trajectories("Reacher2", "corner-NE").states[0].astype(np.float64)
+    assert env.episode_progress(demo) == 1.0                    # an expert demo ends at the goal
+    assert env.episode_progress(demo[:1].repeat(5, 0)) == 0.0   # standing still closes nothing
+    half = env.episode_progress(demo[: len(demo) // 3])
+    assert 0.0 < half < 1.0
+
+
+def test_progress_of_the_letter_counts_vertices():
+    env = get_domain("Reacher2").make("write-C")
+    demo = load_trajectories("Reacher2", "write-C").states[0].astype(np.float64)
+    assert env.episode_progress(demo) == 1.0
+    goal = env.state_structure.goal
+    switches = np.flatnonzero(np.any(demo[1:, goal] != demo[:-1, goal], axis=1)) + 1
+    # cut just after the second vertex is reached: 2 of 5
+    assert env.episode_progress(demo[: switches[1] + 1]) == pytest.approx(2 / 5)
+
+
+@pytest.mark.parametrize("domain", ["Ant4", "HalfCheetah"])
+def test_progress_of_a_walk_is_the_distance_closed(domain):
+    env = get_domain(domain).make("arc-45")
+    demo = load_trajectories(domain, "arc-45").states[0].astype(np.float64)
+    assert env.episode_progress(demo) == 1.0
+    assert env.episode_progress(demo[:1]) == 0.0
+    assert 0.0 < env.episode_progress(demo[: len(demo) // 2]) < 1.0
+
+
+def test_eval_records_progress_beside_every_return(tmp_path):
+    import json
+
+    out = tmp_path / "mm.json"
+    result = runner.invoke(app, ["eval", "moment-matching", "--task", "V-R2R", "--seeds", "1", "--out", str(out),
+                                 "--config", str(_tiny_config(tmp_path))])
+    assert result.exit_code == 0, result.output
+    run = json.loads(out.read_text())["runs"][0]
+    for split in run["inference"].values():
+        assert len(split["progress"]) == len(split["returns"])
+        assert all(0.0 <= p <= 1.0 for p in split["progress"])
+    assert "progress" in result.output
+
+
+def _tiny_config(tmp_path):
+    path = tmp_path / "tiny.yaml"
+    path.write_text("exploration_steps: 2000\ninverse_steps: 50\npolicy_steps: 50\neval_episodes: 3\n")
+    return path
+
+
+# --- the ceilings -------------------------------------------------------------------------
+
+def test_two_link_inverse_kinematics_reaches_the_point_and_its_velocity():
+    rng = np.random.default_rng(0)
+    lengths = np.array([0.15, 0.15])
+    angles = rng.uniform([-np.pi, 0.3], [np.pi, 2.5], (200, 2))   # elbow up, away from straight
+    rates = rng.normal(0.0, 2.0, (200, 2))
+    tip, velocity = arm_fingertip_motion(angles, rates, lengths)
+    joints = two_link_inverse_kinematics(tip, velocity, lengths, elbow=1.0)
+    tip2, velocity2 = arm_fingertip_motion(joints[:, :2], joints[:, 2:], lengths)
+    assert np.allclose(tip2, tip, atol=1e-9)
+    assert np.allclose(velocity2, velocity, atol=1e-3)
+    assert np.allclose(joints[:, 1], angles[:, 1], atol=1e-9)      # the same elbow, so the same pose
+
+
+def test_inverse_kinematics_stays_finite_at_the_straight_arm():
+    tip = np.array([[0.3, 0.0], [0.31, 0.0], [0.0, 0.0]])           # at, beyond and inside full reach
+    joints = two_link_inverse_kinematics(tip, np.array([[0.0, 0.1]] * 3), np.array([0.15, 0.15]), 1.0)
+    assert np.all(np.isfinite(joints)) and np.abs(joints[:, 2:]).max() < 100
+
+
+def test_the_m_r2r_ceiling_maps_fingertip_onto_fingertip():
+    task = get_task("M-R2R")
+    problem, _ = build_problem(task, seed=0)
+    state_map = GroundTruthMap().fit(problem, seed=0)
+    split = "inference-0"
+    mapped = apply_map(state_map, problem, problem.expert_inference[split], "ground-truth")
+    error = map_error(task.domain("expert").make(), task.domain("agent").make(),
+                      np.concatenate(problem.expert_inference[split]), np.concatenate(mapped))
+    assert error < 1e-4  # metres: the 3-link arm's fingertip, reached by the 2-link arm
+
+
+def test_time_aligned_pairs_match_the_same_fraction_of_each_demo():
+    expert = np.linspace(0.0, 1.0, 11)[:, None]   # 10 steps
+    agent = np.zeros((6, 3))                       # 5 steps
+    x, y = time_aligned_pairs(expert, agent)
+    assert x.shape == (6, 1) and y is agent
+    assert np.allclose(x[:, 0], np.linspace(0.0, 1.0, 6))
+
+
+# --- the tolerance profile's distortions --------------------------------------------------
+
+@pytest.mark.parametrize("name", ["tempo", "tempo-0", "noise-0", "noise--1", "tempo-1.5x", "shuffle", ""])
+def test_a_bad_distortion_is_refused(name):
+    with pytest.raises(DistortionError):
+        check_distortion(name)
+
+
+def test_retime_keeps_the_path_and_rescales_the_rates():
+    structure = get_domain("Reacher2").make().state_structure
+    demo = load_trajectories("Reacher2", "corner-NE").states[0].astype(np.float64)
+    slow = retime(demo, 1.5, structure)
+    assert len(slow) == round(1.5 * (len(demo) - 1)) + 1
+    assert np.allclose(slow[[0, -1], :2], demo[[0, -1], :2])                 # same start and end pose
+    assert np.allclose(slow[0, rate_dims(structure)], demo[0, rate_dims(structure)] / 1.5)
+    assert np.array_equal(slow[:, structure.goal], np.repeat(demo[:1, structure.goal], len(slow), 0))
+
+
+def test_rate_dims_are_the_velocities_of_every_body():
+    assert list(rate_dims(get_domain("Reacher2").make().state_structure)) == [2, 3]
+    ant = get_domain("Ant4").make().state_structure
+    assert [ant.names[i] for i in rate_dims(ant)] == list(ant.names[15:29])
+
+
+def test_noise_and_single_demo():
+    structure = get_domain("Reacher2").make().state_structure
+    demos = [d.astype(np.float64) for d in load_trajectories("Reacher2", "corner-NE").states[:20]]
+    noisy = distort(demos, "noise-0.1", structure, np.random.default_rng(0))
+    spread = np.concatenate(demos)[:, structure.body].std(0)
+    added = np.concatenate(noisy)[:, structure.body] - np.concatenate(demos)[:, structure.body]
+    assert np.allclose(added.std(0) / spread, 0.1, rtol=0.15)
+    assert np.array_equal(np.concatenate(noisy)[:, structure.goal], np.concatenate(demos)[:, structure.goal])
+    single = distort(demos, "single-demo", structure, np.random.default_rng(0))
+    assert len(single) == len(demos) and all(np.array_equal(d, demos[0]) for d in single)
+
+
+def test_own_proxy_rotated_lands_on_the_inference_task():
+    for name, domain in (("V-R2R", "Reacher2"), ("M-A2A", "Ant4")):
+        task = get_task(name)
+        problem, _ = build_problem(task, seed=0)
+        env = task.make(domain="agent", task="inference-0")
+        demos = own_proxy_demos(task, problem, "inference-0", True, env)
+        assert demos is not None and len(demos) == len(problem.agent_proxy["proxy-0"])
+        own = load_trajectories(domain, task.domain_task("inference-0")).states[0]
+        if domain == "Reacher2":  # the wall-E goal turned by 45 degrees is the corner-NE goal
+            assert np.allclose(demos[0][0, -2:], own[0, -2:], atol=1e-6)
+        else:                     # the start turned onto the arc at 45 degrees
+            angle = math.degrees(math.atan2(demos[0][0, 1], demos[0][0, 0]))
+            assert abs(angle - 45.0) < 1.5 and abs(np.linalg.norm(demos[0][0, :2]) - 5.0) < 0.01
+    write = get_task("V-R2W")
+    problem, _ = build_problem(write, seed=0)
+    assert own_proxy_demos(write, problem, "write-C", True, write.make(domain="agent")) is None
+
+
+@pytest.mark.parametrize("domain,task", [("Reacher2", "wall-E"), ("Ant4", "arc-0")])
+def test_a_rotated_state_steps_to_the_rotated_next_state(domain, task):
+    """The arena's symmetry is one of the physics: the same action from a turned state gives
+    the turned next state."""
+    env = get_domain(domain).make(task)
+    states = load_trajectories(domain, task).states[0].astype(np.float64)
+    action = load_trajectories(domain, task).actions[0][0]
+    turned = env.rotate_states(states[:2], 0.7)
+    env.reset(seed=0)
+    env.set_body_state(turned[0, env.state_structure.body], goal=turned[0, env.state_structure.goal])
+    observed, *_ = env.step(action)
+    body = env.state_structure.body
+    assert np.allclose(observed[body], turned[1, body], atol=1e-5)
+
+
+def test_diagnose_refuses_a_bad_distortion_in_one_line_and_writes_nothing(tmp_path):
+    result = runner.invoke(app, ["diagnose", "V-R2R", "--distortion", "tempo-99", "--out", str(tmp_path / "t")])
+    assert result.exit_code == 2 and len(result.output.strip().splitlines()) == 1, result.output
+    assert "tempo-99" in result.output and not (tmp_path / "t").exists()
+    result = runner.invoke(app, ["diagnose", "V-R2R", "--split", "inference-9", "--out", str(tmp_path / "t")])
+    assert result.exit_code == 2 and "inference-9" in result.output and not (tmp_path / "t").exists()
+
+
+@pytest.mark.slow
+def test_as_is_is_self_demo_and_the_profile_file_recomputes(tmp_path):
+    """``as-is`` on every inference task is the protocol's self-demo run, episode for episode."""
+    import json
+
+    from xdio_bench.evaluation.protocol import run
+    from xdio_bench.references import SelfDemo
+
+    result = runner.invoke(app, ["diagnose", "D-R2R", "--distortion", "as-is", "--out", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    profile = json.loads((tmp_path / "D-R2R.json").read_text())
+    reference = run(SelfDemo(), "D-R2R", 0)
+    for split, row in profile["distortions"]["as-is"].items():
+        assert row["returns"] == reference.inference[split]["returns"]
