@@ -217,3 +217,44 @@ def test_as_is_is_self_demo_and_the_profile_file_recomputes(tmp_path):
     reference = run(SelfDemo(), "D-R2R", 0)
     for split, row in profile["distortions"]["as-is"].items():
         assert row["returns"] == reference.inference[split]["returns"]
+
+
+# --- the tolerance table on the board -----------------------------------------------------
+
+def _profile(task="xDIO/V-R2R-v0", returns=(-5.0, -4.0)):
+    row = {"returns": list(returns), "successes": [True, False], "progress": [1.0, 0.5]}
+    return {"task": task, "seed": 0, "splits": ["inference-0"], "config": {"alpha_iterations": 0},
+            "distortions": {"as-is": {"inference-0": row}, "tempo-1.5": {"inference-0": dict(row)}}}
+
+
+def test_the_board_recomputes_a_tolerance_profile_and_lists_a_bad_one(tmp_path):
+    import json
+
+    from xdio_bench.data.store import load_references
+    from xdio_bench.evaluation.scoring import normalised_score
+    from xdio_bench.leaderboard.board import tolerance
+
+    folder = tmp_path / "tolerance"
+    folder.mkdir()
+    (folder / "V-R2R.json").write_text(json.dumps(_profile()))
+    bad = {"unknown-task.json": _profile(task="xDIO/Q-R2R-v0"),
+           "bad-distortion.json": {**_profile(), "distortions": {"tempo-99": _profile()["distortions"]["as-is"]}},
+           "nan.json": "NaN"}
+    for name, body in bad.items():
+        (folder / name).write_text(body if isinstance(body, str) else json.dumps(body))
+    found, invalid = tolerance(tmp_path)
+    ref = load_references()["tasks"]["xDIO/V-R2R-v0"]["inference-0"]
+    want = normalised_score(-4.5, ref["random"]["mean_return"], ref["expert"]["mean_return"])
+    assert found["V-R2R"]["rows"]["as-is"]["score"] == pytest.approx(want)   # from the returns, not a claim
+    assert found["V-R2R"]["rows"]["tempo-1.5"]["progress"] == pytest.approx(0.75)
+    assert set(invalid) == set(bad)
+    assert "Q-R2R" in invalid["unknown-task.json"] and "tempo-99" in invalid["bad-distortion.json"]
+
+
+def test_diagnose_refuses_to_resume_a_profile_of_another_setting(tmp_path):
+    import json
+
+    (tmp_path / "V-R2R.json").write_text(json.dumps({**_profile(), "seed": 3}))
+    result = runner.invoke(app, ["diagnose", "V-R2R", "--distortion", "as-is", "--out", str(tmp_path)])
+    assert result.exit_code == 2 and "another setting" in result.output, result.output
+    assert json.loads((tmp_path / "V-R2R.json").read_text())["seed"] == 3   # nothing lost

@@ -376,8 +376,19 @@ def diagnose(
     names = [check_distortion(d) for d in (distortion or DISTORTIONS)]
     config = replace(default_config(the_task.domain("agent").family), alpha_iterations=alpha)
     target = out / f"{the_task.name}{f'-alpha{alpha}' if alpha else ''}.json"
-    profile = tolerance_profile(the_task, seed=seed, distortions=names, splits=split, config=config,
+    done: dict = {}
+    if target.exists():  # resume: keep the distortions a profile of the same setting holds
+        from xdio_bench._io import read_json
+
+        held = read_json(target, strict=True)
+        same = (held.get("task"), held.get("seed"), held.get("config")) == (the_task.env_id, seed, config.to_dict())
+        if not same or (split and held.get("splits") != list(split)):
+            raise UserError(f"{target}: holds a profile of another setting; pass another --out")
+        done, split = held["distortions"], held["splits"]
+    profile = tolerance_profile(the_task, seed=seed, distortions=[n for n in names if n not in done], splits=split,
+                                config=config,
                                 on_done=lambda d, s: err_console.print(f"{d} {s} done", highlight=False))
+    profile["distortions"] = {**done, **profile["distortions"]}
     profile["provenance"] = provenance()
     atomic_write_json(target, profile, strict=True)
     view = Table(title=f"{the_task.env_id}: self-demo under distortion (seed {seed}, "

@@ -64,6 +64,7 @@ class LocomotionEnv(XDIOMujocoEnv):
         arc_center_deg: float = 0.0,
         arc_width_deg: float = 2.0,
         start_radius: float = 5.0,
+        start_yaw_offset: float = 0.0,
         goal_radius: float = 0.5,
         success_reward: float = 100.0,
         step_reward: float = -1.0,
@@ -79,6 +80,7 @@ class LocomotionEnv(XDIOMujocoEnv):
         self.arc_center_deg = float(arc_center_deg)
         self.arc_width_deg = float(arc_width_deg)
         self.start_radius = float(start_radius)
+        self.start_yaw_offset = float(start_yaw_offset)  # 0: facing the goal; pi: facing away
         self.goal_radius = float(goal_radius)
         self.success_reward = float(success_reward)
         self.step_reward = float(step_reward)
@@ -191,7 +193,7 @@ class LocomotionEnv(XDIOMujocoEnv):
             angle = math.radians(self.arc_center_deg) + self.np_random.uniform(-half, half)
         radius = float(opts.get("radius", self.start_radius))
         self.start_angle = float(angle)
-        self._place(float(angle), radius, float(opts.get("yaw_offset", 0.0)))
+        self._place(float(angle), radius, float(opts.get("yaw_offset", self.start_yaw_offset)))
         self._clamped_distance = max(self.distance(), self.goal_radius)
         return self._get_obs()
 

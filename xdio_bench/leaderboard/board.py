@@ -25,6 +25,7 @@ NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts")
 # that learns nothing by at least this much. A task that does not is shown, never ranked.
 HEADROOM_MARGIN = 0.3
 CEILING_REFERENCE = "ground-truth"
+RANDOM_POLICY = "random policy"  # the normalised score's 0: no map, no imitation
 NOT_TESTING = "the task does not test correspondence (headroom < {margin})"
 
 
@@ -34,6 +35,7 @@ class Board:
 
     entries: dict[str, Entry] = field(default_factory=dict)
     invalid: dict[str, str] = field(default_factory=dict)
+    root: Path | None = None  # the folder it was collected from (its tolerance profiles)
 
     @property
     def main(self) -> dict[str, Entry]:
@@ -83,7 +85,7 @@ def load_entry(root: Path, name: str) -> Entry:
 
 def collect(root: Path) -> Board:
     """Validate every entry under ``root``; a bad entry is listed as invalid, not fatal."""
-    board = Board()
+    board = Board(root=Path(root))
     for path in sorted((Path(root) / RESULTS_DIR).glob("*.json")):
         try:
             board.entries[path.stem] = load_entry(Path(root), path.stem)
@@ -139,7 +141,7 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
 
 def headroom(board: Board) -> dict[str, dict[str, Any]]:
     """Per task: the floor (``random``), the best learning-free reference that applies (the
-    no-learning references and ``random``), the ceiling (``ground-truth``, the best state map,
+    no-learning references, ``random`` and the random policy, whose score is 0), the ceiling (``ground-truth``, the best state map,
     where the task has one; else self-demo, an upper bound on it), and whether the ceiling
     clears the best learning-free map by HEADROOM_MARGIN. Recomputed means, default settings."""
     def means(method: str, pool: dict[str, Entry]) -> dict[str, float]:
@@ -154,9 +156,10 @@ def headroom(board: Board) -> dict[str, dict[str, Any]]:
     floor, ceiling, self_demo = free["random"], means(CEILING_REFERENCE, everyone), means("self-demo", everyone)
     rows = {}
     for task in task_ids():
-        scored = {m: v[task] for m, v in free.items() if task in v}
+        # The score's own zero is the uniform-random policy: learning-free, and on every task.
+        scored = {RANDOM_POLICY: 0.0, **{m: v[task] for m, v in free.items() if task in v}}
         top = ceiling.get(task, self_demo.get(task))
-        if not scored or top is None:
+        if top is None:
             continue
         best = max(scored, key=scored.get)
         rows[task] = {"floor": floor.get(task), "best_no_learning": best, "best_no_learning_score": scored[best],
@@ -174,6 +177,52 @@ def untested_tasks(board: Board) -> dict[str, str]:
                    f"{r['best_no_learning_score']:.2f} (learns nothing) = {round(r['headroom'], 2) + 0.0:.2f} "
                    f"< {HEADROOM_MARGIN}")
             for task, r in headroom(board).items() if r["tests_correspondence"] is False}
+
+
+TOLERANCE_DIR = "tolerance"
+
+
+def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
+    """The tolerance profiles under ``root/tolerance`` (``xdio-bench diagnose``): per task, each
+    distortion's score (recomputed from its returns and the package's references), success and
+    progress; and the files that are not valid profiles, with the reason."""
+    from xdio_bench._io import read_json
+    from xdio_bench.evaluation.diagnose import profile_rows
+    from xdio_bench.leaderboard.schema import Profile
+
+    found: dict[str, dict[str, Any]] = {}
+    invalid: dict[str, str] = {}
+    for path in sorted((Path(root) / TOLERANCE_DIR).glob("*.json")):
+        try:
+            profile = Profile.model_validate(read_json(path, strict=True)).checked(path)
+        except (ValueError, OSError) as e:  # pydantic's ValidationError is a ValueError
+            invalid[path.name] = str(e).splitlines()[0]
+            continue
+        found[path.stem] = {"task": profile["task"], "splits": profile["splits"],
+                            "alpha": profile["config"]["alpha_iterations"],
+                            "rows": {r["distortion"]: r for r in profile_rows(profile)}}
+    return found, invalid
+
+
+def _tolerance_lines(root: Path) -> list[str]:
+    from xdio_bench.evaluation.diagnose import DISTORTIONS
+
+    found, invalid = tolerance(root)
+    if not found and not invalid:
+        return []
+    lines = ["", "Tolerance (`xdio-bench diagnose TASK`, docs/tolerance.md): self-demo through the same BCO "
+             "step with its demos distorted, seed 0 — how exact a map must be on each task. The last two "
+             "columns hand BCO no expert data, only the agent's own proxy demos (turned by the arena's "
+             "symmetry onto the inference task): learning-free maps over whole trajectories. Score "
+             "(success).", "",
+             "| profile | splits | " + " | ".join(DISTORTIONS) + " |", "|---|---|" + "---|" * len(DISTORTIONS)]
+    for name, p in found.items():
+        cells = [f"{p['rows'][d]['score']:.2f} ({p['rows'][d]['success_rate']:.0%})" if d in p["rows"] else ""
+                 for d in DISTORTIONS]
+        splits = "all" if len(p["splits"]) > 1 else p["splits"][0]
+        lines.append(f"| {name} | {splits} | " + " | ".join(cells) + " |")
+    lines += [f"* invalid profile `{n}`: {why}" for n, why in invalid.items()]
+    return lines
 
 
 def cell_text(entry: Entry, task: str) -> str:
@@ -238,6 +287,7 @@ def render_markdown(board: Board) -> str:
                          f"{r['best_no_learning_score']:.2f} | {r['ceiling']:.2f} ({r['ceiling_from']}) | "
                          f"{num(r['self_demo'])} | {round(r['headroom'], 2) + 0.0:.2f} | "
                          f"{ {True: 'yes', False: 'no', None: 'no ceiling yet'}[r['tests_correspondence']]} |")
+    lines += _tolerance_lines(board.root) if board.root is not None else []
     if board.oracles:
         lines += ["", "Oracles and ceilings (handed the agent's hidden demos, or reading both domains' physics; never ranked):", ""]
         lines += _table(board.oracles, {}, label=True)

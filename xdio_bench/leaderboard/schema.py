@@ -211,3 +211,37 @@ def parse_card(path: Path) -> Card:
         return Card.model_validate(raw)
     except ValidationError as e:
         raise EntryError(_one_line(path, e)) from None
+
+
+class ProfileSplit(_Model):
+    returns: list[FiniteFloat] = Field(min_length=1)
+    successes: list[StrictBool] = Field(min_length=1)
+    progress: list[Annotated[FiniteFloat, Field(ge=0.0, le=1.0)]] = Field(min_length=1)
+
+
+class Profile(_Model):
+    """A tolerance profile (``xdio-bench diagnose``): per distortion, per split, the episodes."""
+
+    task: StrictStr
+    seed: StrictInt = Field(ge=0)
+    splits: list[StrictStr] = Field(min_length=1)
+    config: dict[str, Any]
+    distortions: dict[str, dict[str, ProfileSplit]]
+
+    def checked(self, path: Path) -> dict[str, Any]:
+        """The profile as a dict, after the checks past the shape (one-line ValueError)."""
+        from xdio_bench.evaluation.diagnose import check_distortion
+        from xdio_bench.leaderboard.validate import tasks_by_id
+
+        task = tasks_by_id().get(self.task)
+        if task is None:
+            raise ValueError(f"{path}: task {self.task!r} is not a task of this benchmark")
+        for name, rows in self.distortions.items():
+            check_distortion(name)
+            for split, row in rows.items():
+                if split not in self.splits or split not in task.inference_splits:
+                    raise ValueError(f"{path}: distortions.{name}.{split}: not an inference split of the profile")
+                if not len(row.returns) == len(row.successes) == len(row.progress):
+                    raise ValueError(f"{path}: distortions.{name}.{split}: returns, successes and progress "
+                                     "differ in length")
+        return self.model_dump()

@@ -19,7 +19,16 @@ from typing import Any
 import numpy as np
 
 from xdio_bench._io import atomic_write_bytes
-from xdio_bench.leaderboard.board import HEADROOM_MARGIN, Board, headroom, table_rows, task_ids, untested_tasks
+from xdio_bench.evaluation.diagnose import DISTORTIONS
+from xdio_bench.leaderboard.board import (
+    HEADROOM_MARGIN,
+    Board,
+    headroom,
+    table_rows,
+    task_ids,
+    tolerance,
+    untested_tasks,
+)
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry
 
 HERE = Path(__file__).parent
@@ -282,9 +291,11 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
         for name, e in entries.items():
             table.append({"name": name, "e": e, "group": group,
                           "cells": [_cell(board, e, t, ranks) for t in tasks]})
+    profiles, bad_profiles = tolerance(board.root) if board.root is not None else ({}, {})
     index = env.get_template("index.html.j2").render(
         tasks=tasks, untested=untested, table=table, figures=figures, invalid=board.invalid,
-        min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, headroom=headroom(board), margin=HEADROOM_MARGIN)
+        min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, headroom=headroom(board), margin=HEADROOM_MARGIN,
+        profiles=profiles, bad_profiles=bad_profiles, distortions=DISTORTIONS)
     atomic_write_bytes(out / "index.html", index.encode())
 
     page = env.get_template("entry.html.j2")
