@@ -110,19 +110,3 @@ def test_the_ground_truth_ceiling_is_never_ranked():
 
     assert method_is_oracle("ground-truth", "ground-truth", "x") is True
     assert method_is_oracle("moment-matching", "moment-matching", "x") is False
-
-
-def test_the_shipped_board_says_which_tasks_test_correspondence():
-    """The headroom rule on the shipped entries: the camera tasks test correspondence (ceiling
-    − best learning-free ≥ 0.3), the paper's V-R2R, V-R2W and D-R2R do not (a shift, the
-    identity); tasks without a ceiling entry have no verdict."""
-    from pathlib import Path
-
-    from xdio_bench.leaderboard.board import collect, headroom
-
-    room = headroom(collect(Path(__file__).parent.parent / "leaderboard"))
-    verdict = {task.split("/")[1]: row["tests_correspondence"] for task, row in room.items()}
-    assert verdict["VC-R2R-v0"] is True and verdict["VC-R2W-v0"] is True
-    assert verdict["V-R2R-v0"] is verdict["V-R2W-v0"] is verdict["D-R2R-v0"] is False
-    assert verdict["M-R2R-v0"] is None
-    assert room["xDIO/VC-R2R-v0"]["best_no_learning"] == "random"  # identity, moment-matching: n/a

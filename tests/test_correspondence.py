@@ -258,3 +258,20 @@ def test_diagnose_refuses_to_resume_a_profile_of_another_setting(tmp_path):
     result = runner.invoke(app, ["diagnose", "V-R2R", "--distortion", "as-is", "--out", str(tmp_path)])
     assert result.exit_code == 2 and "another setting" in result.output, result.output
     assert json.loads((tmp_path / "V-R2R.json").read_text())["seed"] == 3   # nothing lost
+
+
+def test_the_shipped_board_says_which_tasks_test_correspondence():
+    """The headroom rule on the shipped entries: the camera tasks and M-R2R test correspondence;
+    the paper's V-R2R, V-R2W and D-R2R do not (a shift, the identity solve them), nor do the legs
+    (no state map, not even the privileged ceiling, gets near 0.3)."""
+    from pathlib import Path
+
+    from xdio_bench.leaderboard.board import collect, headroom
+
+    room = headroom(collect(Path(__file__).parent.parent / "leaderboard"))
+    verdict = {task.split("/")[1].removesuffix("-v0"): row["tests_correspondence"] for task, row in room.items()}
+    assert verdict == {"D-R2R": False, "V-R2R": False, "V-R2W": False, "VC-R2R": True, "VC-R2W": True,
+                       "M-R2R": True, "M-A2A": False, "M-A2C": False}
+    assert all(room[t]["ceiling_from"] == "ground-truth" for t in room)
+    assert room["xDIO/VC-R2R-v0"]["best_no_learning"] == "random policy"  # identity, moment-matching: n/a
+    assert room["xDIO/M-A2A-v0"]["ceiling"] < 0.3 and room["xDIO/M-A2C-v0"]["ceiling"] < 0.3

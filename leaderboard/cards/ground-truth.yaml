@@ -9,5 +9,10 @@ commit: 2228124ac4f445967bcc644a3f6d20be5d50c5be
 licence: MIT
 data:
 - privileged-physics
-description: 'Ceiling: the exact kinematic map of the arm tasks whose two domains are one arm (V-R2R, V-R2W,
-  VC-R2R, VC-R2W, D-R2R), read off both domains'' physics. Privileged: shown apart, never ranked.'
+- hidden-agent-demos
+description: 'Ceiling: the best state map known for each task, privileged (shown apart, never
+  ranked). The arm tasks whose two domains are one arm (V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R): the
+  exact kinematic map read off both domains'' physics. M-R2R: the fingertip-preserving map (forward
+  kinematics of the 3-link arm, inverse kinematics of the 2-link one, on the elbow side of the
+  agent''s proxy demos; velocities through the damped Jacobian). The legs (M-A2A, M-A2C): an MLP
+  fitted on hidden time-aligned pairs of every inference task (docs/headroom.md).'

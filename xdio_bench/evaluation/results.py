@@ -89,7 +89,7 @@ def summarise_runs(runs: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
             row.update(summarise(scores))
             row["success_rate"] = float(np.mean([r["success_rate"] for r in ok]))
             if all(r.get("progress") is not None for r in ok):
-                # recorded since v0.2 (the graded measure); older runs have none, and no key
+                # the graded measure: older runs have none, and then the summary has no key
                 row["progress"] = float(np.mean([r["progress"] for r in ok]))
             errors = [r["map_error"] for r in ok if r["map_error"] is not None]
             row["map_error"] = float(np.mean(errors)) if errors else None

@@ -73,6 +73,7 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
     from xdio_bench.methods import resolve_method
     from xdio_bench.tasks import get_task
 
+    provenance = _provenance()  # before the run: the code as it was when the run started
     method = resolve_method(payload["method"])
     task = get_task(payload["task"])
     settings = payload["settings"]
@@ -80,7 +81,7 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
     result = run(method, task, payload["seed"], num_proxy=settings.get("num_proxy"),
                  num_demos=settings.get("num_demos"), config=config)
     return {"run": asdict(result), "method_name": method.name, "bco": config.to_dict(),
-            "provenance": _provenance()}
+            "provenance": provenance}
 
 
 def _order(units: list[Unit]) -> list[Unit]:

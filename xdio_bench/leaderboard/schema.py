@@ -63,7 +63,7 @@ class Split(_Model):
     mean_return: FiniteFloat
     success_rate: FiniteFloat = Field(ge=0.0, le=1.0)
     score: FiniteFloat
-    # The graded measure per episode (recorded by the benchmark since v0.2; absent before).
+    # The graded measure per episode (recorded by every run written since it was added; absent in older runs).
     progress: Optional[list[Annotated[FiniteFloat, Field(ge=0.0, le=1.0)]]] = None
     mean_progress: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
 
