@@ -118,8 +118,8 @@ _BASE_ANGLE_WINDOW_TOP = 2.95
 
 
 class GroundTruthMap:
-    """The ceiling of an arm task: the map a correct method would find, computed from both
-    domains' physics.
+    """The ceiling of a task: the best state map known, computed from both domains' physics
+    (the arms) or fitted on hidden data (the legs).
 
     * The same arm seen or driven differently (V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R): the exact
       kinematic map, from the expert domain's observation back to the joint state behind it
@@ -129,7 +129,6 @@ class GroundTruthMap:
       (:func:`two_link_inverse_kinematics`), on the elbow side the agent's own proxy demos use;
       velocities follow the fingertip's velocity through the agent's Jacobian (damped near the
       straight arm, where it is singular: every episode starts there).
-
     * Two legged bodies (M-A2A, M-A2C): no exact map exists (a gait is not a function of the
       other body's state), so the ceiling is the best per-state regression we know: an MLP
       fitted on *hidden* time-aligned pairs of every inference task
