@@ -22,6 +22,7 @@ from sklearn.cross_decomposition import CCA as SklearnCCA
 
 from xdio_bench.methods import AlignmentProblem, StateMap
 from xdio_bench.references import AffineMap, proxy_moments
+from xdio_bench.seeding import SALT_CCA, stream
 
 
 @dataclass
@@ -59,7 +60,7 @@ class CCA:
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
         cfg = self.config
-        rng = np.random.default_rng([seed, 0xCCA])
+        rng = stream(seed, SALT_CCA)
         expert_body = {s: problem.expert_body(ts) for s, ts in problem.expert_proxy.items()}
         agent_body = {s: problem.agent_body(ts) for s, ts in problem.agent_proxy.items()}
         pairs = [pair_by_normalised_time(expert_body[s], agent_body[s], rng) for s in problem.proxy_splits]

@@ -27,6 +27,7 @@ from dtaidistance import dtw_ndim
 from xdio_baselines.xdio import LearnedMap, mlp
 from xdio_bench.methods import AlignmentProblem, StateMap
 from xdio_bench.references import proxy_moments
+from xdio_bench.seeding import SALT_INVARIANT_FEATURES, stream
 
 
 @dataclass
@@ -61,7 +62,7 @@ class InvariantFeatures:
         cfg = self.config
         torch.set_num_threads(1)
         torch.manual_seed(seed)
-        rng = np.random.default_rng([seed, 0x1F])
+        rng = stream(seed, SALT_INVARIANT_FEATURES)
         dim_e, dim_a = problem.expert_structure.body_dim, problem.agent_structure.body_dim
         features = cfg.feature_dim or min(dim_e, dim_a)
         mean_e, std_e = proxy_moments(problem.expert_proxy, problem.expert_structure.body)

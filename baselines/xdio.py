@@ -50,6 +50,7 @@ from torch.nn.utils.parametrizations import spectral_norm
 
 from xdio_bench.methods import AlignmentProblem, StateMap
 from xdio_bench.references import proxy_moments
+from xdio_bench.seeding import SALT_XDIO, stream
 
 
 # ---------------------------------------------------------------------------------------------
@@ -306,7 +307,7 @@ class XDIOTrainer:
     def __init__(self, problem: AlignmentProblem, config: XDIOConfig, seed: int):
         self.config = cfg = config
         torch.manual_seed(seed)
-        self.rng = np.random.default_rng([seed, 0xD10])
+        self.rng = stream(seed, SALT_XDIO)
         sizes = SIZES[cfg.family or problem.family]
         e_struct, a_struct = problem.expert_structure, problem.agent_structure
         self.dim_e, self.dim_a = e_struct.body_dim, a_struct.body_dim

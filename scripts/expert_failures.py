@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from xdio_bench.experts import DEMO_NOISE_STD
-from xdio_bench.experts.locomotion import EVAL_SEED, get_locomotion_expert, load_expert
+from xdio_bench.experts.locomotion import get_locomotion_expert, load_expert
+from xdio_bench.seeding import EXPERT_EVALUATION_SEED as EVAL_SEED
 from xdio_bench.tasks import get_domain
 
 
@@ -35,7 +36,7 @@ def main() -> None:
         env = spec.make(task)
         ant = env.unwrapped
         for i in range(args.episodes):
-            rng = np.random.default_rng(EVAL_SEED + i)  # as evaluate_policy draws it
+            rng = np.random.default_rng(EVAL_SEED + i)  # as evaluate_expert draws it
             env.reset(seed=EVAL_SEED + i)
             while True:
                 _, _, terminated, truncated, info = env.step(expert.act(ant, rng))

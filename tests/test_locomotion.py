@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import xdio_bench  # noqa: F401  (registers the ids)
+from xdio_bench._io import read_json
 from xdio_bench.envs.locomotion import AntEnv, HalfCheetahEnv
 from xdio_bench.tasks import DOMAINS, TASKS
 
@@ -229,7 +230,7 @@ def test_fall_termination_conditions():
 def test_training_height_shaping_charges_only_a_raised_torso():
     """The fine-tuning stage's ``height`` term costs ``height · (z − height_soft)`` per step above
     ``height_soft`` and nothing below; the benchmark reward in ``info`` is not changed."""
-    from xdio_bench.experts.locomotion import TrainingEnv
+    from xdio_bench.experts.training import TrainingEnv
 
     def step_reward(z, height):
         env = TrainingEnv(make("Ant4"), (1.0, 6.5), 0.0, {"height": height, "height_soft": 0.85})
@@ -249,7 +250,7 @@ def test_training_height_shaping_charges_only_a_raised_torso():
 def test_training_band_ends_an_episode_inside_the_benchmark_band():
     """``z_max`` / ``up_min`` make a torso at z = 0.97 a (training) fall though the benchmark
     calls it upright; with the defaults it is not."""
-    from xdio_bench.experts.locomotion import SHAPING, TrainingEnv
+    from xdio_bench.experts.training import SHAPING, TrainingEnv
 
     def step_at(z, shaping):
         env = TrainingEnv(make("Ant4"), (1.0, 6.5), 0.0, shaping)
@@ -268,7 +269,7 @@ def test_training_band_ends_an_episode_inside_the_benchmark_band():
 
 
 def test_training_rejects_an_unknown_shaping_key(tmp_path):
-    from xdio_bench.experts.locomotion import train
+    from xdio_bench.experts.training import train
 
     with pytest.raises(ValueError, match="unknown shaping keys \\['hieght'\\]"):
         train("HalfCheetah", out_dir=tmp_path, total_steps=1, shaping={"hieght": 1.0})
@@ -298,8 +299,9 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
     like the exported live policy."""
     import torch
 
-    from xdio_bench.experts.locomotion import (CHECKPOINT_FILE, checkpoint_policy_state, export_policy,
-                                               load_checkpoint, load_policy, read_checkpoint, save_checkpoint)
+    from xdio_bench.experts.training import (CHECKPOINT_FILE, checkpoint_policy_state, export_policy,
+                                               load_checkpoint, read_checkpoint, save_checkpoint)
+    from xdio_bench.experts.locomotion import load_policy
 
     model, venv = _small_ppo(seed=0)
     model.learn(128)
@@ -347,7 +349,7 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
 def test_training_resumes_from_its_checkpoint(tmp_path, monkeypatch):
     """A run stopped at its checkpoint goes on from it: a second ``train`` call with a larger
     budget starts at the saved step count, and ``snapshot`` exports that checkpoint."""
-    from xdio_bench.experts import locomotion
+    from xdio_bench.experts import training as locomotion
 
     for key, value in {"n_envs": 2, "n_steps": 32, "batch_size": 32, "n_epochs": 1,
                        "checkpoint_every": 64, "candidates_from": 0.0}.items():
@@ -365,7 +367,7 @@ def test_training_resumes_from_its_checkpoint(tmp_path, monkeypatch):
 
 
 def test_training_refuses_a_checkpoint_that_is_not_one(tmp_path):
-    from xdio_bench.experts.locomotion import CHECKPOINT_FILE, read_checkpoint, train
+    from xdio_bench.experts.training import CHECKPOINT_FILE, read_checkpoint, train
 
     bad = tmp_path / CHECKPOINT_FILE
     bad.write_bytes(b"not a checkpoint")
@@ -393,7 +395,7 @@ def test_expert_weights_are_plain_tensors_and_act(domain):
     from safetensors import safe_open
 
     from xdio_bench.experts import get_expert
-    from xdio_bench.experts.locomotion import read_json
+    from xdio_bench._io import read_json
 
     path = _shipped_weights(domain)
     with safe_open(str(path), "pt") as f:
@@ -438,7 +440,7 @@ def test_shipped_weights_without_a_recorded_sha256_are_refused(tmp_path, monkeyp
 
     src = _shipped_weights("HalfCheetah")
     shutil.copy(src, tmp_path / src.name)
-    meta = locomotion.read_json(src.with_suffix(".json"))
+    meta = read_json(src.with_suffix(".json"))
     del meta["sha256"]
     (tmp_path / src.with_suffix(".json").name).write_text(json.dumps(meta))
     monkeypatch.setattr(locomotion, "WEIGHTS_DIR", tmp_path)
@@ -565,12 +567,13 @@ def test_the_safety_filter_turns_a_bounce_of_the_policy_into_a_success():
     """Selection episode 35 of arc-90 (demo noise): the policy alone bounces out of the band's top
     (torso z 1.04); behind the filter, with the same noise draws, the ant reaches the goal."""
     from xdio_bench.experts import DEMO_NOISE_STD
-    from xdio_bench.experts.locomotion import SELECT_SEED, get_locomotion_expert
+    from xdio_bench.experts.locomotion import get_locomotion_expert
+    from xdio_bench.seeding import EXPERT_SELECTION_SEED
     from xdio_bench.rollout import run_episode
 
     _shipped_weights("Ant6")
     env = make("Ant6", "arc-90")
-    seed = SELECT_SEED + 35
+    seed = EXPERT_SELECTION_SEED + 35
     outcome = {}
     for safety in (False, True):
         expert = get_locomotion_expert("Ant6", DEMO_NOISE_STD, safety=safety)

@@ -163,24 +163,60 @@ def data_export_minari(out: Path = typer.Argument(..., help="folder to write the
     console.print(f"{len(ids)} Minari datasets under {out} (load with MINARI_DATASETS_PATH={out})")
 
 
+def _log(msg: str) -> None:
+    import time
+
+    console.print(time.strftime("%H:%M:%S"), msg, highlight=False)
+
+
 @experts_app.command("train")
 @user_errors
-def experts_train(domain: str, total_steps: Optional[int] = typer.Option(None, help="RL steps"),
-                  seed: int = 0) -> None:
-    """Rebuild a domain's expert (the arms' analytic controller needs no training)."""
+def experts_train(
+    domain: str,
+    total_steps: Optional[int] = typer.Option(None, "--total-steps", "--steps",
+                                              help="RL steps in all (default: the domain's TRAIN_CONFIG)"),
+    seed: int = 0,
+    out: Optional[Path] = typer.Option(None, help="run folder (default runs/DOMAIN)"),
+    resume: bool = typer.Option(True, help="resume from OUT's checkpoint (--no-resume starts afresh)"),
+    shaping: Optional[list[str]] = typer.Option(None, "--shaping", metavar="KEY=VALUE",
+                                                help="override a training-reward shaping weight from now on"),
+    quick_episodes: int = typer.Option(5, help="episodes per task of each candidate's quick evaluation"),
+    candidates: int = typer.Option(2, help="candidates evaluated in full at the end"),
+) -> None:
+    """Train (resuming) a legged body's PPO expert (the arms' analytic controller needs none)."""
     from xdio_bench.tasks import get_domain
 
-    spec = get_domain(domain)
-    if spec.family == "reacher":
+    if get_domain(domain).family == "reacher":
         from xdio_bench.experts.arm import ArmExpert
 
         console.print(f"{domain}: the expert is the analytic IK + PD controller {ArmExpert().expert_id}; "
                       "nothing to train. `xdio-bench experts evaluate` measures it.")
         return
-    from xdio_bench.experts import locomotion
+    from xdio_bench.experts.training import parse_shaping, train_expert
 
-    kwargs = {"seed": seed} if total_steps is None else {"seed": seed, "total_steps": total_steps}
-    locomotion.train_expert(domain, **kwargs)
+    train_expert(domain, out_dir=out, total_steps=total_steps, seed=seed, resume=resume,
+                 shaping=parse_shaping(shaping or []) or None, quick_episodes=quick_episodes,
+                 final_candidates=candidates, log=_log)
+
+
+@experts_app.command("snapshot")
+@user_errors
+def experts_snapshot(domain: str, out: Optional[Path] = typer.Option(None, help="run folder (default runs/DOMAIN)")) -> None:
+    """Export an unfinished training run's latest checkpoint as a quick-evaluated candidate."""
+    from xdio_bench.experts.training import snapshot
+
+    snapshot(domain, out, log=_log)
+
+
+@experts_app.command("select")
+@user_errors
+def experts_select(domain: str, out: Optional[Path] = typer.Option(None, help="run folder (default runs/DOMAIN)"),
+                   candidates: int = typer.Option(2, help="best candidates evaluated in full"),
+                   install: bool = typer.Option(True, help="copy the winner into the package's weights")) -> None:
+    """Evaluate a run's best candidates in full, then the winner on the bar's episodes; install it."""
+    from xdio_bench.experts.training import select
+
+    select(domain, out, candidates, install=install, log=_log)
 
 
 @experts_app.command("evaluate")

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from xdio_bench.methods import AlignmentProblem, MethodError, StateMap
+from xdio_bench.seeding import SALT_RANDOM_MAP, stream
 
 
 def _require_matching_body(problem: AlignmentProblem, name: str) -> None:
@@ -94,7 +95,7 @@ class RandomLinear:
     name = "random"
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
-        rng = np.random.default_rng([seed, 0xBAD])
+        rng = stream(seed, SALT_RANDOM_MAP)
         e, a = problem.expert_structure.body_dim, problem.agent_structure.body_dim
         mixing = rng.normal(0.0, 1.0 / np.sqrt(e), (e, a))
         return AffineMap(*proxy_moments(problem.expert_proxy, problem.expert_structure.body),

@@ -37,7 +37,7 @@ import numpy as np
 
 from xdio_bench._io import atomic_write_json, read_json
 from xdio_bench.envs.locomotion import LocomotionEnv
-from xdio_bench.evaluation.bco import EVALUATION_SEED, BCOConfig, default_config
+from xdio_bench.evaluation.bco import BCOConfig, default_config
 from xdio_bench.methods import CorrespondenceMethod, MethodError, resolve_method
 from xdio_bench.tasks import CrossDomainTask, get_task
 
@@ -278,6 +278,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
     from xdio_bench.evaluation.problem import build_problem
     from xdio_bench.evaluation.protocol import fit_map, imitate, inverse_model_for, map_error
     from xdio_bench.rollout import run_episode
+    from xdio_bench.seeding import bco_evaluation_seeds
 
     task = get_task(task_name)
     splits = list(splits) if splits else [task.inference_splits[0]]
@@ -320,7 +321,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
             continue
         t0 = time.perf_counter()
         split = imitation.split
-        rollout = run_episode(imitation.env, imitation.policy, EVALUATION_SEED + 10_000 * seed + episode)
+        rollout = run_episode(imitation.env, imitation.policy, bco_evaluation_seeds(seed, episode + 1)[episode])
         start_angle = getattr(imitation.env.unwrapped, "start_angle", None)
         imitation.env.close()
         expert_demo = problem.expert_inference[split][episode].astype(np.float64)

@@ -1,11 +1,21 @@
-"""Running episodes: the one loop shared by dataset generation, reference returns and evaluation."""
+"""Running episodes: the one loop behind dataset generation, exploration and every evaluation.
+
+:func:`run_episode` runs one seeded episode; :func:`evaluate` runs one per seed and is what the
+experts' bars, the reference returns and BCO's evaluation call. A policy is either a plain
+``obs -> action`` callable (deterministic, the same on every episode) or an
+:class:`EpisodePolicy`, which makes a fresh callable per episode from that episode's seed (the
+noisy experts and the random policy draw their noise from it), so episode i's actions depend on
+its seed alone.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable, Iterable, Protocol, Union, runtime_checkable
 
 import numpy as np
+
+Act = Callable[[np.ndarray], np.ndarray]
 
 
 @dataclass
@@ -24,7 +34,17 @@ class Episode:
         return len(self.actions)
 
 
-def run_episode(env, policy: Callable[[np.ndarray], np.ndarray], seed: int) -> Episode:
+@runtime_checkable
+class EpisodePolicy(Protocol):
+    """A policy whose actions depend on the episode: ``for_episode(seed)`` gives its callable."""
+
+    def for_episode(self, seed: int) -> Act: ...
+
+
+Policy = Union[Act, EpisodePolicy]
+
+
+def run_episode(env, policy: Act, seed: int) -> Episode:
     """One episode of ``policy`` (state -> action) in ``env`` reset with ``seed``."""
     obs, _ = env.reset(seed=int(seed))
     low, high = env.action_space.low, env.action_space.high
@@ -42,8 +62,49 @@ def run_episode(env, policy: Callable[[np.ndarray], np.ndarray], seed: int) -> E
     return Episode(np.asarray(states), np.asarray(actions), np.asarray(rewards, dtype=np.float64), success)
 
 
-def random_policy(env, seed: int) -> Callable[[np.ndarray], np.ndarray]:
+def evaluate(env, policy: Policy, seeds: Iterable[int]) -> list[Episode]:
+    """One episode of ``policy`` per seed, in order, each reset with its seed."""
+    episodes = []
+    for seed in seeds:
+        act = policy.for_episode(int(seed)) if isinstance(policy, EpisodePolicy) else policy
+        episodes.append(run_episode(env, act, seed))
+    return episodes
+
+
+def summarise(episodes: list[Episode]) -> dict[str, float]:
+    """Success rate, mean return and mean steps to goal (over the successes; NaN if none)."""
+    steps = [e.length for e in episodes if e.success]
+    return {"success_rate": float(np.mean([e.success for e in episodes])),
+            "mean_return": float(np.mean([e.episode_return for e in episodes])),
+            "mean_steps_to_goal": float(np.mean(steps)) if steps else float("nan"),
+            "n_episodes": len(episodes)}
+
+
+def random_policy(env, seed: int) -> Act:
     """Uniform random actions from a generator seeded with ``seed`` (independent of the env's)."""
     rng = np.random.default_rng(seed)
     low, high = env.action_space.low.astype(np.float64), env.action_space.high.astype(np.float64)
     return lambda obs: rng.uniform(low, high)
+
+
+@dataclass
+class RandomPolicy:
+    """The uniform random policy of ``env``, its generator seeded by each episode's seed."""
+
+    env: Any
+
+    def for_episode(self, seed: int) -> Act:
+        return random_policy(self.env, seed)
+
+
+@dataclass
+class ActorPolicy:
+    """An actor (``act(unwrapped_env, rng) -> action``: an expert) acting on ``env``'s physics,
+    its action noise drawn from a generator seeded by each episode's seed."""
+
+    actor: Any
+    env: Any
+
+    def for_episode(self, seed: int) -> Act:
+        rng, unwrapped = np.random.default_rng(seed), self.env.unwrapped
+        return lambda obs: self.actor.act(unwrapped, rng)

@@ -1,10 +1,87 @@
-"""One seeding path for python, numpy, torch (and the envs, which are reset with explicit seeds)."""
+"""Every seed the benchmark uses, in one table, and the one seeding path for python, numpy, torch.
+
+Two kinds of seed:
+
+* **Episode seeds** reset an env (``env.reset(seed=...)``) and, where the policy is noisy, seed its
+  noise. Each use has its own band of integers: ``base + RUN_STRIDE * run_seed + i`` for the i-th
+  episode of a protocol run with seed ``run_seed``, ``base + i`` for the experts' and the
+  references' fixed episodes. ``tests/test_seeding.py`` checks which bands are disjoint.
+* **Salts** tell apart the random streams one run seed drives: ``stream(seed, SALT)`` is
+  ``np.random.default_rng([seed, SALT])``, so the method's fit, the proxy selection, the inverse
+  model and behavioural cloning never draw from each other's streams.
+
+Every number below is what the shipped datasets, references, weights and results were made with:
+changing one changes shipped numbers and is a protocol version bump (docs/specification.md §7).
+"""
 
 from __future__ import annotations
 
+import hashlib
 import random
 
 import numpy as np
+
+# -- episode seeds ---------------------------------------------------------------------------------
+RUN_STRIDE = 10_000  # room for each run seed's episodes inside one band
+
+REFERENCE_SEED = 1_000_000          # reference returns (random policy, noisy expert): 1e6 + i
+EXPERT_EVALUATION_SEED = 2_000_000  # an expert's success bar (`xdio-bench experts evaluate`): 2e6 + i
+# PPO candidates are ranked on other episodes than the bar's, so that the reported bar is not
+# biased by the selection (a candidate picked on the bar's own episodes looks a few points better).
+EXPERT_SELECTION_SEED = 3_000_000   # 3e6 + i
+# BCO's evaluation of a run with seed s: 3e6 + 10 000 s + i. For s = 0 these are the selection's
+# episodes of the same start states, in the agent domain; why that is harmless and why it stays:
+# docs/specification.md §7.
+BCO_EVALUATION_SEED = 3_000_000
+BCO_EXPLORATION_SEED = 4_000_000    # BCO's random exploration, run seed s: 4e6 + 10 000 s + i
+BCO_ALPHA_OFFSET = 5_000            # BCO(α) round r's episodes: exploration band + 5 000 + 100 r + i
+BCO_ALPHA_ROUND_STRIDE = 100
+EXPERT_TRAINING_STRIDE = 1_000      # PPO training env `rank` of training seed s: 1 000 s + rank
+
+# -- salts of the per-run streams ------------------------------------------------------------------
+SALT_PROXY_SELECTION = 0x5EED     # which proxy tasks (M) and inference demos (K) a run sees
+SALT_INVERSE_MODEL = 0x1D         # the inverse dynamics model's weights and minibatches
+SALT_BEHAVIOURAL_CLONING = 0xBC0  # behavioural cloning's weights and minibatches
+SALT_BCO_ALPHA_NOISE = 0xA1FA     # BCO(α)'s action noise (with the round: [seed, round, salt])
+# reference methods and baselines: their own stream, whatever else drew from the run seed
+SALT_RANDOM_MAP = 0xBAD           # the `random` reference's mixing matrix
+SALT_XDIO = 0xD10                 # xDIO's minibatches
+SALT_CCA = 0xCCA                  # CCA's time pairing
+SALT_INVARIANT_FEATURES = 0x1F    # IF's pairing and minibatches
+
+SALTS: dict[str, int] = {name: value for name, value in globals().items() if name.startswith("SALT_")}
+
+
+def stream(seed: int, salt: int) -> np.random.Generator:
+    """The generator of one salted stream of ``seed``: ``default_rng([seed, salt])``."""
+    return np.random.default_rng([seed, salt])
+
+
+def reference_seeds(n_episodes: int) -> range:
+    return range(REFERENCE_SEED, REFERENCE_SEED + n_episodes)
+
+
+def expert_evaluation_seeds(n_episodes: int, base: int = EXPERT_EVALUATION_SEED) -> range:
+    """An expert's episodes: ``base + i`` (``EXPERT_SELECTION_SEED`` to rank candidates)."""
+    return range(base, base + n_episodes)
+
+
+def bco_evaluation_seeds(run_seed: int, n_episodes: int) -> range:
+    start = BCO_EVALUATION_SEED + RUN_STRIDE * run_seed
+    return range(start, start + n_episodes)
+
+
+def bco_exploration_seed(run_seed: int, episode: int) -> int:
+    return BCO_EXPLORATION_SEED + RUN_STRIDE * run_seed + episode
+
+
+def bco_alpha_seed(run_seed: int, round_: int, episode: int) -> int:
+    return bco_exploration_seed(run_seed, BCO_ALPHA_OFFSET + BCO_ALPHA_ROUND_STRIDE * round_ + episode)
+
+
+def dataset_seed(domain: str, task: str) -> int:
+    """The generator seed of one dataset file, from its name: no two files share episodes."""
+    return int.from_bytes(hashlib.sha256(f"xdio-v0/{domain}/{task}".encode()).digest()[:4], "little")
 
 
 def seed_everything(seed: int) -> np.random.Generator:

@@ -8,7 +8,6 @@ for byte on the same platform (same numpy, MuJoCo and zlib): episodes are seeded
 from __future__ import annotations
 
 import contextlib
-import hashlib
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
@@ -18,12 +17,12 @@ import xdio_bench
 from xdio_bench._io import atomic_write_bytes, atomic_write_json, npz_bytes, read_json, sha256_bytes, sha256_file
 from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key
 from xdio_bench.experts import get_expert
-from xdio_bench.rollout import random_policy, run_episode
+from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, run_episode
+from xdio_bench.seeding import REFERENCE_SEED, dataset_seed, reference_seeds
 from xdio_bench.tasks import TASKS, get_domain
 
 N_TRAJECTORIES = 200
 N_REFERENCE_EPISODES = 100
-REFERENCE_SEED = 1_000_000  # reference episodes are reset with seeds 1_000_000 + i
 MAX_ATTEMPT_FACTOR = 3      # give up when fewer than 1 in 3 demonstrations succeed
 
 Progress = Callable[[str, int, int], None]
@@ -36,11 +35,6 @@ def required_files(domain: str | None = None) -> list[tuple[str, str]]:
         for role in (task.expert, task.agent):
             needed.update((role, t) for t in task.splits.values())
     return sorted(p for p in needed if domain is None or p[0] == domain)
-
-
-def dataset_seed(domain: str, task: str) -> int:
-    """The generator seed of a file: derived from its name, so no two files share episodes."""
-    return int.from_bytes(hashlib.sha256(f"xdio-v0/{domain}/{task}".encode()).digest()[:4], "little")
 
 
 def generate(domain: str, task: str, seed: int, n_trajectories: int = N_TRAJECTORIES,
@@ -142,18 +136,9 @@ def reference_returns(task_name: str, split: str) -> dict[str, Any]:
     expert = get_expert(task.agent)
     out: dict[str, Any] = {"agent_domain": task.agent, "domain_task": task.domain_task(split),
                            "n_episodes": N_REFERENCE_EPISODES, "seed": REFERENCE_SEED}
-    for name in ("random", "expert"):
-        returns, successes = [], []
-        for i in range(N_REFERENCE_EPISODES):
-            seed = REFERENCE_SEED + i
-            if name == "random":
-                policy = random_policy(env, seed)
-            else:
-                noise = np.random.default_rng(seed)
-                policy = lambda obs, noise=noise: expert.act(env.unwrapped, noise)
-            episode = run_episode(env, policy, seed)
-            returns.append(episode.episode_return)
-            successes.append(episode.success)
+    for name, policy in (("random", RandomPolicy(env)), ("expert", ActorPolicy(expert, env))):
+        episodes = evaluate(env, policy, reference_seeds(N_REFERENCE_EPISODES))
+        returns, successes = [e.episode_return for e in episodes], [e.success for e in episodes]
         out[name] = {"mean_return": float(np.mean(returns)), "std_return": float(np.std(returns)),
                      "success_rate": float(np.mean(successes))}
     env.close()

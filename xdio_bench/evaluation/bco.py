@@ -15,10 +15,13 @@ import numpy as np
 import torch
 from torch import nn
 
-from xdio_bench.rollout import Episode, random_policy, run_episode
-
-EXPLORATION_SEED = 4_000_000  # exploration episode i of seed s is reset with 4e6 + 10000 s + i
-EVALUATION_SEED = 3_000_000   # evaluation episode i of seed s is reset with 3e6 + 10000 s + i
+from xdio_bench.rollout import Episode, evaluate, random_policy, run_episode
+from xdio_bench.seeding import (
+    BCO_EXPLORATION_SEED as EXPLORATION_SEED,  # explore()'s episode i of seed s: 4e6 + 10 000 s + i
+    SALT_BCO_ALPHA_NOISE,
+    bco_alpha_seed,
+    bco_evaluation_seeds,
+)
 
 
 @dataclass(frozen=True)
@@ -190,7 +193,8 @@ def behavioural_cloning(demos: list[np.ndarray], inverse: InverseModel, body: sl
 
 
 def evaluate_policy(env, policy, n_episodes: int, seed: int) -> list[Episode]:
-    return [run_episode(env, policy, EVALUATION_SEED + 10_000 * seed + i) for i in range(n_episodes)]
+    """The run's scored episodes: ``n_episodes`` of the deterministic ``policy`` (its seed's band)."""
+    return evaluate(env, policy, bco_evaluation_seeds(seed, n_episodes))
 
 
 def bco(env, demos: list[np.ndarray], inverse: InverseModel, body: slice, config: BCOConfig,
@@ -198,14 +202,14 @@ def bco(env, demos: list[np.ndarray], inverse: InverseModel, body: slice, config
     """BCO, or BCO(α) with ``config.alpha_iterations`` post-demonstration rounds."""
     policy = behavioural_cloning(demos, inverse, body, config, rng)
     for round_ in range(config.alpha_iterations):
-        noise = np.random.default_rng([seed, round_, 0xA1FA])
+        noise = np.random.default_rng([seed, round_, SALT_BCO_ALPHA_NOISE])
 
         def noisy(obs, policy=policy):
             return policy(obs) + noise.normal(0.0, config.alpha_noise, inverse.low.shape)
 
         episodes, total, i = [], 0, 0
         while total < config.alpha_steps:
-            episodes.append(run_episode(env, noisy, EXPLORATION_SEED + 10_000 * seed + 5_000 + 100 * round_ + i))
+            episodes.append(run_episode(env, noisy, bco_alpha_seed(seed, round_, i)))
             total += episodes[-1].length
             i += 1
         inverse = fit_inverse_model(inverse.data + Transitions.from_episodes(episodes, body), env, config, rng)

@@ -12,6 +12,7 @@ import numpy as np
 
 from xdio_bench.data.store import file_key, load_trajectories
 from xdio_bench.methods import AlignmentProblem
+from xdio_bench.seeding import SALT_PROXY_SELECTION, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
 
@@ -33,7 +34,7 @@ def proxy_split_names(task: CrossDomainTask, seed: int, num_proxy: int | None) -
     """The proxy splits :func:`build_problem` picks for (seed, M): the first draw of its stream."""
     n = len(task.proxy)
     m = n if num_proxy is None else int(num_proxy)
-    return [f"proxy-{j}" for j in select(np.random.default_rng([seed, 0x5EED]), n, m)]
+    return [f"proxy-{j}" for j in select(stream(seed, SALT_PROXY_SELECTION), n, m)]
 
 
 def dataset_keys(task: CrossDomainTask, seed: int, num_proxy: int | None) -> set[str]:
@@ -50,7 +51,7 @@ def build_problem(task: str | CrossDomainTask, *, seed: int, num_proxy: int | No
     num_proxy = n_proxy_total if num_proxy is None else int(num_proxy)
     if not 1 <= num_proxy <= n_proxy_total:
         raise ValueError(f"--num-proxy must be in 1..{n_proxy_total} for {task.name}, got {num_proxy}")
-    rng = np.random.default_rng([seed, 0x5EED])
+    rng = stream(seed, SALT_PROXY_SELECTION)
     proxy_splits = [f"proxy-{j}" for j in select(rng, n_proxy_total, num_proxy)]
 
     hashes: dict[str, str] = {}

@@ -24,7 +24,7 @@ from xdio_bench.evaluation.bco import (
 from xdio_bench.evaluation.problem import HiddenData, build_problem
 from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
-from xdio_bench.seeding import seed_everything
+from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
 
@@ -89,7 +89,7 @@ def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> In
         explore_in = EXPLORATION_TASK.get(agent.family)
         env = agent.make(explore_in if explore_in in agent.tasks else next(iter(agent.tasks)))
         body = env.unwrapped.state_structure.body
-        rng = np.random.default_rng([seed, 0x1D])
+        rng = stream(seed, SALT_INVERSE_MODEL)
         data = Transitions.from_episodes(explore(env, config.exploration_steps, seed), body)
         _INVERSE_CACHE[key] = fit_inverse_model(data, env, config, rng)
     return _INVERSE_CACHE[key]
@@ -118,7 +118,7 @@ def imitate(task: CrossDomainTask, problem: AlignmentProblem, hidden: HiddenData
     """BCO on every inference task in order, from one generator seeded by ``seed``: split j's
     policy depends on the splits before it, so this is the one way to reproduce any of them
     (``xdio-bench eval`` scores them, ``xdio-bench render`` films one)."""
-    rng = np.random.default_rng([seed, 0xBC0])  # BC's own stream, whatever the method drew
+    rng = stream(seed, SALT_BEHAVIOURAL_CLONING)  # BC's own stream, whatever the method drew
     for split in task.inference_splits:
         if oracle:
             demos = hidden.agent_inference[split]

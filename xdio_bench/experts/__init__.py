@@ -1,24 +1,19 @@
-"""One expert per domain (SPEC §4), behind one small interface.
+"""One expert per domain (docs/specification.md §4), behind one small interface.
 
-An expert acts on the *unwrapped* env, so it may read whatever the physics offers (the SPEC lets
-it observe whatever helps); what the datasets record is the env's §2 state.
+An expert acts on the *unwrapped* env, so it may read whatever the physics offers; what the
+datasets record is the env's observed state. The arms' expert is analytic (:mod:`.arm`), the
+legged bodies' a trained PPO policy (:mod:`.locomotion` runs it, :mod:`.training` trains it).
 """
 
 from __future__ import annotations
 
-from typing import Any, Protocol
+from typing import Iterable
 
-import numpy as np
+from xdio_bench.experts.base import DEMO_NOISE_STD, Expert
+from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, summarise
+from xdio_bench.seeding import EXPERT_EVALUATION_SEED, expert_evaluation_seeds
 
-# Gaussian action noise of the demonstrators (before clipping): small, so that demonstrations of
-# one task differ from each other while staying successful.
-DEMO_NOISE_STD = 0.1
-
-
-class Expert(Protocol):
-    expert_id: str
-
-    def act(self, env: Any, rng: np.random.Generator | None = None) -> np.ndarray: ...
+__all__ = ["DEMO_NOISE_STD", "Expert", "evaluate_expert", "get_expert", "safety_filter_id"]
 
 
 def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety_filter: bool = True) -> Expert:
@@ -27,14 +22,13 @@ def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety_filter: bo
     (``locomotion.SAFETY_FILTERS``), to measure what the filter adds."""
     from xdio_bench.tasks import get_domain
 
-    family = get_domain(domain).family
-    if family == "reacher":
+    if get_domain(domain).family == "reacher":
         from xdio_bench.experts.arm import ArmExpert
 
         return ArmExpert(noise_std=noise_std)
-    from xdio_bench.experts import locomotion  # noqa: F401  (added by the locomotion family)
+    from xdio_bench.experts.locomotion import get_locomotion_expert
 
-    return locomotion.get_locomotion_expert(domain, noise_std=noise_std, safety=safety_filter)
+    return get_locomotion_expert(domain, noise_std=noise_std, safety=safety_filter)
 
 
 def safety_filter_id(domain: str) -> str | None:
@@ -48,34 +42,23 @@ def safety_filter_id(domain: str) -> str | None:
     return SAFETY_FILTERS[domain].filter_id if domain in SAFETY_FILTERS else None
 
 
-EVAL_SEED = 2_000_000  # expert evaluation episodes are reset with seeds 2_000_000 + i
-
-
 def evaluate_expert(domain: str, n_episodes: int = 100, noise_std: float = 0.0,
-                    tasks: list[str] | None = None, random: bool = False,
-                    safety_filter: bool = True) -> dict[str, dict[str, float]]:
-    """Success rate, mean return and mean steps to goal of ``domain``'s expert (or, with
-    ``random``, of the uniform random policy) on each task, over ``n_episodes`` seeded episodes."""
-    from xdio_bench.rollout import random_policy, run_episode
+                    tasks: Iterable[str] | None = None, random: bool = False, safety_filter: bool = True,
+                    *, expert: Expert | None = None,
+                    seed_base: int = EXPERT_EVALUATION_SEED) -> dict[str, dict[str, float]]:
+    """Per task of ``domain``: success rate, mean return and mean steps to goal of its expert
+    (``expert``: another one, e.g. a training candidate; ``random``: the uniform random policy)
+    over ``n_episodes`` episodes reset with seeds ``seed_base + i``, the noise drawn from the
+    same seed."""
     from xdio_bench.tasks import get_domain
 
     spec = get_domain(domain)
-    expert = None if random else get_expert(domain, noise_std=noise_std, safety_filter=safety_filter)
+    if expert is None and not random:
+        expert = get_expert(domain, noise_std=noise_std, safety_filter=safety_filter)
     table = {}
-    for task in tasks or list(spec.tasks):
+    for task in tasks or tuple(spec.tasks):
         env = spec.make(task)
-        episodes = []
-        for i in range(n_episodes):
-            rng = np.random.default_rng(EVAL_SEED + i)
-            policy = (random_policy(env, EVAL_SEED + i) if expert is None
-                      else lambda obs, rng=rng: expert.act(env.unwrapped, rng))
-            episodes.append(run_episode(env, policy, EVAL_SEED + i))
+        policy = RandomPolicy(env) if random else ActorPolicy(expert, env)
+        table[task] = summarise(evaluate(env, policy, expert_evaluation_seeds(n_episodes, seed_base)))
         env.close()
-        wins = [e for e in episodes if e.success]
-        table[task] = {
-            "success_rate": len(wins) / n_episodes,
-            "mean_return": float(np.mean([e.episode_return for e in episodes])),
-            "mean_steps_to_goal": float(np.mean([e.length for e in wins])) if wins else float("nan"),
-            "n_episodes": n_episodes,
-        }
     return table
