@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import xdio_bench  # noqa: F401
-from xdio_bench.envs.reacher import LETTER_C
+from xdio_bench.tasks import LETTER_C
 from xdio_bench.experts import evaluate_expert, get_expert
 from xdio_bench.tasks import CORNER_GOALS, DOMAINS, WALL_GOALS, get_domain
 

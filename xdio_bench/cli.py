@@ -1,48 +1,33 @@
-"""``xdio-bench``: the benchmark's command line (SPEC §7).
+"""``xdio-bench``: the benchmark's command line (docs/specification.md §8).
 
+It parses arguments, calls the library, and prints; the work is done by public functions
+(:mod:`xdio_bench.evaluation.runner`, :mod:`xdio_bench.data`, :mod:`xdio_bench.leaderboard`, ...).
 A user's mistake (an unknown task, method or domain, a corrupted dataset, a bad state map) ends
 in one line naming the culprit and a non-zero exit, never a traceback.
 """
 
 from __future__ import annotations
 
-import functools
 from pathlib import Path
-from typing import Callable, Optional, TypeVar
+from typing import Optional
 
 import typer
-from rich.console import Console
 from rich.table import Table
 
-app = typer.Typer(help="xDIO benchmark: cross-domain imitation from observation.", no_args_is_help=True,
-                  pretty_exceptions_enable=False)
-data_app = typer.Typer(help="The fixed datasets: verify or rebuild them.", no_args_is_help=True)
-experts_app = typer.Typer(help="The per-domain experts: rebuild or evaluate them.", no_args_is_help=True)
-app.add_typer(data_app, name="data")
-app.add_typer(experts_app, name="experts")
-
-console = Console()
-err_console = Console(stderr=True)
-F = TypeVar("F", bound=Callable)
-
-
-class UserError(Exception):
-    """A mistake in what the user asked for; reported in one line."""
-
-
-def user_errors(fn: F) -> F:
-    """Turn the errors a user can cause into one red line and exit code 2."""
-    from xdio_bench.data.store import DatasetError
-
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        try:
-            return fn(*args, **kwargs)
-        except (UserError, ValueError, DatasetError, FileNotFoundError) as e:
-            err_console.print(f"[bold red]error:[/] {e}", highlight=False, soft_wrap=True)
-            raise typer.Exit(2) from None
-
-    return wrapper  # type: ignore[return-value]
+from xdio_bench.evaluation.config import load_overrides
+from xdio_bench.cli_base import (
+    BOARD_HELP,
+    METHOD_HELP,
+    UserError,
+    app,
+    board_folder,
+    console,
+    data_app,
+    err_console,
+    experts_app,
+    print_summary,
+    user_errors,
+)
 
 
 @app.command("list")
@@ -184,9 +169,10 @@ def experts_train(
     candidates: int = typer.Option(2, help="candidates evaluated in full at the end"),
 ) -> None:
     """Train (resuming) a legged body's PPO expert (the arms' analytic controller needs none)."""
+    from xdio_bench.families import get_family
     from xdio_bench.tasks import get_domain
 
-    if get_domain(domain).family == "reacher":
+    if get_family(get_domain(domain).family).expert == "analytic":
         from xdio_bench.experts.arm import ArmExpert
 
         console.print(f"{domain}: the expert is the analytic IK + PD controller {ArmExpert().expert_id}; "
@@ -250,9 +236,6 @@ def main() -> None:  # pragma: no cover
     app()
 
 
-METHOD_HELP = ("reference name (self-demo, identity, moment-matching, shared-parts, random, xdio, cca, if, cyclegan), "
-               "package.module:Class, or an entry point of group xdio_bench.methods")
-
 
 @app.command("eval")
 @user_errors
@@ -279,78 +262,35 @@ def eval_method(
 def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: int,
               num_demos: Optional[int], num_proxy: Optional[int], alpha: int, out: Optional[Path],
               resume: bool, config: Optional[Path]) -> int:
-    """Run (task, seed) for one method into one results file; return the number of failed runs."""
-    from dataclasses import replace
-
+    """``eval``'s work with a progress bar; return the number of failed runs."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from xdio_bench.evaluation import results as results_io
-    from xdio_bench.evaluation.bco import default_config
-    from xdio_bench.evaluation.protocol import run
-    from xdio_bench.methods import resolve_method
-    from xdio_bench.tasks import get_task
+    from xdio_bench.evaluation.runner import plan_evaluation, run_evaluation
 
-    entry = resolve_method(method)
-    tasks = [get_task(t) for t in task] if task else available_tasks()
-    if seeds < 1:
-        raise UserError(f"--seeds must be at least 1, got {seeds}")
-    overrides = load_overrides(config) if config else {}
-    configs = {t.name: replace(default_config(t.domain("agent").family),
-                               **{"alpha_iterations": alpha, **overrides})
-               for t in tasks}
-    settings = results_io.normalise({"num_demos": num_demos, "num_proxy": num_proxy,
-                                     "alpha_iterations": alpha, "overrides": overrides})
-    out = out or Path("results") / f"{results_io.safe_name(entry.name)}.json"
-
-    if out.exists():
-        results = results_io.load_results(out)
-        if results_io.setting_of(results) != (entry.name, settings):
-            raise UserError(f"{out} holds results of another configuration ({results['method']}, "
-                            f"{results['config'].get('settings')}); pass another --out or delete it")
-        results["config"]["settings"] = settings
-    else:
-        results = results_io.new_results(entry.name, method, {"settings": settings, "bco": {}})
-    for t in tasks:
-        results["config"]["bco"][t.env_id] = configs[t.name].to_dict()
-    from xdio_bench.data.store import installed_hashes
-
-    current = installed_hashes()
-    done = results_io.finished(results, current)
-    stale = {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"} - done
-    if stale:
-        err_console.print(f"{len(stale)} run(s) in {out} were built from datasets since rebuilt; rerunning them")
-    wanted = {(t.env_id, s) for t in tasks for s in range(seed_start, seed_start + seeds)}
-    if not resume:
-        # --no-resume reruns what was asked for; the file's other runs are kept, and said so
-        redo, kept = len(done & wanted), len({(r["task"], r["seed"]) for r in results["runs"]} - wanted)
-        if redo or kept:
-            err_console.print(f"--no-resume: rerunning {redo} finished run(s) in {out}; keeping its "
-                              f"{kept} run(s) of other tasks or seeds")
-        done = set()
-    todo = [(t, s) for t in tasks for s in range(seed_start, seed_start + seeds) if (t.env_id, s) not in done]
-
+    plan = plan_evaluation(method, task, seeds=seeds, seed_start=seed_start, num_demos=num_demos,
+                           num_proxy=num_proxy, alpha=alpha, out=out, resume=resume,
+                           overrides=load_overrides(config) if config else None)
+    for note in plan.notes:
+        err_console.print(note)
+    name = plan.method.name
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=err_console) as progress:
-        bar = progress.add_task(entry.name, total=sum(len(t.inference_splits) for t, _ in todo))
-        for t, s in todo:
-            progress.update(bar, description=f"{entry.name} {t.name} seed {s}")
-            r = run(entry, t, s, num_proxy=num_proxy, num_demos=num_demos, config=configs[t.name],
-                    on_inference_done=lambda split: progress.advance(bar))
+        bar = progress.add_task(name, total=plan.units)
+
+        def run_done(t, r) -> None:
             if r.status != "ok":
                 progress.advance(bar, len(t.inference_splits) - len(r.inference))
                 err_console.print(f"[yellow]{r.status}:[/] {r.error}", highlight=False, soft_wrap=True)
-            results_io.add_run(results, r, out)
-    if not todo:
-        results_io.add_run(results, None, out)
-    print_summary(results, [t.env_id for t in tasks])
-    console.print(f"results: {out}")
-    failed = [r for r in results["runs"] if r["status"] == "failed" and r["task"] in {t.env_id for t in tasks}]
+
+        results = run_evaluation(
+            plan, on_run_start=lambda t, s: progress.update(bar, description=f"{name} {t.name} seed {s}"),
+            on_inference_done=lambda split: progress.advance(bar), on_run_done=run_done)
+    print_summary(results, [t.env_id for t in plan.tasks])
+    console.print(f"results: {plan.out}")
+    failed = plan.failed()
     if failed:
-        err_console.print(f"[red]{len(failed)} run(s) failed[/]; see {out}")
+        err_console.print(f"[red]{len(failed)} run(s) failed[/]; see {plan.out}")
     return len(failed)
-
-
-BOARD = Path("leaderboard")
 
 
 @app.command("render")
@@ -369,7 +309,7 @@ def render_run(
     episode: int = typer.Option(0, help="which demo and which evaluation episode of the policy"),
     config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides (a quick look at a smaller "
                                                     "budget; the policy is then not the one eval scored)"),
-    board: Path = typer.Option(BOARD, help="leaderboard entries folder"),
+    board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
 ) -> None:
     """Film one run: the expert's demo, the demo mapped into the agent's body, and the BCO policy
     trained on it, side by side (MP4 and GIF), and their task-space paths (PNG)."""
@@ -378,7 +318,7 @@ def render_run(
     from xdio_bench.render import bco_config, render, resolve_source
     from xdio_bench.tasks import get_task
 
-    source = resolve_source(method, board)
+    source = resolve_source(method, board_folder(board) / "results")
     bco = replace(bco_config(source, get_task(task)), **load_overrides(config)) if config else None
     for r in render(source, task, seed, out, splits=split, size=size, fps=fps, episode=episode, config=bco,
                     progress=lambda message: err_console.print(message, highlight=False)):
@@ -420,13 +360,13 @@ def submit_results(results_file: Path,
                    card: Optional[Path] = typer.Option(None, help="the method card (YAML; leaderboard/SCHEMA.md); "
                                                                   "default: the board's card of --name"),
                    name: Optional[str] = typer.Option(None, help="entry name (a slug; default: the card's name)"),
-                   board: Path = typer.Option(BOARD, help="the leaderboard folder (results/, cards/)"),
+                   board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
                    replace: bool = typer.Option(False, "--replace", help="replace an existing entry of that name")) -> None:
     """Validate a results file and its method card, recomputing every figure, and add them to the
     leaderboard."""
     from xdio_bench.leaderboard import submit
 
-    done = submit(results_file, board, card, name, replace)
+    done = submit(results_file, board_folder(board), card, name, replace)
     if done.replaced:
         err_console.print(f"[yellow]replaced[/] {done.replaced}", highlight=False, soft_wrap=True)
     console.print(f"entry written: {done.target} (card {done.card})", highlight=False, soft_wrap=True)
@@ -434,7 +374,7 @@ def submit_results(results_file: Path,
 
 @app.command("leaderboard")
 @user_errors
-def show_leaderboard(board: Path = typer.Option(BOARD, help="the leaderboard folder (results/, cards/)"),
+def show_leaderboard(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
                      out: Optional[Path] = typer.Option(None, help="write the Markdown table here"),
                      html: Optional[Path] = typer.Option(None, help="write the static web board into this folder"),
                      media: Optional[Path] = typer.Option(None, help="renders: MEDIA/<entry>/*.mp4|*.gif|*.png "
@@ -443,6 +383,7 @@ def show_leaderboard(board: Path = typer.Option(BOARD, help="the leaderboard fol
     from xdio_bench._io import atomic_write_bytes
     from xdio_bench.leaderboard import collect, render_markdown
 
+    board = board_folder(board)
     entries = collect(board)
     table = render_markdown(entries)
     for name, reason in sorted(entries.invalid.items()):
@@ -465,7 +406,7 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
                  rerun: int = typer.Option(0, help="re-run K sampled (task, seed) runs and compare returns"),
                  sample_seed: int = typer.Option(0, help="seed of the sample of runs"),
                  task: Optional[str] = typer.Option(None, help="sample only runs of this task"),
-                 board: Path = typer.Option(BOARD, help="the leaderboard folder (results/, cards/)")) -> None:
+                 board: Optional[Path] = typer.Option(None, help=BOARD_HELP)) -> None:
     """Validate an entry (every figure recomputed) and optionally re-run sampled runs of it."""
     import time
 
@@ -473,6 +414,7 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
     from xdio_bench.leaderboard.rerun import RETURN_TOLERANCE, rerun as rerun_runs, sample_runs
 
     path = Path(entry)
+    board = board_folder(board)
     found = load_entry(board, entry) if not path.suffix == ".json" else validate(path, card)
     n_runs = len(found.results["runs"])
     console.print(f"{found.name}: valid ({n_runs} runs, track {found.track}; every score recomputed from "
@@ -501,66 +443,8 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
         raise typer.Exit(1)
 
 
-def load_overrides(path: Path) -> dict:
-    """BCO hyperparameter overrides from YAML (``yaml.safe_load``), checked against BCOConfig."""
-    import dataclasses
-
-    import yaml
-
-    from xdio_bench.evaluation.bco import BCOConfig
-
-    try:
-        overrides = yaml.safe_load(path.read_text()) or {}
-    except (OSError, yaml.YAMLError) as e:
-        raise UserError(f"{path}: not a readable YAML file ({e})") from None
-    fields = {f.name: f for f in dataclasses.fields(BCOConfig)}
-    if not isinstance(overrides, dict) or any(k not in fields for k in overrides):
-        unknown = [k for k in overrides if k not in fields] if isinstance(overrides, dict) else overrides
-        raise UserError(f"{path}: unknown BCO settings {unknown}; valid: {', '.join(fields)}")
-    return {k: tuple(v) if isinstance(v, list) else v for k, v in overrides.items()}
-
-
-def available_tasks() -> list:
-    """The tasks whose datasets and references are present (the default of ``eval``)."""
-    from xdio_bench.data.builder import required_files
-    from xdio_bench.data.store import DatasetError, file_key, load_manifest, load_references
-    from xdio_bench.tasks import TASKS
-
-    manifest, references = load_manifest(), load_references()["tasks"]
-    present = []
-    for t in TASKS.values():
-        files = {file_key(d, s) for d, s in required_files() if d in (t.expert, t.agent)
-                 and s in t.splits.values()}
-        if files <= set(manifest["files"]) and t.env_id in references:
-            present.append(t)
-    if not present:
-        raise DatasetError("no task has its datasets; run `xdio-bench data build DOMAIN`")
-    return present
-
-
-def print_summary(results: dict, task_ids: list[str]) -> None:
-    view = Table(title=f"{results['method']}: normalised score (1 = expert, 0 = random)")
-    for col in ("task", "seeds", "score mean ± std", "IQM [95% CI]", "success", "map error"):
-        view.add_column(col)
-    for task_id in task_ids:
-        row = results["summary"].get(task_id)
-        if row is None:
-            continue
-        if "mean" not in row:
-            reasons = {r["error"] for r in results["runs"] if r["task"] == task_id and r["error"]}
-            view.add_row(task_id.split("/")[1], "0", "—", "—", "—", "; ".join(sorted(reasons))[:60])
-            continue
-        error = f"{100 * row['map_error']:.2f} cm" if row.get("map_error") is not None else "—"
-        view.add_row(task_id.split("/")[1], str(row["n_seeds"]), f"{row['mean']:.3f} ± {row['std']:.3f}",
-                     f"{row['iqm']:.3f} [{row['iqm_ci_low']:.3f}, {row['iqm_ci_high']:.3f}]",
-                     f"{row['success_rate']:.0%}", error)
-    console.print(view)
-
-
-# The experiment commands (sweep, suites, collect, store-import, report) live in their package.
-import xdio_bench.experiments.commands  # noqa: E402,F401
+# The experiment commands (sweep, suites, collect, store-import, report) register themselves on `app`.
+import xdio_bench.cli_experiments  # noqa: E402,F401
 
 if __name__ == "__main__":
-    from xdio_bench.cli import app as _app  # the module's own copy, on which the experiment commands are
-
-    _app()
+    app()

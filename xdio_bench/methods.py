@@ -58,7 +58,7 @@ class AlignmentProblem:
     expert_inference: dict[str, list[np.ndarray]]  # inference split -> expert demos
     num_proxy: int
     num_demos: int
-    family: str = "reacher"                      # "reacher" or "locomotion": picks paper hyperparameters
+    family: str                                  # the agent domain's family ("reacher", "locomotion")
 
     @property
     def proxy_splits(self) -> tuple[str, ...]:

@@ -38,6 +38,7 @@ import numpy as np
 from xdio_bench._io import atomic_write_json, read_json
 from xdio_bench.envs.locomotion import LocomotionEnv
 from xdio_bench.evaluation.bco import BCOConfig, default_config
+from xdio_bench.families import get_family
 from xdio_bench.methods import CorrespondenceMethod, MethodError, resolve_method
 from xdio_bench.tasks import CrossDomainTask, get_task
 
@@ -215,7 +216,7 @@ def plot_paths(path: Path, task: CrossDomainTask, split: str, agent_env: Any,
         ax.plot(xy[:, 0], xy[:, 1], line, color=colour, lw=width, alpha=alpha, label=name)
         ax.plot(*xy[0], "o", color=colour, ms=5)
         ax.plot(*xy[-1], "s", color=colour, ms=5)
-    if task.domain("agent").family == "reacher":
+    if get_family(task.domain("agent").family).planar_goals:
         goals = agent_env.goals
         if len(goals) > 1:
             ax.plot(goals[:, 0], goals[:, 1], ":", color="grey", lw=1)
@@ -290,8 +291,8 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
                               f"{', '.join(task.inference_splits)}, all")
     if size < 64 or size % 2:
         raise RenderError(f"--size must be an even number of pixels >= 64, got {size}")
-    if fps is None:  # the arms in slow motion (5x: an arm reaches in 20 steps), the legged bodies in real time
-        fps = 10 if task.domain("agent").family == "reacher" else 20
+    if fps is None:
+        fps = get_family(task.domain("agent").family).render_fps
     if not 1 <= fps <= 120:
         raise RenderError(f"--fps must be in 1..120, got {fps}")
     own_config = config is None or config == bco_config(source, task)  # else: not eval's policy

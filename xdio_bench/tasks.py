@@ -19,8 +19,6 @@ from typing import Any, Literal, Mapping
 
 import gymnasium
 
-from xdio_bench.envs.reacher import LETTER_C
-
 NAMESPACE = "xDIO"
 
 
@@ -99,6 +97,15 @@ class CrossDomainTask:
 WALL_GOALS = {"wall-E": (0.25, 0.0), "wall-N": (0.0, 0.25), "wall-W": (-0.25, 0.0), "wall-S": (0.0, -0.25)}
 _C = 0.25 / math.sqrt(2)  # 0.1768: the corners at the proxy goals' radius
 CORNER_GOALS = {"corner-NE": (_C, _C), "corner-NW": (-_C, _C), "corner-SW": (-_C, -_C), "corner-SE": (_C, -_C)}
+# The letter C of the writer task (docs/specification.md §3), its vertices visited in order from
+# the upper right end anticlockwise.
+LETTER_C: tuple[tuple[float, float], ...] = (
+    (0.045, 0.248),
+    (-0.045, 0.248),
+    (-0.09, 0.17),
+    (-0.045, 0.092),
+    (0.045, 0.092),
+)
 
 REACHER_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
     {

@@ -15,7 +15,7 @@ import numpy as np
 
 import xdio_bench
 from xdio_bench._io import atomic_write_bytes, atomic_write_json, npz_bytes, read_json, sha256_bytes, sha256_file
-from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key
+from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key, required_files
 from xdio_bench.experts import get_expert
 from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, run_episode
 from xdio_bench.seeding import REFERENCE_SEED, dataset_seed, reference_seeds
@@ -26,15 +26,6 @@ N_REFERENCE_EPISODES = 100
 MAX_ATTEMPT_FACTOR = 3      # give up when fewer than 1 in 3 demonstrations succeed
 
 Progress = Callable[[str, int, int], None]
-
-
-def required_files(domain: str | None = None) -> list[tuple[str, str]]:
-    """Every (domain, domain task) some cross-domain task uses, in both roles and all splits."""
-    needed = set()
-    for task in TASKS.values():
-        for role in (task.expert, task.agent):
-            needed.update((role, t) for t in task.splits.values())
-    return sorted(p for p in needed if domain is None or p[0] == domain)
 
 
 def generate(domain: str, task: str, seed: int, n_trajectories: int = N_TRAJECTORIES,

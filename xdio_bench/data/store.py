@@ -198,3 +198,30 @@ def verify_all(root: Path | None = None) -> list[tuple[str, str | None]]:
     except DatasetError as e:
         report.append((REFERENCES, str(e)))
     return report
+
+
+def required_files(domain: str | None = None) -> list[tuple[str, str]]:
+    """Every (domain, domain task) some cross-domain task uses, in both roles and all splits."""
+    from xdio_bench.tasks import TASKS
+
+    needed = set()
+    for task in TASKS.values():
+        for role in (task.expert, task.agent):
+            needed.update((role, t) for t in task.splits.values())
+    return sorted(p for p in needed if domain is None or p[0] == domain)
+
+
+def available_tasks(root: Path | None = None) -> list:
+    """The cross-domain tasks whose datasets and references are present (``eval``'s default)."""
+    from xdio_bench.tasks import TASKS
+
+    manifest, references = load_manifest(root), load_references(root)["tasks"]
+    present = []
+    for t in TASKS.values():
+        files = {file_key(d, s) for d, s in required_files() if d in (t.expert, t.agent)
+                 and s in t.splits.values()}
+        if files <= set(manifest["files"]) and t.env_id in references:
+            present.append(t)
+    if not present:
+        raise DatasetError("no task has its datasets; run `xdio-bench data build DOMAIN`")
+    return present

@@ -13,16 +13,6 @@ from xdio_bench.envs.base import StateStructure, XDIOMujocoEnv
 
 DEFAULT_CAMERA_CONFIG = {"trackbodyid": 0, "distance": 1.2, "elevation": -90.0, "azimuth": 90.0}
 
-# The letter C of the writer task (SPEC §3), traced from its upper right end anticlockwise.
-LETTER_C: tuple[tuple[float, float], ...] = (
-    (0.045, 0.248),
-    (-0.045, 0.248),
-    (-0.09, 0.17),
-    (-0.045, 0.092),
-    (0.045, 0.092),
-)
-
-
 def set_joint_damping(root: Any, damping: float) -> None:
     """The ``model_edit`` of Reacher2Friction: every joint's default damping set to ``damping``."""
     root.default.joint.damping = float(damping)

@@ -15,6 +15,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from xdio_bench.families import get_family
 from xdio_bench.rollout import Episode, evaluate, random_policy, run_episode
 from xdio_bench.seeding import (
     BCO_EXPLORATION_SEED as EXPLORATION_SEED,  # explore()'s episode i of seed s: 4e6 + 10 000 s + i
@@ -52,10 +53,8 @@ class BCOConfig:
 
 
 def default_config(family: str) -> BCOConfig:
-    if family == "locomotion":
-        return BCOConfig(exploration_steps=200_000, inverse_hidden=(256, 256), policy_hidden=(256, 256),
-                         inverse_steps=20_000, policy_steps=20_000, eval_episodes=20)
-    return BCOConfig()
+    """The protocol's BCO settings for an agent of ``family`` (:data:`xdio_bench.families.FAMILIES`)."""
+    return BCOConfig(**get_family(family).bco)
 
 
 class MLP(nn.Module):

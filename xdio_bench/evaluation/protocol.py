@@ -23,6 +23,7 @@ from xdio_bench.evaluation.bco import (
 )
 from xdio_bench.evaluation.problem import HiddenData, build_problem
 from xdio_bench.evaluation.scoring import normalised_score
+from xdio_bench.families import FAMILIES
 from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
 from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
@@ -78,7 +79,7 @@ _INVERSE_CACHE: dict[tuple, InverseModel] = {}
 # model does not depend on which task of that agent domain a process happened to run first
 # (V-R2W's write-C, 300 steps, explores differently from corner-NE, 100 steps). These are the
 # tasks every shipped entry's sweep explored in (D-R2R and M-A2A / M-A2C's first inference task).
-EXPLORATION_TASK = {"reacher": "corner-NE", "locomotion": "arc-45"}
+EXPLORATION_TASK = {name: family.exploration_task for name, family in FAMILIES.items()}
 
 
 def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> InverseModel:

@@ -20,9 +20,10 @@ def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety_filter: bo
     """The expert of ``domain``; ``noise_std`` is its demonstration action noise.
     ``safety_filter=False`` gives a locomotion expert's policy without its domain's safety filter
     (``locomotion.SAFETY_FILTERS``), to measure what the filter adds."""
+    from xdio_bench.families import get_family
     from xdio_bench.tasks import get_domain
 
-    if get_domain(domain).family == "reacher":
+    if get_family(get_domain(domain).family).expert == "analytic":
         from xdio_bench.experts.arm import ArmExpert
 
         return ArmExpert(noise_std=noise_std)
@@ -33,9 +34,10 @@ def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety_filter: bo
 
 def safety_filter_id(domain: str) -> str | None:
     """The id of the safety filter ``domain``'s expert acts through (None: the policy alone)."""
+    from xdio_bench.families import get_family
     from xdio_bench.tasks import get_domain
 
-    if get_domain(domain).family == "reacher":
+    if get_family(get_domain(domain).family).expert != "ppo":
         return None
     from xdio_bench.experts.locomotion import SAFETY_FILTERS
 

@@ -11,9 +11,13 @@ import typer
 from pydantic import ValidationError
 from rich.table import Table
 
-from xdio_bench.cli import BOARD as BOARD_ROOT, METHOD_HELP, UserError, app, console, err_console, load_overrides, print_summary, user_errors
+from xdio_bench.cli_base import METHOD_HELP, UserError, app, board_folder, console, err_console, print_summary, user_errors
+from xdio_bench.evaluation.config import load_overrides
 
-BOARD = BOARD_ROOT / "results"  # the entries' results files (leaderboard/results)
+
+def _entries(board: Optional[Path]) -> Path:
+    """``--board`` (the entries' results files), default the repository's leaderboard/results."""
+    return board if board is not None else board_folder(None) / "results"
 
 SUITE_HELP = ("a shipped suite (table1, table2, figures, self-demo, upper-bound, paper, smoke) or a YAML "
               "file of one; `--suite list` (or `xdio-bench suites`) lists them")
@@ -83,7 +87,7 @@ def sweep(
     if suite is None:
         if not method:
             raise UserError("give --suite NAME (`--suite list` lists them) or --method")
-        from xdio_bench.cli import available_tasks
+        from xdio_bench.data.store import available_tasks
 
         tasks = task or [t.name for t in available_tasks()]
         seed_list = seed_list or list(range(seed_start, seed_start + 10))
@@ -193,10 +197,13 @@ app.add_typer(report_app, name="report")
 @report_app.callback(invoke_without_command=True)
 @user_errors
 def report(ctx: typer.Context,
-           board: Path = typer.Option(BOARD, help="leaderboard entries folder"),
-           docs: Path = typer.Option(Path("docs"), help="holds results_intro.md and results_analysis.md; "
-                                     "results.md and figures/ are written here"),
-           readme: Path = typer.Option(BOARD_ROOT / "README.md", help="the leaderboard table"),
+           board: Optional[Path] = typer.Option(None, help="the entries' results files (default: the "
+                                                 "repository's leaderboard/results)"),
+           docs: Optional[Path] = typer.Option(None, help="holds results_intro.md and results_analysis.md; "
+                                               "results.md and figures/ are written here (default: the "
+                                               "repository's docs/)"),
+           readme: Optional[Path] = typer.Option(None, help="the leaderboard table (default: the "
+                                                 "repository's leaderboard/README.md)"),
            figures: bool = typer.Option(True, help="redraw docs/figures/*.png"),
            check: bool = typer.Option(False, help="write nothing; exit 1 if results.md or the leaderboard "
                                       "table differ from what the entries give")) -> None:
@@ -207,6 +214,10 @@ def report(ctx: typer.Context,
 
     if ctx.invoked_subcommand is not None:
         return
+    from xdio_bench.paths import docs_root
+
+    board, docs = _entries(board), docs if docs is not None else docs_root()
+    readme = readme if readme is not None else board_folder(None) / "README.md"
     for name in ("results_intro.md", "results_analysis.md"):
         if not (docs / name).is_file():
             raise UserError(f"{docs / name}: no such file (--docs is the folder holding it)")
@@ -231,12 +242,14 @@ def report(ctx: typer.Context,
 @user_errors
 def paired(a: str = typer.Argument(..., help="entry A (e.g. xdio)"), b: str = typer.Argument(..., help="entry B"),
            task: str = typer.Option(..., help="task, e.g. M-R2R"),
-           board: Path = typer.Option(BOARD, help="leaderboard entries folder")) -> None:
+           board: Optional[Path] = typer.Option(None, help="the entries' results files (default: the "
+                                                 "repository's leaderboard/results)")) -> None:
     """Paired seed-by-seed comparison of two entries on one task: the mean per-seed difference
     A − B, its 95 % bootstrap interval (10 000 resamples of the seeds) and A's wins."""
     from xdio_bench.evaluation.results import ResultsError
     from xdio_bench.experiments.report import paired_difference, per_seed_scores
 
+    board = _entries(board)
     try:
         d = paired_difference(per_seed_scores(board, a, task), per_seed_scores(board, b, task))
     except ResultsError as e:

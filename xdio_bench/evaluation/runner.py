@@ -1,0 +1,108 @@
+"""``xdio-bench eval`` as a library call: one method on tasks x seeds into one results file.
+
+:func:`plan_evaluation` resolves what to run (resuming the finished runs of an existing file,
+rerunning the stale ones); :func:`run_evaluation` runs it, writing the file after every run so
+that a killed evaluation keeps what it finished. The CLI only prints what the callbacks report.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Callable
+
+from xdio_bench.data.store import available_tasks, installed_hashes
+from xdio_bench.evaluation import results as results_io
+from xdio_bench.evaluation.bco import BCOConfig, default_config
+from xdio_bench.evaluation.protocol import RunResult, run
+from xdio_bench.methods import CorrespondenceMethod, resolve_method
+from xdio_bench.tasks import CrossDomainTask, get_task
+
+
+@dataclass
+class EvaluationPlan:
+    method: CorrespondenceMethod
+    tasks: list[CrossDomainTask]
+    configs: dict[str, BCOConfig]             # task name -> its BCO configuration
+    num_demos: int | None
+    num_proxy: int | None
+    out: Path
+    results: dict[str, Any]                   # the results file's content, updated as runs finish
+    todo: list[tuple[CrossDomainTask, int]]   # (task, seed) still to run, in order
+    notes: list[str] = field(default_factory=list)  # what resuming decided, for the user
+
+    @property
+    def units(self) -> int:
+        """(run, inference task) pairs to do: what a progress bar counts."""
+        return sum(len(t.inference_splits) for t, _ in self.todo)
+
+    def failed(self) -> list[dict[str, Any]]:
+        ids = {t.env_id for t in self.tasks}
+        return [r for r in self.results["runs"] if r["status"] == "failed" and r["task"] in ids]
+
+
+def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int = 5, seed_start: int = 0,
+                    num_demos: int | None = None, num_proxy: int | None = None, alpha: int = 0,
+                    out: Path | None = None, resume: bool = True,
+                    overrides: dict[str, Any] | None = None) -> EvaluationPlan:
+    """What ``eval`` will run: ``method`` (a name :func:`resolve_method` takes) on ``tasks``
+    (default: every task whose data is present) x seeds ``seed_start ..``, into ``out`` (default
+    ``results/<method slug>.json``). An ``out`` holding another method or settings is refused."""
+    entry = resolve_method(method)
+    chosen = [get_task(t) for t in tasks] if tasks else available_tasks()
+    if seeds < 1:
+        raise ValueError(f"--seeds must be at least 1, got {seeds}")
+    overrides = overrides or {}
+    configs = {t.name: replace(default_config(t.domain("agent").family),
+                               **{"alpha_iterations": alpha, **overrides})
+               for t in chosen}
+    settings = results_io.normalise({"num_demos": num_demos, "num_proxy": num_proxy,
+                                     "alpha_iterations": alpha, "overrides": overrides})
+    out = out or Path("results") / f"{results_io.safe_name(entry.name)}.json"
+
+    if out.exists():
+        results = results_io.load_results(out)
+        if results_io.setting_of(results) != (entry.name, settings):
+            raise ValueError(f"{out} holds results of another configuration ({results['method']}, "
+                             f"{results['config'].get('settings')}); pass another --out or delete it")
+        results["config"]["settings"] = settings
+    else:
+        results = results_io.new_results(entry.name, method, {"settings": settings, "bco": {}})
+    for t in chosen:
+        results["config"]["bco"][t.env_id] = configs[t.name].to_dict()
+
+    notes = []
+    done = results_io.finished(results, installed_hashes())
+    stale = {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"} - done
+    if stale:
+        notes.append(f"{len(stale)} run(s) in {out} were built from datasets since rebuilt; rerunning them")
+    seed_range = range(seed_start, seed_start + seeds)
+    wanted = {(t.env_id, s) for t in chosen for s in seed_range}
+    if not resume:
+        # --no-resume reruns what was asked for; the file's other runs are kept, and said so
+        redo, kept = len(done & wanted), len({(r["task"], r["seed"]) for r in results["runs"]} - wanted)
+        if redo or kept:
+            notes.append(f"--no-resume: rerunning {redo} finished run(s) in {out}; keeping its "
+                         f"{kept} run(s) of other tasks or seeds")
+        done = set()
+    todo = [(t, s) for t in chosen for s in seed_range if (t.env_id, s) not in done]
+    return EvaluationPlan(entry, chosen, configs, num_demos, num_proxy, out, results, todo, notes)
+
+
+def run_evaluation(plan: EvaluationPlan, *,
+                   on_run_start: Callable[[CrossDomainTask, int], None] | None = None,
+                   on_inference_done: Callable[[str], None] | None = None,
+                   on_run_done: Callable[[CrossDomainTask, RunResult], None] | None = None) -> dict[str, Any]:
+    """Run the plan's (task, seed) runs in order, writing ``plan.out`` after each; return the
+    results (every run of the file, this plan's and the ones it kept)."""
+    for t, s in plan.todo:
+        if on_run_start:
+            on_run_start(t, s)
+        result = run(plan.method, t, s, num_proxy=plan.num_proxy, num_demos=plan.num_demos,
+                     config=plan.configs[t.name], on_inference_done=on_inference_done)
+        if on_run_done:
+            on_run_done(t, result)
+        results_io.add_run(plan.results, result, plan.out)
+    if not plan.todo:
+        results_io.add_run(plan.results, None, plan.out)
+    return plan.results
