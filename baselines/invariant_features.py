@@ -24,7 +24,7 @@ import torch
 import torch.nn.functional as F
 from dtaidistance import dtw_ndim
 
-from xdio_baselines.xdio import LearnedMap, mlp
+from xdio_baselines.common import LearnedMap, mlp
 from xdio_bench.methods import AlignmentProblem, StateMap
 from xdio_bench.references import proxy_moments
 from xdio_bench.seeding import SALT_INVARIANT_FEATURES, stream

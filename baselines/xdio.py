@@ -46,8 +46,8 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 from torch import nn
-from torch.nn.utils.parametrizations import spectral_norm
 
+from xdio_baselines.common import LearnedMap, mlp
 from xdio_bench.methods import AlignmentProblem, StateMap
 from xdio_bench.references import proxy_moments
 from xdio_bench.seeding import SALT_XDIO, stream
@@ -124,7 +124,7 @@ class XDIOConfig:
 # ---------------------------------------------------------------------------------------------
 
 @dataclass
-class Transitions:
+class TemporalPairs:
     """All (s_t, s_{t+1}) of one (domain, task) as a (n, 2, d) tensor, and γ^(H−t) of s_t, s_{t+1}."""
 
     pairs: torch.Tensor       # (n, 2, d), standardised body states
@@ -135,7 +135,7 @@ class Transitions:
 
     @classmethod
     def from_trajectories(cls, trajectories: list[np.ndarray], mean: np.ndarray, std: np.ndarray,
-                          gamma: float) -> "Transitions":
+                          gamma: float) -> "TemporalPairs":
         pairs, position = [], []
         for traj in trajectories:
             s = (traj.astype(np.float64) - mean) / std
@@ -154,16 +154,6 @@ class Transitions:
 # ---------------------------------------------------------------------------------------------
 # Networks
 # ---------------------------------------------------------------------------------------------
-
-def mlp(n_in: int, n_out: int, hidden: Sequence[int]) -> nn.Sequential:
-    """Leaky-ReLU MLP with a linear output (encoders and decoders)."""
-    layers: list[nn.Module] = []
-    for width in hidden:
-        layers += [nn.Linear(n_in, width), nn.LeakyReLU(0.2)]
-        n_in = width
-    layers.append(nn.Linear(n_in, n_out))
-    return nn.Sequential(*layers)
-
 
 class GroupedLinear(nn.Module):
     """``groups`` independent linear layers applied at once: input (G, B, n_in) -> (G, B, n_out).
@@ -232,7 +222,7 @@ def flat(pairs: torch.Tensor) -> torch.Tensor:
     return pairs.flatten(-2)
 
 
-def sample(transitions: list[Transitions], rng: np.random.Generator,
+def sample(transitions: list[TemporalPairs], rng: np.random.Generator,
            n: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
     """A batch of ``n`` transitions from each of G (domain, task) sets: states (G, n, 2, d),
     true positions (G, n, 2) and, once estimators are trained, their estimates (G, n, 2, 1)."""
@@ -241,7 +231,7 @@ def sample(transitions: list[Transitions], rng: np.random.Generator,
     return torch.stack([b[0] for b in batches]), torch.stack([b[1] for b in batches]), estimate
 
 
-def fit_position_estimators(transitions: list[Transitions], hidden: Sequence[int], config: XDIOConfig,
+def fit_position_estimators(transitions: list[TemporalPairs], hidden: Sequence[int], config: XDIOConfig,
                             rng: np.random.Generator) -> nn.Module:
     """Pre-train P for each of G (domain, task) sets at once: regress γ^(H−t) from the state
     (a state and its successor both count). Frozen afterwards."""
@@ -317,12 +307,12 @@ class XDIOTrainer:
         self.mean_e, self.std_e = proxy_moments(problem.expert_proxy, e_struct.body)
         self.mean_a, self.std_a = proxy_moments(problem.agent_proxy, a_struct.body)
         self.tasks = list(problem.proxy_splits)
-        self.expert = [Transitions.from_trajectories(problem.expert_body(problem.expert_proxy[j]),
+        self.expert = [TemporalPairs.from_trajectories(problem.expert_body(problem.expert_proxy[j]),
                                                      self.mean_e, self.std_e, cfg.gamma) for j in self.tasks]
-        self.agent = [Transitions.from_trajectories(problem.agent_body(problem.agent_proxy[j]),
+        self.agent = [TemporalPairs.from_trajectories(problem.agent_body(problem.agent_proxy[j]),
                                                     self.mean_a, self.std_a, cfg.gamma) for j in self.tasks]
         self.inference_tasks = list(problem.expert_inference)
-        self.inference = [Transitions.from_trajectories(problem.expert_body(problem.expert_inference[t]),
+        self.inference = [TemporalPairs.from_trajectories(problem.expert_body(problem.expert_inference[t]),
                                                         self.mean_e, self.std_e, cfg.gamma)
                           for t in self.inference_tasks]
         n_tasks, n_inference = len(self.tasks), len(self.inference_tasks)
@@ -467,25 +457,6 @@ class XDIOTrainer:
 
     def state_map(self) -> "LearnedMap":
         return LearnedMap(self.nets.enc_e, self.nets.dec_a, self.mean_e, self.std_e, self.mean_a, self.std_a)
-
-
-# ---------------------------------------------------------------------------------------------
-# The learned map ψ, in the benchmark's units
-# ---------------------------------------------------------------------------------------------
-
-class LearnedMap:
-    """ψ(s) = de-standardise_A(decoder(encoder(standardise_E(s)))), on (n, body_E) numpy arrays."""
-
-    def __init__(self, encoder: nn.Module, decoder: nn.Module, mean_in: np.ndarray, std_in: np.ndarray,
-                 mean_out: np.ndarray, std_out: np.ndarray):
-        self.encoder, self.decoder = encoder.eval(), decoder.eval()
-        self.mean_in, self.std_in, self.mean_out, self.std_out = mean_in, std_in, mean_out, std_out
-
-    def __call__(self, body_states: np.ndarray) -> np.ndarray:
-        x = (np.asarray(body_states, dtype=np.float64) - self.mean_in) / self.std_in
-        with torch.no_grad():
-            y = self.decoder(self.encoder(torch.as_tensor(x, dtype=torch.float32))).double().numpy()
-        return y * self.std_out + self.mean_out
 
 
 # ---------------------------------------------------------------------------------------------

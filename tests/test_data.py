@@ -1,4 +1,4 @@
-"""The fixed datasets: verified against their manifest, reproducible from their seeds (SPEC §4)."""
+"""The fixed datasets: verified against their manifest, reproducible from their seeds (docs/specification.md §4)."""
 
 from __future__ import annotations
 

@@ -75,3 +75,19 @@ def test_reward_terms_sum_to_reward_and_state_structure(config):
         if terminated or truncated:
             obs, _ = env.reset()
     env.close()
+
+
+def test_mujoco_warnings_become_python_warnings_not_a_log_file(tmp_path, monkeypatch):
+    """A MuJoCo warning (here: a NaN position) reaches Python's warnings and writes no
+    MUJOCO_LOG.TXT into the working directory."""
+    import mujoco
+
+    import xdio_bench.envs.base  # noqa: F401  (installs the handler)
+
+    monkeypatch.chdir(tmp_path)
+    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><body><joint/><geom size='0.1'/></body></worldbody></mujoco>")
+    data = mujoco.MjData(model)
+    data.qpos[:] = float("nan")
+    with pytest.warns(RuntimeWarning, match="MuJoCo: .*"):
+        mujoco.mj_step(model, data)
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()

@@ -1,4 +1,4 @@
-"""The evaluation protocol (SPEC §5–§6): interface, problem, scorer, failures, reproducibility."""
+"""The evaluation protocol (docs/specification.md §5–§6): interface, problem, scorer, failures, reproducibility."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The locomotion family (Ant4, Ant6, HalfCheetah; M-A2A, M-A2C): SPEC §2–§4.
+"""The locomotion family (Ant4, Ant6, HalfCheetah; M-A2A, M-A2C): docs/specification.md §2–§4.
 
 Gymnasium's checker, same-seed determinism and reward-term sums over every id are in the battery
 of tests/test_envs.py; step throughput beside Ant-v5 / HalfCheetah-v5 in tests/test_throughput.py.
@@ -466,7 +466,7 @@ def test_expert_reaches_the_goal(domain):
 @pytest.mark.slow
 @pytest.mark.parametrize("domain", LOCO_DOMAINS)
 def test_expert_meets_the_bar(domain):
-    """SPEC §4: >= 95 % success on every task over 100 seeded episodes (with demo noise; Ant6's
+    """docs/specification.md §4: >= 95 % success on every task over 100 seeded episodes (with demo noise; Ant6's
     expert is its policy behind the safety filter, which alone reaches 94 % on arc-0)."""
     from xdio_bench.experts import DEMO_NOISE_STD, evaluate_expert
 

@@ -1,4 +1,4 @@
-"""Behaviour of the arm domains (SPEC §2–§3)."""
+"""Behaviour of the arm domains (docs/specification.md §2–§3)."""
 
 from __future__ import annotations
 
@@ -132,7 +132,7 @@ def test_unknown_domain_or_task_lists_the_valid_ones(bad):
 
 @pytest.mark.parametrize("domain", ARMS)
 def test_arm_expert_meets_the_bar(domain):
-    """SPEC §4: ≥ 98 % success on every task over 100 seeded episodes, as demonstrator too."""
+    """docs/specification.md §4: ≥ 98 % success on every task over 100 seeded episodes, as demonstrator too."""
     for noise in (0.0, 0.1):
         table = evaluate_expert(domain, n_episodes=100, noise_std=noise)
         assert set(table) == set(DOMAINS[domain].tasks)

@@ -52,6 +52,12 @@ def sha256_bytes(payload: bytes) -> str:
     return hashlib.sha256(payload).hexdigest()
 
 
+def sha256_json(obj: Any, separators: tuple[str, str] | None = None) -> str:
+    """sha256 of ``obj`` as sorted-key JSON (``separators`` as ``json.dumps`` takes them): a
+    digest of a settings or references dict that does not depend on key order."""
+    return sha256_bytes(json.dumps(obj, sort_keys=True, separators=separators).encode())
+
+
 def sha256_file(path: str | Path) -> str:
     h = hashlib.sha256()
     with open(path, "rb") as f:

@@ -253,7 +253,7 @@ def eval_method(
     config: Optional[Path] = typer.Option(None, help="YAML file of BCO hyperparameter overrides "
                                                     "(fields of xdio_bench.evaluation.bco.BCOConfig)"),
 ) -> None:
-    """Score a correspondence method on tasks x seeds (SPEC §6) and write a results file."""
+    """Score a correspondence method on tasks x seeds (docs/specification.md §6) and write a results file."""
     failed = _evaluate(method, task, seeds, seed_start, num_demos, num_proxy, alpha, out, resume, config)
     if failed:
         raise typer.Exit(1)

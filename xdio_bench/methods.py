@@ -1,4 +1,4 @@
-"""The method interface (SPEC §5): what a correspondence method gets, and what it must return.
+"""The method interface (docs/specification.md §5): what a correspondence method gets, and what it must return.
 
 A method is any object with a ``name`` and a ``fit(problem, *, seed)`` that returns a state map;
 nothing needs to inherit from this package's classes::
@@ -43,7 +43,7 @@ class CorrespondenceMethod(Protocol):
 
 @dataclass(frozen=True)
 class AlignmentProblem:
-    """Everything a method may see (SPEC §5), and nothing else.
+    """Everything a method may see (docs/specification.md §5), and nothing else.
 
     Trajectories are full states (body dims then goal dims), float32, one array per trajectory;
     expert and agent trajectories are unpaired and unaligned. There are no actions, no agent

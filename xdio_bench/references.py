@@ -1,4 +1,4 @@
-"""Reference entries that learn no correspondence (SPEC §6).
+"""Reference entries that learn no correspondence (docs/specification.md §6).
 
 They tell which tasks a method must actually learn: where ``identity`` or ``moment-matching``
 scores near ``self-demo``, the task does not test correspondence learning. ``shared-parts``

@@ -1,4 +1,4 @@
-"""The benchmark in one table: domains, their tasks, and the cross-domain tasks (SPEC §2–§3;
+"""The benchmark in one table: domains, their tasks, and the cross-domain tasks (docs/specification.md §2–§3;
 the camera-viewpoint tasks VC-R2R and VC-R2W: docs/camera_viewpoint.md).
 
 A *domain* is a body (an env class plus constructor arguments). A *domain task* is one goal set

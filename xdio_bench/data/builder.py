@@ -1,4 +1,4 @@
-"""Regenerating the fixed datasets and reference returns from their recorded seeds (SPEC §4).
+"""Regenerating the fixed datasets and reference returns from their recorded seeds (docs/specification.md §4).
 
 ``xdio-bench data build DOMAIN`` calls :func:`build_domain`. The same seed reproduces a file byte
 for byte on the same platform (same numpy, MuJoCo and zlib): episodes are seeded through one

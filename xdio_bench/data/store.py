@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from xdio_bench._io import read_json, sha256_file
+from xdio_bench._io import read_json, sha256_file, sha256_json
 
 DATA_ENV_VAR = "XDIO_BENCH_DATA"
 SHIPPED_ROOT = Path(__file__).parent / "files"
@@ -95,10 +95,7 @@ def load_references(root: Path | None = None) -> dict[str, Any]:
 def reference_digest(task_references: dict[str, Any]) -> str:
     """sha256 of one task's reference returns (canonical JSON): what a run records it was scored
     with, so that a run scored under another data root's references is named as such."""
-    import hashlib
-    import json
-
-    return hashlib.sha256(json.dumps(task_references, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+    return sha256_json(task_references, separators=(",", ":"))
 
 
 def shipped_hashes() -> dict[str, str]:

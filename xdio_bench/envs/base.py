@@ -8,6 +8,7 @@ one env class serves every task of its family.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -16,6 +17,21 @@ import mujoco
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv
 
 ASSETS = Path(__file__).parent / "assets"
+
+
+def _warn(message: str) -> None:
+    warnings.warn(f"MuJoCo: {message}", RuntimeWarning, stacklevel=2)
+
+
+def route_mujoco_warnings() -> None:
+    """Send MuJoCo's warnings to Python's ``warnings`` (where tests and users can see and filter
+    them) instead of the ``MUJOCO_LOG.TXT`` it otherwise appends to in the working directory.
+    Leaves a handler someone else installed alone."""
+    if mujoco.get_mju_user_warning() is None:
+        mujoco.set_mju_user_warning(_warn)
+
+
+route_mujoco_warnings()
 
 
 @dataclass(frozen=True)

@@ -1,39 +1,15 @@
 """The legged bodies of xDIO: Ant4, Ant6 and HalfCheetah, all reaching the centre of a circle.
 
-Every locomotion task (SPEC §3) starts the body on a 2° arc of a circle of radius 5 m centred at
+Every locomotion task (docs/specification.md §3) starts the body on a 2° arc of a circle of radius 5 m centred at
 the task's angle, facing the centre; the goal is the centre. :class:`LocomotionEnv` holds what the
 three bodies share (goal, success, reward, its orderings); :class:`AntEnv` and
 :class:`HalfCheetahEnv` say what each body measures and how it is placed.
 
-Reward design and its two orderings
------------------------------------
-Per step ``reward_progress + reward_step + reward_ctrl + reward_success + reward_fall`` with
-
-* ``reward_progress = (d̃_{t-1} - d̃_t) / dt``: progress toward the goal per second, where
-  ``d̃ = max(d, goal_radius)`` is the torso's distance to the goal clamped at the success radius;
-* ``reward_step = step_reward`` (-1);
-* ``reward_ctrl = -ctrl_cost_weight · mean(a²)`` on the applied (clipped) action, so
-  ``0 <= -reward_ctrl <= ctrl_cost_weight``;
-* ``reward_success = success_reward`` (+100) on the step that reaches the goal;
-* ``reward_fall = -(max_episode_steps - t) · (1 + ctrl_cost_weight)`` on the step ``t`` at which
-  an ant falls: the fall is charged the steps it forfeits at the worst per-step cost.
-
-The progress terms telescope: an episode's progress is ``(d̃_0 - d̃_T) / dt``. Because of the clamp,
-every success from radius R earns exactly ``P = (R - r) / dt`` (90 at R = 5, r = 0.5, dt = 0.05),
-and no episode earns more. With ``c = ctrl_cost_weight``, ``M = max_episode_steps``:
-
-* faster success > slower success: success in S1 < S2 steps gives ``R1 >= P + 100 - S1 (1 + c)``
-  and ``R2 <= P + 100 - S2``, so ``R1 - R2 >= 1 - S1 c > 0`` whenever ``c (M - 1) < 1``. The default
-  ``c = 1 / M`` is the largest round value that keeps this true; a Gymnasium-sized control cost
-  (0.5 ‖a‖², up to 4 per step) could make a slow, gentle success beat a fast one.
-* any fall < any success: a fall returns at most ``P - M`` (its progress is at most P and its
-  steps plus its penalty cost at least M), a success at least ``P + 100 - M (1 + c)``; the gap is
-  ``100 - M c = 99 > 0``. Without the fall penalty this fails: an ant that covers 4 m and flips at
-  step 80 returns about ``80 - 80 = 0``, more than a success at step 350 (``90 + 100 - 350``).
-  Charging the forfeited steps also means that falling never shortcuts the per-step penalty:
-  falling early is never better than standing still until the time limit.
-
-Both orderings are tested in ``tests/test_locomotion.py``.
+Per step the reward is ``reward_progress + reward_step + reward_ctrl + reward_success +
+reward_fall``: progress toward the goal per second (the distance clamped at the success radius),
+-1, a control cost, +100 on success, and on a fall the forfeited steps at the worst per-step
+cost. That design makes a faster success beat a slower one and any success beat any fall; the
+derivation is docs/specification.md §3, the tests are in ``tests/test_locomotion.py``.
 """
 
 from __future__ import annotations
@@ -247,7 +223,7 @@ class AntEnv(LocomotionEnv):
     hip_5, ankle_5, hip_6, ankle_6 for Ant6. Actions are clipped before they are applied.
 
     ## Observation Space
-    ``Box(-inf, inf, (15 + 4 n_legs,), float64)`` (31 for Ant4, 39 for Ant6), SPEC §2: torso x, y,
+    ``Box(-inf, inf, (15 + 4 n_legs,), float64)`` (31 for Ant4, 39 for Ant6), docs/specification.md §2: torso x, y,
     z (world frame, m); torso orientation quaternion (w, x, y, z); the joint angles (hip_1,
     ankle_1, ..., raw radians); torso linear velocity (world frame, m/s) and angular velocity
     (torso frame, rad/s) — MuJoCo's free-joint velocities; the joint velocities; the goal
@@ -276,7 +252,7 @@ class AntEnv(LocomotionEnv):
     ``gymnasium.make("xDIO/<task>-v0", domain=..., task=...)``; any argument may be overridden.
 
     ## Version History
-    * v0: initial release (SPEC §2–§3). timestep 0.01 s, frame skip 5 (dt 0.05 s).
+    * v0: initial release (docs/specification.md §2–§3). timestep 0.01 s, frame skip 5 (dt 0.05 s).
     """
 
     def __init__(
@@ -369,7 +345,7 @@ class HalfCheetahEnv(LocomotionEnv):
     120, 90, 60, 120, 60, 30). Actions are clipped before they are applied.
 
     ## Observation Space
-    ``Box(-inf, inf, (20,), float64)``, SPEC §2: rootx (track position, m), rootz (m), rooty
+    ``Box(-inf, inf, (20,), float64)``, docs/specification.md §2: rootx (track position, m), rootz (m), rooty
     (pitch, rad), the 6 joint angles, the 9 velocities of those, then (x_g, y_g) in the world frame.
 
     ## Rewards
@@ -390,7 +366,7 @@ class HalfCheetahEnv(LocomotionEnv):
     See ``__init__`` and :class:`LocomotionEnv`.
 
     ## Version History
-    * v0: initial release (SPEC §2–§3). timestep 0.01 s, frame skip 5 (dt 0.05 s).
+    * v0: initial release (docs/specification.md §2–§3). timestep 0.01 s, frame skip 5 (dt 0.05 s).
     """
 
     def __init__(

@@ -62,7 +62,7 @@ class ReacherEnv(XDIOMujocoEnv):
     domain=..., task=...)``; any argument may still be overridden as a keyword.
 
     ## Version History
-    * v0: initial release (SPEC §2–§3).
+    * v0: initial release (docs/specification.md §2–§3).
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array", "rgbd_tuple"], "render_fps": 50}

@@ -27,14 +27,10 @@ from xdio_bench.seeding import (
 
 @dataclass(frozen=True)
 class BCOConfig:
-    """Hyperparameters of the imitation step, the same for every method.
-
-    Network sizes are the paper's (inverse model [100, 100], policy [64, 64]). The learning rate
-    is 1e-3 with a ×0.1 drop for the last third, not the paper's 1e-4; it holds for every method
-    alike. Measured: the paper's 1e-4 gives the same self-demo scores on V-R2R and V-R2W
-    (1.002 and 0.999, 100 % success, seed 0), so the choice is not what makes BCO work; v0 keeps
-    1e-3 because every shipped result used it (docs/protocol.md).
-    """
+    """Hyperparameters of the imitation step, the same for every method; the defaults are the
+    arms' (the paper's network sizes), the legged bodies' differ (``families.FAMILIES``). Why the
+    learning rate is 1e-3 and not the paper's 1e-4, and what that was measured to change:
+    docs/protocol.md."""
 
     exploration_steps: int = 50_000
     inverse_hidden: tuple[int, ...] = (100, 100)
@@ -176,7 +172,7 @@ class Policy:
     high: np.ndarray
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        # The policy's output is clipped to the action space (SPEC §6).
+        # The policy's output is clipped to the action space (docs/specification.md §6).
         return np.clip(self.model.numpy_forward(obs[None])[0], self.low, self.high)
 
 

@@ -1,4 +1,4 @@
-"""Building an :class:`AlignmentProblem` from the fixed datasets (SPEC §5).
+"""Building an :class:`AlignmentProblem` from the fixed datasets (docs/specification.md §5).
 
 Fewer proxy tasks (M) and fewer inference demos (K) are chosen from the seed, so the same
 (task, M, K, seed) gives every method the same data.

@@ -1,4 +1,4 @@
-"""The evaluation protocol (SPEC §6): one (method, task, seed) run from fit to normalised score."""
+"""The evaluation protocol (docs/specification.md §6): one (method, task, seed) run from fit to normalised score."""
 
 from __future__ import annotations
 

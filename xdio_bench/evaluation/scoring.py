@@ -1,4 +1,4 @@
-"""Normalised scores (SPEC §6): 1 is the expert, 0 the random policy; not clipped."""
+"""Normalised scores (docs/specification.md §6): 1 is the expert, 0 the random policy; not clipped."""
 
 from __future__ import annotations
 

@@ -15,7 +15,7 @@ from typing import Any, Optional
 import numpy as np
 
 TASKS = ["V-R2R", "V-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C"]
-# SPEC §6: the paper's Table 1 (normalised by expert).
+# docs/specification.md §6: the paper's Table 1 (normalised by expert).
 PAPER = {
     "xdio": [0.95, 0.93, 0.99, 0.96, 0.78, 1.00],
     "if": [0.32, 0.57, 0.48, 0.61, 0.09, 0.00],

@@ -9,7 +9,6 @@ a new method.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import re
 from dataclasses import dataclass
@@ -18,6 +17,8 @@ from typing import Any, Literal, Optional, Union
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from xdio_bench._io import sha256_bytes, sha256_json
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 
@@ -107,7 +108,7 @@ def settings_dict(setting: Setting, overrides: dict[str, Any]) -> dict[str, Any]
 
 def settings_hash(settings: dict[str, Any]) -> str:
     """A short, stable hash of a settings dict (sorted-key JSON): part of a run's store key."""
-    return hashlib.sha256(json.dumps(settings, sort_keys=True).encode()).hexdigest()[:12]
+    return sha256_json(settings)[:12]
 
 
 def entry_suffix(settings: dict[str, Any]) -> str:
@@ -118,7 +119,7 @@ def entry_suffix(settings: dict[str, Any]) -> str:
              ("alpha", settings.get("alpha_iterations") or None))
     suffix = "".join(f"-{k}{v}" for k, v in pairs if v is not None)
     if settings.get("overrides"):
-        digest = hashlib.sha256(json.dumps(settings["overrides"], sort_keys=True).encode()).hexdigest()[:8]
+        digest = sha256_json(settings["overrides"])[:8]
         suffix += f"-bco{digest}"
     return suffix
 
@@ -127,7 +128,7 @@ def method_slug(spec: str) -> str:
     """A method spec as a file-name part (``pkg.mod:Cls`` -> ``pkg.mod.Cls``)."""
     slug = re.sub(r"[^A-Za-z0-9._-]", ".", spec)
     if slug != spec.replace(":", "."):  # odd characters: keep distinct specs distinct
-        slug += "-" + hashlib.sha256(spec.encode()).hexdigest()[:8]
+        slug += "-" + sha256_bytes(spec.encode())[:8]
     return slug
 
 

@@ -1,7 +1,7 @@
 """Analytic expert for the planar arms: inverse kinematics for the goal, PD control to it.
 
 The expert reads the physics directly (joint angles without the third-person offset, joint
-velocities, the current goal); SPEC §4 lets an expert observe whatever helps it. The datasets
+velocities, the current goal); docs/specification.md §4 lets an expert observe whatever helps it. The datasets
 record the §2 state, not what the expert saw.
 
 Inverse kinematics always takes the positive-elbow solution so that the demonstrations of one

@@ -137,7 +137,7 @@ class SafetyFilter:
     benchmark's ([0.2, 1.0], up-z 0), so the demonstrator's action noise, which the look-ahead
     does not know, rarely carries it over the real edge. Why it exists: Ant6's PPO policy alone
     falls in up to 6 % of a task's episodes, mostly bounces just over the band's top while galloping
-    (docs/experts_locomotion.md); SPEC §4 lets an expert observe whatever helps, and the physics
+    (docs/experts_locomotion.md); docs/specification.md §4 lets an expert observe whatever helps, and the physics
     is what helps here. Deterministic: the same state gives the same action."""
 
     horizon: int = 12
@@ -182,7 +182,7 @@ class SafetyFilter:
 
 
 # The domains whose expert is its PPO policy behind a :class:`SafetyFilter`. Ant4 and HalfCheetah
-# meet SPEC §4's bar without one, and their datasets stay as they were built.
+# meet docs/specification.md §4's bar without one, and their datasets stay as they were built.
 SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant6": SafetyFilter()}
 
 

@@ -58,7 +58,7 @@ PPO_CONFIG: dict[str, Any] = {
     "candidates_from": 0.5,
 }
 # ``height`` charges, per step, each metre the torso rises above ``height_soft``: the ants' falls
-# are mostly bounces out of the top of SPEC §3's [0.2, 1.0] band while galloping, and the −20 of
+# are mostly bounces out of the top of docs/specification.md §3's [0.2, 1.0] band while galloping, and the −20 of
 # a fall alone did not teach them to keep low (0 disables it; see docs/experts_locomotion.md).
 # ``z_max`` and ``up_min`` end a training episode as a fall inside the benchmark's band (torso
 # above ``z_max``, or its up-vector's z below ``up_min``), which leaves the policy a margin

@@ -19,7 +19,7 @@ from xdio_bench.tasks import TASKS
 
 RESULTS_DIR, CARDS_DIR = "results", "cards"
 # Where a no-learning reference scores within this much of self-demo, the task does not test
-# correspondence learning (SPEC §6), and the table says so beside it.
+# correspondence learning (docs/specification.md §6), and the table says so beside it.
 TRIVIAL_MARGIN = 0.05
 # The references that learn nothing (xdio_bench/references.py).
 NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts")

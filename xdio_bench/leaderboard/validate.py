@@ -28,7 +28,7 @@ from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.leaderboard.schema import Card, EntryError, ResultsFile, check_name, parse_card, parse_results
 from xdio_bench.tasks import TASKS, CrossDomainTask
 
-# A ranked cell needs seeds 0..N-1 with N >= MIN_SEEDS (SPEC §6's 10), none failed: a fixed seed
+# A ranked cell needs seeds 0..N-1 with N >= MIN_SEEDS (docs/specification.md §6's 10), none failed: a fixed seed
 # set, so nobody can pick the best 10 of 30.
 MIN_SEEDS = 10
 DEFAULT_DEMOS, DEFAULT_PROXY = (None, 200), (None, 4)

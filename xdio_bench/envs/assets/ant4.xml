@@ -1,4 +1,4 @@
-<!-- Four-legged ant of xDIO's Ant4 domain (SPEC §2, §3): gymnasium's ant.xml (Ant-v5) with the
+<!-- Four-legged ant of xDIO's Ant4 domain (docs/specification.md §2, §3): gymnasium's ant.xml (Ant-v5) with the
      deprecated compiler attribute `coordinate` and the unused `init_qpos` custom data removed, and a
      mocap marker at the goal (no state). Dynamics are unchanged: RK4, timestep 0.01, gear 150.
      Ant6 is this model plus two legs along +-x, added by xdio_bench.envs.locomotion.add_legs. -->

@@ -1,4 +1,4 @@
-<!-- Planar half-cheetah of xDIO's HalfCheetah domain (SPEC §2, §3): gymnasium's half_cheetah.xml
+<!-- Planar half-cheetah of xDIO's HalfCheetah domain (docs/specification.md §2, §3): gymnasium's half_cheetah.xml
      (HalfCheetah-v5) with the deprecated compiler attribute `coordinate` removed and a mocap marker
      at the goal (no state). Dynamics are unchanged: the deprecated
      settotalmass="14" is replaced by the geom density that gives the same 14 kg (masses and inertias

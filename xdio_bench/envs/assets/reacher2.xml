@@ -1,6 +1,6 @@
-<!-- Planar 2-link arm of xDIO's Reacher2 domain (SPEC §2, §3).
+<!-- Planar 2-link arm of xDIO's Reacher2 domain (docs/specification.md §2, §3).
      Derived from gymnasium's reacher.xml: links 0.15 m + 0.15 m (reach 0.3 m), arena walls at
-     +-0.4 m, motor gear 50 (not 200: see SPEC §3), joint damping 1, armature 1, RK4, dt 0.01.
+     +-0.4 m, motor gear 50 (not 200: see docs/specification.md §3), joint damping 1, armature 1, RK4, dt 0.01.
      The target is a mocap body so that a task can move it (the writer) without adding state. -->
 <mujoco model="xdio_reacher2">
   <compiler angle="radian" inertiafromgeom="true"/>

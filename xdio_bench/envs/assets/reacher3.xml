@@ -1,4 +1,4 @@
-<!-- Planar 3-link arm of xDIO's Reacher3 domain (SPEC §2): links 0.1 m x 3 (same 0.3 m reach as
+<!-- Planar 3-link arm of xDIO's Reacher3 domain (docs/specification.md §2): links 0.1 m x 3 (same 0.3 m reach as
      Reacher2), otherwise the Reacher2 model (gear 50, damping 1, armature 1, RK4, dt 0.01). -->
 <mujoco model="xdio_reacher3">
   <compiler angle="radian" inertiafromgeom="true"/>

@@ -1,4 +1,4 @@
-# Table 1 (SPEC §6): every entry on every task it was run on, 10 seeds; the self-demo upper bound
+# Table 1 (docs/specification.md §6): every entry on every task it was run on, 10 seeds; the self-demo upper bound
 # comes from the upper-bound suite.
 name: table1
 description: "Table 1: references on the arms, the paper's baselines on all eight tasks, shared-parts on M-A2A, self-demo, the ground-truth ceiling"
