@@ -14,6 +14,7 @@ for d in sys.argv[1:]:
         a = json.load(open(M / f"expert-{d}-noise0.0.json"))["tasks"]
         b = json.load(open(M / f"expert-{d}-noise0.1.json"))["tasks"]
         r = json.load(open(M / f"random-{d}.json"))
+        r = r.get("tasks", r)  # `xdio-bench experts evaluate --random --out` nests the tables under "tasks"
     except FileNotFoundError as e:
         print(f"<!-- {d}: {e} -->"); continue
     for t in ORDER:

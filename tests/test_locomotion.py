@@ -1,7 +1,7 @@
 """The locomotion family (Ant4, Ant6, HalfCheetah; M-A2A, M-A2C): docs/specification.md §2–§4.
 
 Gymnasium's checker, same-seed determinism and reward-term sums over every id are in the battery
-of tests/test_envs.py; step throughput beside Ant-v5 / HalfCheetah-v5 in tests/test_throughput.py.
+of tests/test_envs.py; step throughput beside Ant-v5 / HalfCheetah-v5 in benchmarks/test_throughput.py.
 """
 
 from __future__ import annotations

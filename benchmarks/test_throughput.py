@@ -1,6 +1,6 @@
 """Step throughput of every xDIO env next to Gymnasium's own env of the same body.
 
-Figures, not assertions: run ``pytest tests/test_throughput.py --benchmark-enable -m ""`` and
+Figures, not assertions: run ``python -m pytest benchmarks --benchmark-enable -m ""`` and
 compare the ``mean`` column within a group (target: at most 1.15x the Gymnasium env).
 """
 
