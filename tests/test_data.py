@@ -48,9 +48,19 @@ def test_every_file_holds_successful_state_only_demos(domain, task):
     assert len(np.unique(firsts, axis=0)) == len(firsts)
 
 
-def test_files_have_200_trajectories():
+def test_every_shipped_demonstration_ends_at_its_goal():
+    """Each file holds the builder's number of trajectories, and every one of them is a success:
+    its last state's fingertip (arms) or torso (ants) is within the goal radius of its goal."""
     for domain, task in BUILT:
-        assert load_manifest(SHIPPED_ROOT)["files"][file_key(domain, task)]["n_trajectories"] == 200
+        trajectories = load_trajectories(domain, task, root=SHIPPED_ROOT)
+        assert len(trajectories.states) == builder.N_TRAJECTORIES
+        env = get_domain(domain).make(task)
+        if not hasattr(env, "task_space_position"):  # the cheetah's track position has no (x, y)
+            continue
+        last = np.stack([s[-1] for s in trajectories.states]).astype(np.float64)
+        s = env.state_structure
+        distance = np.linalg.norm(env.task_space_position(last[:, s.body]) - last[:, s.goal], axis=1)
+        assert distance.max() < env.goal_radius * 1.01, (domain, task)
 
 
 def test_flipped_byte_raises_naming_the_file(tmp_data_root):

@@ -32,9 +32,17 @@ def role_id(case: tuple[str, dict]) -> str:
     return "-".join([case[0].split("/")[1], *case[1].values()])
 
 
-def test_registry_has_every_task_and_domain():
-    assert len(XDIO_IDS) >= len(TASKS) + len(DOMAINS)
-    assert all(isinstance(gymnasium.spec(i).entry_point, str) for i in XDIO_IDS)
+def test_every_task_and_domain_id_makes_its_env():
+    """``import xdio_bench`` registers one id per cross-domain task and per domain, and each id
+    builds that task's agent (or that domain's) env with its state layout."""
+    for task in TASKS.values():
+        env = gymnasium.make(task.env_id)
+        assert env.unwrapped.state_structure == task.domain("agent").make().state_structure
+        env.close()
+    for domain in DOMAINS.values():
+        env = gymnasium.make(domain.env_id)
+        assert type(env.unwrapped).__name__ == domain.entry_point.split(":")[1]
+        env.close()
 
 
 @pytest.mark.parametrize("case", ROLES, ids=role_id)

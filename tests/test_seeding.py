@@ -122,3 +122,14 @@ def test_bco_evaluation_uses_its_seed_band():
     expected = evaluate(env, lambda obs: zero, [start, start + 1])
     for got, want in zip(episodes, expected):
         np.testing.assert_array_equal(got.states, want.states)
+
+
+def test_the_table_is_what_the_shipped_data_was_built_with():
+    """Every shipped file's recorded generator seed is ``dataset_seed`` of its name, and the
+    references record the reference band's start: the table describes the data, not a wish."""
+    from xdio_bench.data.store import SHIPPED_ROOT, load_manifest, load_references
+
+    for entry in load_manifest(SHIPPED_ROOT)["files"].values():
+        assert entry["seed"] == seeding.dataset_seed(entry["domain"], entry["task"])
+    for task_refs in load_references(SHIPPED_ROOT)["tasks"].values():
+        assert {row["seed"] for row in task_refs.values()} == {seeding.REFERENCE_SEED}
