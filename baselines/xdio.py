@@ -77,14 +77,9 @@ SIZES: dict[str, FamilySizes] = {
 class XDIOConfig:
     """Hyperparameters; defaults are the paper's except where a comment says why not.
 
-    Deviation — learning rate and schedule. The paper trains with Adam at 1e-4. Here Adam runs at
-    1e-3 and drops ×0.1 after ``lr_drop_at`` of the steps. The benchmark's budget is minutes on
-    a 2-core CPU (≤ 5 min per reacher task-seed). Measured on V-R2R, seed 0, 2000 steps, batch 64
-    (mean fingertip error of the mapped expert inference demos): 1e-3 with the drop reaches
-    0.80 cm in 144 s; 1e-4 without a drop reaches 2.06 cm in 159 s (2.77, 2.49, 2.16 cm at steps
-    500, 1000, 1500; with the drop: 2.04, 1.23, 0.88). A throwaway prototype found that
-    without the drop the fit keeps jittering around its optimum. Set ``learning_rate=1e-4,
-    lr_drop_at=1.0`` for the paper's setting.
+    The learning rate is 1e-3 dropped ×0.1 after ``lr_drop_at`` of the steps, not the paper's
+    1e-4: the benchmark's budget is minutes on a CPU, and 1e-4 did not converge in it (the
+    measurements: docs/baselines.md). ``learning_rate=1e-4, lr_drop_at=1.0`` is the paper's.
 
     ``steps`` counts iterations of Algorithm 1's outer loop: each visits every proxy task
     (discriminator, classifier and generator updates) and then takes the adaptation step.
@@ -95,8 +90,7 @@ class XDIOConfig:
     learning_rate: float = 1e-3           # paper: 1e-4 (see the docstring)
     lr_drop_at: float = 0.7               # fraction of ``steps`` after which lr ×= lr_drop_factor
     lr_drop_factor: float = 0.1
-    # β1 = 0.5, the usual GAN setting (the paper does not say): on V-R2R at 1500 steps, β1 = 0.9
-    # left 2.27 cm of fingertip error against 1.67 cm.
+    # β1 = 0.5, the usual GAN setting (the paper does not say; docs/baselines.md)
     adam_betas: tuple[float, float] = (0.5, 0.999)
     # Loss weights: λ1 (state cycle), λ2 (latent cycle), λ3 (MI), λ4 (temporal), λ5 (adaptation).
     lambda_cycle: float = 2.0
