@@ -104,7 +104,7 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
     from rich.progress import Progress
 
     from xdio_bench.data import builder
-    from xdio_bench.data.store import data_root, file_key, load_manifest
+    from xdio_bench.data.store import data_root
     from xdio_bench.tasks import get_domain
 
     get_domain(domain)
@@ -118,14 +118,7 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
             progress.update(bar, advance=1, description=name)
 
         if check:
-            manifest = load_manifest()
-            mismatched = []
-            for d, t in pairs:
-                recorded = manifest["files"][file_key(d, t)]
-                payload, entry = builder.generate(d, t, recorded["seed"], recorded["n_trajectories"],
-                                                  progress=advance)
-                if entry["sha256"] != recorded["sha256"]:
-                    mismatched.append(file_key(d, t))
+            mismatched = builder.check_files(pairs, progress=advance)
             if mismatched:
                 raise UserError(f"regenerated data differs from the manifest: {', '.join(mismatched)}")
             console.print(f"{len(pairs)} files of {domain} reproduce their manifest sha256 exactly")

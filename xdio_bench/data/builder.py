@@ -15,7 +15,7 @@ import numpy as np
 
 import xdio_bench
 from xdio_bench._io import atomic_write_bytes, atomic_write_json, npz_bytes, read_json, sha256_bytes, sha256_file
-from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key, required_files
+from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key, load_manifest, required_files
 from xdio_bench.experts import get_expert
 from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, run_episode
 from xdio_bench.seeding import REFERENCE_SEED, dataset_seed, reference_seeds
@@ -116,6 +116,20 @@ def build_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
                      {"format": "xdio-bench-manifest-v1", "files": {}})
         written[key] = entry
     return written
+
+
+def check_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
+                progress: Progress | None = None) -> list[str]:
+    """Regenerate the given (domain, task) files in memory from their recorded seeds; return the
+    keys whose sha256 differs from the manifest's (empty: they reproduce byte for byte)."""
+    manifest = load_manifest(root)
+    mismatched = []
+    for domain, task in pairs:
+        recorded = manifest["files"][file_key(domain, task)]
+        _, entry = generate(domain, task, recorded["seed"], recorded["n_trajectories"], progress=progress)
+        if entry["sha256"] != recorded["sha256"]:
+            mismatched.append(file_key(domain, task))
+    return mismatched
 
 
 def reference_returns(task_name: str, split: str) -> dict[str, Any]:
