@@ -16,8 +16,9 @@ from xdio_bench.tasks import get_domain
 ROOT = Path(__file__).resolve().parents[1]
 N_FIXED = 100            # the references' and the experts' episodes per task
 SEEDS = range(100)       # run seeds the disjointness is claimed for (the board ranks 0..9)
-# The most episodes one exploration may run: arms 536 measured (50 000 steps; none shorter than
-# 16 steps), legged bodies at most 200 000 / the shortest fall; the BCO(α) episodes start 5 000 in.
+# The most episodes one exploration may run before it reaches BCO(α)'s episodes, 5 000 in.
+# Measured at seed 0: Reacher2 536 episodes (50 000 steps, shortest 16), Ant4 2 437 (200 000
+# steps; random ants fall, the shortest after 9 steps), HalfCheetah 500 (it cannot fall).
 MAX_EXPLORATION_EPISODES = seeding.BCO_ALPHA_OFFSET
 
 
