@@ -209,3 +209,17 @@ def test_the_shipped_leaderboard_validates_and_its_table_is_current():
     assert not board.invalid, board.invalid
     assert {p.stem for p in (root / "cards").glob("*.yaml")} == set(board.entries), "a card without an entry"
     assert (root / "README.md").read_text() == render_markdown(board)
+
+
+def test_the_board_is_the_repositorys_whatever_the_working_directory(tmp_path, monkeypatch):
+    """Run from an empty folder, `leaderboard` still reads the repository's entries; where the
+    package sits in no checkout, it says so in one line and exits 2 (never an empty board, 0)."""
+    import xdio_bench.paths as paths
+
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["leaderboard"], env={"COLUMNS": "400"})
+    assert result.exit_code == 0 and "| moment-matching |" in result.output
+    monkeypatch.setattr(paths, "repo_root", lambda: None)
+    result = runner.invoke(app, ["leaderboard"], env={"COLUMNS": "400"})
+    assert result.exit_code == 2 and "no leaderboard/ folder beside the installed xdio_bench" in result.output
+    assert "Traceback" not in result.output
