@@ -134,3 +134,15 @@ def test_the_table_is_what_the_shipped_data_was_built_with():
         assert entry["seed"] == seeding.dataset_seed(entry["domain"], entry["task"])
     for task_refs in load_references(SHIPPED_ROOT)["tasks"].values():
         assert {row["seed"] for row in task_refs.values()} == {seeding.REFERENCE_SEED}
+
+
+def test_seed_everything_runs_blas_and_torch_on_one_thread():
+    """One thread for numpy's BLAS too: a method's linear algebra must not depend on the core count."""
+    import subprocess
+    import sys
+
+    code = ("import numpy, torch, threadpoolctl; from xdio_bench.seeding import seed_everything; "
+            "seed_everything(0); print(torch.get_num_threads(), "
+            "sorted({p['num_threads'] for p in threadpoolctl.threadpool_info()}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split(None, 1) == ["1", "[1]\n"]

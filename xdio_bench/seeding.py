@@ -87,10 +87,15 @@ def dataset_seed(domain: str, task: str) -> int:
 def seed_everything(seed: int) -> np.random.Generator:
     """Seed python's, numpy's and torch's global generators; return a numpy Generator.
 
-    Torch runs single-threaded on the CPU: the protocol's networks are small, one thread is the
-    fastest setting on the reference machine, and it removes reduction-order nondeterminism.
+    Torch and the BLAS under numpy run single-threaded: the protocol's networks and matrices are
+    small, and one thread removes reduction-order differences. A method's linear algebra (CCA's)
+    computed on 2 BLAS threads differs in its last bits, which HalfCheetah's dynamics amplify into
+    other returns; the shipped sweeps ran on one thread (`experiments.executor.THREAD_VARS`).
     """
     import torch
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(limits=1)
 
     random.seed(seed)
     np.random.seed(seed % 2**32)
