@@ -46,10 +46,11 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 from torch import nn
-from torch.nn.utils.parametrizations import spectral_norm
 
+from xdio_baselines.common import LearnedMap, mlp
 from xdio_bench.methods import AlignmentProblem, StateMap
 from xdio_bench.references import proxy_moments
+from xdio_bench.seeding import SALT_XDIO, stream
 
 
 # ---------------------------------------------------------------------------------------------
@@ -76,14 +77,9 @@ SIZES: dict[str, FamilySizes] = {
 class XDIOConfig:
     """Hyperparameters; defaults are the paper's except where a comment says why not.
 
-    Deviation — learning rate and schedule. The paper trains with Adam at 1e-4. Here Adam runs at
-    1e-3 and drops ×0.1 after ``lr_drop_at`` of the steps. The benchmark's budget is minutes on
-    a 2-core CPU (≤ 5 min per reacher task-seed). Measured on V-R2R, seed 0, 2000 steps, batch 64
-    (mean fingertip error of the mapped expert inference demos): 1e-3 with the drop reaches
-    0.80 cm in 144 s; 1e-4 without a drop reaches 2.06 cm in 159 s (2.77, 2.49, 2.16 cm at steps
-    500, 1000, 1500; with the drop: 2.04, 1.23, 0.88). A throwaway prototype found that
-    without the drop the fit keeps jittering around its optimum. Set ``learning_rate=1e-4,
-    lr_drop_at=1.0`` for the paper's setting.
+    The learning rate is 1e-3 dropped ×0.1 after ``lr_drop_at`` of the steps, not the paper's
+    1e-4: the benchmark's budget is minutes on a CPU, and 1e-4 did not converge in it (the
+    measurements: docs/baselines.md). ``learning_rate=1e-4, lr_drop_at=1.0`` is the paper's.
 
     ``steps`` counts iterations of Algorithm 1's outer loop: each visits every proxy task
     (discriminator, classifier and generator updates) and then takes the adaptation step.
@@ -94,8 +90,7 @@ class XDIOConfig:
     learning_rate: float = 1e-3           # paper: 1e-4 (see the docstring)
     lr_drop_at: float = 0.7               # fraction of ``steps`` after which lr ×= lr_drop_factor
     lr_drop_factor: float = 0.1
-    # β1 = 0.5, the usual GAN setting (the paper does not say): on V-R2R at 1500 steps, β1 = 0.9
-    # left 2.27 cm of fingertip error against 1.67 cm.
+    # β1 = 0.5, the usual GAN setting (the paper does not say; docs/baselines.md)
     adam_betas: tuple[float, float] = (0.5, 0.999)
     # Loss weights: λ1 (state cycle), λ2 (latent cycle), λ3 (MI), λ4 (temporal), λ5 (adaptation).
     lambda_cycle: float = 2.0
@@ -123,7 +118,7 @@ class XDIOConfig:
 # ---------------------------------------------------------------------------------------------
 
 @dataclass
-class Transitions:
+class TemporalPairs:
     """All (s_t, s_{t+1}) of one (domain, task) as a (n, 2, d) tensor, and γ^(H−t) of s_t, s_{t+1}."""
 
     pairs: torch.Tensor       # (n, 2, d), standardised body states
@@ -134,7 +129,7 @@ class Transitions:
 
     @classmethod
     def from_trajectories(cls, trajectories: list[np.ndarray], mean: np.ndarray, std: np.ndarray,
-                          gamma: float) -> "Transitions":
+                          gamma: float) -> "TemporalPairs":
         pairs, position = [], []
         for traj in trajectories:
             s = (traj.astype(np.float64) - mean) / std
@@ -153,16 +148,6 @@ class Transitions:
 # ---------------------------------------------------------------------------------------------
 # Networks
 # ---------------------------------------------------------------------------------------------
-
-def mlp(n_in: int, n_out: int, hidden: Sequence[int]) -> nn.Sequential:
-    """Leaky-ReLU MLP with a linear output (encoders and decoders)."""
-    layers: list[nn.Module] = []
-    for width in hidden:
-        layers += [nn.Linear(n_in, width), nn.LeakyReLU(0.2)]
-        n_in = width
-    layers.append(nn.Linear(n_in, n_out))
-    return nn.Sequential(*layers)
-
 
 class GroupedLinear(nn.Module):
     """``groups`` independent linear layers applied at once: input (G, B, n_in) -> (G, B, n_out).
@@ -231,7 +216,7 @@ def flat(pairs: torch.Tensor) -> torch.Tensor:
     return pairs.flatten(-2)
 
 
-def sample(transitions: list[Transitions], rng: np.random.Generator,
+def sample(transitions: list[TemporalPairs], rng: np.random.Generator,
            n: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
     """A batch of ``n`` transitions from each of G (domain, task) sets: states (G, n, 2, d),
     true positions (G, n, 2) and, once estimators are trained, their estimates (G, n, 2, 1)."""
@@ -240,7 +225,7 @@ def sample(transitions: list[Transitions], rng: np.random.Generator,
     return torch.stack([b[0] for b in batches]), torch.stack([b[1] for b in batches]), estimate
 
 
-def fit_position_estimators(transitions: list[Transitions], hidden: Sequence[int], config: XDIOConfig,
+def fit_position_estimators(transitions: list[TemporalPairs], hidden: Sequence[int], config: XDIOConfig,
                             rng: np.random.Generator) -> nn.Module:
     """Pre-train P for each of G (domain, task) sets at once: regress γ^(H−t) from the state
     (a state and its successor both count). Frozen afterwards."""
@@ -306,7 +291,7 @@ class XDIOTrainer:
     def __init__(self, problem: AlignmentProblem, config: XDIOConfig, seed: int):
         self.config = cfg = config
         torch.manual_seed(seed)
-        self.rng = np.random.default_rng([seed, 0xD10])
+        self.rng = stream(seed, SALT_XDIO)
         sizes = SIZES[cfg.family or problem.family]
         e_struct, a_struct = problem.expert_structure, problem.agent_structure
         self.dim_e, self.dim_a = e_struct.body_dim, a_struct.body_dim
@@ -316,12 +301,12 @@ class XDIOTrainer:
         self.mean_e, self.std_e = proxy_moments(problem.expert_proxy, e_struct.body)
         self.mean_a, self.std_a = proxy_moments(problem.agent_proxy, a_struct.body)
         self.tasks = list(problem.proxy_splits)
-        self.expert = [Transitions.from_trajectories(problem.expert_body(problem.expert_proxy[j]),
+        self.expert = [TemporalPairs.from_trajectories(problem.expert_body(problem.expert_proxy[j]),
                                                      self.mean_e, self.std_e, cfg.gamma) for j in self.tasks]
-        self.agent = [Transitions.from_trajectories(problem.agent_body(problem.agent_proxy[j]),
+        self.agent = [TemporalPairs.from_trajectories(problem.agent_body(problem.agent_proxy[j]),
                                                     self.mean_a, self.std_a, cfg.gamma) for j in self.tasks]
         self.inference_tasks = list(problem.expert_inference)
-        self.inference = [Transitions.from_trajectories(problem.expert_body(problem.expert_inference[t]),
+        self.inference = [TemporalPairs.from_trajectories(problem.expert_body(problem.expert_inference[t]),
                                                         self.mean_e, self.std_e, cfg.gamma)
                           for t in self.inference_tasks]
         n_tasks, n_inference = len(self.tasks), len(self.inference_tasks)
@@ -466,25 +451,6 @@ class XDIOTrainer:
 
     def state_map(self) -> "LearnedMap":
         return LearnedMap(self.nets.enc_e, self.nets.dec_a, self.mean_e, self.std_e, self.mean_a, self.std_a)
-
-
-# ---------------------------------------------------------------------------------------------
-# The learned map ψ, in the benchmark's units
-# ---------------------------------------------------------------------------------------------
-
-class LearnedMap:
-    """ψ(s) = de-standardise_A(decoder(encoder(standardise_E(s)))), on (n, body_E) numpy arrays."""
-
-    def __init__(self, encoder: nn.Module, decoder: nn.Module, mean_in: np.ndarray, std_in: np.ndarray,
-                 mean_out: np.ndarray, std_out: np.ndarray):
-        self.encoder, self.decoder = encoder.eval(), decoder.eval()
-        self.mean_in, self.std_in, self.mean_out, self.std_out = mean_in, std_in, mean_out, std_out
-
-    def __call__(self, body_states: np.ndarray) -> np.ndarray:
-        x = (np.asarray(body_states, dtype=np.float64) - self.mean_in) / self.std_in
-        with torch.no_grad():
-            y = self.decoder(self.encoder(torch.as_tensor(x, dtype=torch.float32))).double().numpy()
-        return y * self.std_out + self.mean_out
 
 
 # ---------------------------------------------------------------------------------------------

@@ -13,7 +13,7 @@ from xdio_bench.data.store import load_trajectories
 from xdio_bench.envs.reacher_camera import PinholeCamera
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.methods import MethodError
-from xdio_bench.references import GroundTruthMap
+from xdio_bench.evaluation.ceilings import GroundTruthMap
 from xdio_bench.tasks import get_domain, get_task
 
 
@@ -79,12 +79,6 @@ def test_ground_truth_map_puts_the_fingertip_where_the_experts_is(task):
         mapped = state_map(states)
         np.testing.assert_allclose(agent.task_space_position(mapped), expert.task_space_position(states),
                                    atol=1e-5)
-
-
-def test_ground_truth_map_does_not_apply_across_morphologies():
-    problem, _ = build_problem("M-R2R", seed=0, num_demos=1)
-    with pytest.raises(MethodError, match="not one arm"):
-        GroundTruthMap().fit(problem, seed=0)
 
 
 @pytest.mark.parametrize("env_id", ["xDIO/VC-R2R-v0", "xDIO/VC-R2W-v0"])

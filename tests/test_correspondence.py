@@ -23,7 +23,12 @@ from xdio_bench.evaluation.diagnose import (
 )
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.evaluation.protocol import apply_map, map_error
-from xdio_bench.references import GroundTruthMap, arm_fingertip_motion, time_aligned_pairs, two_link_inverse_kinematics
+from xdio_bench.evaluation.ceilings import (
+    GroundTruthMap,
+    arm_fingertip_motion,
+    time_aligned_pairs,
+    two_link_inverse_kinematics,
+)
 from xdio_bench.tasks import get_domain, get_task
 
 runner = CliRunner()

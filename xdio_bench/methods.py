@@ -1,4 +1,4 @@
-"""The method interface (SPEC §5): what a correspondence method gets, and what it must return.
+"""The method interface (docs/specification.md §5): what a correspondence method gets, and what it must return.
 
 A method is any object with a ``name`` and a ``fit(problem, *, seed)`` that returns a state map;
 nothing needs to inherit from this package's classes::
@@ -43,7 +43,7 @@ class CorrespondenceMethod(Protocol):
 
 @dataclass(frozen=True)
 class AlignmentProblem:
-    """Everything a method may see (SPEC §5), and nothing else.
+    """Everything a method may see (docs/specification.md §5), and nothing else.
 
     Trajectories are full states (body dims then goal dims), float32, one array per trajectory;
     expert and agent trajectories are unpaired and unaligned. There are no actions, no agent
@@ -58,7 +58,7 @@ class AlignmentProblem:
     expert_inference: dict[str, list[np.ndarray]]  # inference split -> expert demos
     num_proxy: int
     num_demos: int
-    family: str = "reacher"                      # "reacher" or "locomotion": picks paper hyperparameters
+    family: str                                  # the agent domain's family ("reacher", "locomotion")
 
     @property
     def proxy_splits(self) -> tuple[str, ...]:
@@ -83,7 +83,7 @@ REFERENCE_METHODS: dict[str, str] = {
     "random": "xdio_bench.references:RandomLinear",
     "shared-parts": "xdio_bench.references:SharedParts",
     "self-demo": "xdio_bench.references:SelfDemo",
-    "ground-truth": "xdio_bench.references:GroundTruthMap",
+    "ground-truth": "xdio_bench.evaluation.ceilings:GroundTruthMap",
     "xdio": "xdio_baselines.xdio:XDIO",
     "cca": "xdio_baselines.cca:CCA",
     "if": "xdio_baselines.invariant_features:InvariantFeatures",

@@ -4,7 +4,7 @@ method: ground-truth
 version: 0.1.0
 authors:
 - xdio_bench maintainers
-code_url: repo:xdio_bench/references.py
+code_url: repo:xdio_bench/evaluation/ceilings.py
 commit: 2228124ac4f445967bcc644a3f6d20be5d50c5be
 licence: MIT
 data:

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from xdio_bench._io import read_json, sha256_file
+from xdio_bench._io import read_json, sha256_file, sha256_json
 
 DATA_ENV_VAR = "XDIO_BENCH_DATA"
 SHIPPED_ROOT = Path(__file__).parent / "files"
@@ -95,10 +95,7 @@ def load_references(root: Path | None = None) -> dict[str, Any]:
 def reference_digest(task_references: dict[str, Any]) -> str:
     """sha256 of one task's reference returns (canonical JSON): what a run records it was scored
     with, so that a run scored under another data root's references is named as such."""
-    import hashlib
-    import json
-
-    return hashlib.sha256(json.dumps(task_references, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+    return sha256_json(task_references, separators=(",", ":"))
 
 
 def shipped_hashes() -> dict[str, str]:
@@ -198,3 +195,30 @@ def verify_all(root: Path | None = None) -> list[tuple[str, str | None]]:
     except DatasetError as e:
         report.append((REFERENCES, str(e)))
     return report
+
+
+def required_files(domain: str | None = None) -> list[tuple[str, str]]:
+    """Every (domain, domain task) some cross-domain task uses, in both roles and all splits."""
+    from xdio_bench.tasks import TASKS
+
+    needed = set()
+    for task in TASKS.values():
+        for role in (task.expert, task.agent):
+            needed.update((role, t) for t in task.splits.values())
+    return sorted(p for p in needed if domain is None or p[0] == domain)
+
+
+def available_tasks(root: Path | None = None) -> list:
+    """The cross-domain tasks whose datasets and references are present (``eval``'s default)."""
+    from xdio_bench.tasks import TASKS
+
+    manifest, references = load_manifest(root), load_references(root)["tasks"]
+    present = []
+    for t in TASKS.values():
+        files = {file_key(d, s) for d, s in required_files() if d in (t.expert, t.agent)
+                 and s in t.splits.values()}
+        if files <= set(manifest["files"]) and t.env_id in references:
+            present.append(t)
+    if not present:
+        raise DatasetError("no task has its datasets; run `xdio-bench data build DOMAIN`")
+    return present

@@ -8,6 +8,7 @@ one env class serves every task of its family.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -24,6 +25,21 @@ def closed_fraction(start: float, end: float, radius: float) -> float:
     if end < radius or start <= radius:
         return 1.0
     return float(min(max((start - end) / (start - radius), 0.0), 1.0))
+
+
+def _warn(message: str) -> None:
+    warnings.warn(f"MuJoCo: {message}", RuntimeWarning, stacklevel=2)
+
+
+def route_mujoco_warnings() -> None:
+    """Send MuJoCo's warnings to Python's ``warnings`` (where tests and users can see and filter
+    them) instead of the ``MUJOCO_LOG.TXT`` it otherwise appends to in the working directory.
+    Leaves a handler someone else installed alone."""
+    if mujoco.get_mju_user_warning() is None:
+        mujoco.set_mju_user_warning(_warn)
+
+
+route_mujoco_warnings()
 
 
 @dataclass(frozen=True)

@@ -13,16 +13,6 @@ from xdio_bench.envs.base import StateStructure, XDIOMujocoEnv, closed_fraction
 
 DEFAULT_CAMERA_CONFIG = {"trackbodyid": 0, "distance": 1.2, "elevation": -90.0, "azimuth": 90.0}
 
-# The letter C of the writer task (SPEC §3), traced from its upper right end anticlockwise.
-LETTER_C: tuple[tuple[float, float], ...] = (
-    (0.045, 0.248),
-    (-0.045, 0.248),
-    (-0.09, 0.17),
-    (-0.045, 0.092),
-    (0.045, 0.092),
-)
-
-
 def set_joint_damping(root: Any, damping: float) -> None:
     """The ``model_edit`` of Reacher2Friction: every joint's default damping set to ``damping``."""
     root.default.joint.damping = float(damping)
@@ -72,7 +62,7 @@ class ReacherEnv(XDIOMujocoEnv):
     domain=..., task=...)``; any argument may still be overridden as a keyword.
 
     ## Version History
-    * v0: initial release (SPEC §2–§3).
+    * v0: initial release (docs/specification.md §2–§3).
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array", "rgbd_tuple"], "render_fps": 50}

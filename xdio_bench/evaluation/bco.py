@@ -15,22 +15,22 @@ import numpy as np
 import torch
 from torch import nn
 
-from xdio_bench.rollout import Episode, random_policy, run_episode
-
-EXPLORATION_SEED = 4_000_000  # exploration episode i of seed s is reset with 4e6 + 10000 s + i
-EVALUATION_SEED = 3_000_000   # evaluation episode i of seed s is reset with 3e6 + 10000 s + i
+from xdio_bench.families import get_family
+from xdio_bench.rollout import Episode, evaluate, random_policy, run_episode
+from xdio_bench.seeding import (
+    BCO_EXPLORATION_SEED as EXPLORATION_SEED,  # explore()'s episode i of seed s: 4e6 + 10 000 s + i
+    SALT_BCO_ALPHA_NOISE,
+    bco_alpha_seed,
+    bco_evaluation_seeds,
+)
 
 
 @dataclass(frozen=True)
 class BCOConfig:
-    """Hyperparameters of the imitation step, the same for every method.
-
-    Network sizes are the paper's (inverse model [100, 100], policy [64, 64]). The learning rate
-    is 1e-3 with a ×0.1 drop for the last third, not the paper's 1e-4; it holds for every method
-    alike. Measured: the paper's 1e-4 gives the same self-demo scores on V-R2R and V-R2W
-    (1.002 and 0.999, 100 % success, seed 0), so the choice is not what makes BCO work; v0 keeps
-    1e-3 because every shipped result used it (docs/protocol.md).
-    """
+    """Hyperparameters of the imitation step, the same for every method; the defaults are the
+    arms' (the paper's network sizes), the legged bodies' differ (``families.FAMILIES``). Why the
+    learning rate is 1e-3 and not the paper's 1e-4, and what that was measured to change:
+    docs/protocol.md."""
 
     exploration_steps: int = 50_000
     inverse_hidden: tuple[int, ...] = (100, 100)
@@ -49,10 +49,8 @@ class BCOConfig:
 
 
 def default_config(family: str) -> BCOConfig:
-    if family == "locomotion":
-        return BCOConfig(exploration_steps=200_000, inverse_hidden=(256, 256), policy_hidden=(256, 256),
-                         inverse_steps=20_000, policy_steps=20_000, eval_episodes=20)
-    return BCOConfig()
+    """The protocol's BCO settings for an agent of ``family`` (:data:`xdio_bench.families.FAMILIES`)."""
+    return BCOConfig(**get_family(family).bco)
 
 
 class MLP(nn.Module):
@@ -174,7 +172,7 @@ class Policy:
     high: np.ndarray
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        # The policy's output is clipped to the action space (SPEC §6).
+        # The policy's output is clipped to the action space (docs/specification.md §6).
         return np.clip(self.model.numpy_forward(obs[None])[0], self.low, self.high)
 
 
@@ -190,7 +188,8 @@ def behavioural_cloning(demos: list[np.ndarray], inverse: InverseModel, body: sl
 
 
 def evaluate_policy(env, policy, n_episodes: int, seed: int) -> list[Episode]:
-    return [run_episode(env, policy, EVALUATION_SEED + 10_000 * seed + i) for i in range(n_episodes)]
+    """The run's scored episodes: ``n_episodes`` of the deterministic ``policy`` (its seed's band)."""
+    return evaluate(env, policy, bco_evaluation_seeds(seed, n_episodes))
 
 
 def bco(env, demos: list[np.ndarray], inverse: InverseModel, body: slice, config: BCOConfig,
@@ -198,14 +197,14 @@ def bco(env, demos: list[np.ndarray], inverse: InverseModel, body: slice, config
     """BCO, or BCO(α) with ``config.alpha_iterations`` post-demonstration rounds."""
     policy = behavioural_cloning(demos, inverse, body, config, rng)
     for round_ in range(config.alpha_iterations):
-        noise = np.random.default_rng([seed, round_, 0xA1FA])
+        noise = np.random.default_rng([seed, round_, SALT_BCO_ALPHA_NOISE])
 
         def noisy(obs, policy=policy):
             return policy(obs) + noise.normal(0.0, config.alpha_noise, inverse.low.shape)
 
         episodes, total, i = [], 0, 0
         while total < config.alpha_steps:
-            episodes.append(run_episode(env, noisy, EXPLORATION_SEED + 10_000 * seed + 5_000 + 100 * round_ + i))
+            episodes.append(run_episode(env, noisy, bco_alpha_seed(seed, round_, i)))
             total += episodes[-1].length
             i += 1
         inverse = fit_inverse_model(inverse.data + Transitions.from_episodes(episodes, body), env, config, rng)

@@ -32,14 +32,12 @@ from xdio_bench.evaluation.bco import BCOConfig, bco, default_config, evaluate_p
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.evaluation.protocol import inverse_model_for
 from xdio_bench.evaluation.scoring import normalised_score
-from xdio_bench.seeding import seed_everything
+from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_TOLERANCE_NOISE, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
 DISTORTIONS = ("as-is", "tempo-0.65", "tempo-0.8", "tempo-1.25", "tempo-1.5",
                "noise-0.05", "noise-0.1", "noise-0.2", "single-demo", "own-proxy", "own-proxy-rotated")
 _PATTERN = re.compile(r"^(as-is|single-demo|own-proxy|own-proxy-rotated|tempo-(\d+(\.\d+)?)|noise-(\d+(\.\d+)?))$")
-# The tolerance's own stream for the noise draws, apart from every protocol stream.
-NOISE_SALT = 0x70E
 
 
 class DistortionError(ValueError):
@@ -160,8 +158,8 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
     profile: dict[str, Any] = {"task": task.env_id, "seed": seed, "splits": splits,
                                "config": config.to_dict(), "distortions": {}}
     for name in distortions:
-        rng = np.random.default_rng([seed, 0xBC0])  # BC's own stream, as in the protocol
-        noise = np.random.default_rng([seed, NOISE_SALT])
+        rng = stream(seed, SALT_BEHAVIOURAL_CLONING)  # BC's own stream, as in the protocol
+        noise = stream(seed, SALT_TOLERANCE_NOISE)
         rows = {}
         for split in task.inference_splits:
             if split not in splits:

@@ -1,4 +1,4 @@
-"""The evaluation protocol (SPEC §6): one (method, task, seed) run from fit to normalised score."""
+"""The evaluation protocol (docs/specification.md §6): one (method, task, seed) run from fit to normalised score."""
 
 from __future__ import annotations
 
@@ -23,8 +23,9 @@ from xdio_bench.evaluation.bco import (
 )
 from xdio_bench.evaluation.problem import HiddenData, build_problem
 from xdio_bench.evaluation.scoring import normalised_score
+from xdio_bench.families import FAMILIES
 from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
-from xdio_bench.seeding import seed_everything
+from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
 
@@ -78,7 +79,7 @@ _INVERSE_CACHE: dict[tuple, InverseModel] = {}
 # model does not depend on which task of that agent domain a process happened to run first
 # (V-R2W's write-C, 300 steps, explores differently from corner-NE, 100 steps). These are the
 # tasks every shipped entry's sweep explored in (D-R2R and M-A2A / M-A2C's first inference task).
-EXPLORATION_TASK = {"reacher": "corner-NE", "locomotion": "arc-45"}
+EXPLORATION_TASK = {name: family.exploration_task for name, family in FAMILIES.items()}
 
 
 def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> InverseModel:
@@ -89,7 +90,7 @@ def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> In
         explore_in = EXPLORATION_TASK.get(agent.family)
         env = agent.make(explore_in if explore_in in agent.tasks else next(iter(agent.tasks)))
         body = env.unwrapped.state_structure.body
-        rng = np.random.default_rng([seed, 0x1D])
+        rng = stream(seed, SALT_INVERSE_MODEL)
         data = Transitions.from_episodes(explore(env, config.exploration_steps, seed), body)
         _INVERSE_CACHE[key] = fit_inverse_model(data, env, config, rng)
     return _INVERSE_CACHE[key]
@@ -118,7 +119,7 @@ def imitate(task: CrossDomainTask, problem: AlignmentProblem, hidden: HiddenData
     """BCO on every inference task in order, from one generator seeded by ``seed``: split j's
     policy depends on the splits before it, so this is the one way to reproduce any of them
     (``xdio-bench eval`` scores them, ``xdio-bench render`` films one)."""
-    rng = np.random.default_rng([seed, 0xBC0])  # BC's own stream, whatever the method drew
+    rng = stream(seed, SALT_BEHAVIOURAL_CLONING)  # BC's own stream, whatever the method drew
     for split in task.inference_splits:
         if oracle:
             demos = hidden.agent_inference[split]

@@ -14,7 +14,7 @@ from typing import Any
 
 from xdio_bench._io import atomic_write_bytes
 from xdio_bench.leaderboard.schema import EntryError, check_name, parse_card
-from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, validate
+from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, tasks_by_id, validate
 from xdio_bench.tasks import TASKS
 
 RESULTS_DIR, CARDS_DIR = "results", "cards"
@@ -194,7 +194,7 @@ def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
     invalid: dict[str, str] = {}
     for path in sorted((Path(root) / TOLERANCE_DIR).glob("*.json")):
         try:
-            profile = Profile.model_validate(read_json(path, strict=True)).checked(path)
+            profile = _checked_profile(Profile.model_validate(read_json(path, strict=True)), path)
         except (ValueError, OSError) as e:  # pydantic's ValidationError is a ValueError
             invalid[path.name] = str(e).splitlines()[0]
             continue
@@ -202,6 +202,24 @@ def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
                             "alpha": profile["config"]["alpha_iterations"],
                             "rows": {r["distortion"]: r for r in profile_rows(profile)}}
     return found, invalid
+
+
+def _checked_profile(profile: Any, path: Path) -> dict[str, Any]:
+    """A parsed profile as a dict, after the checks past its shape (one-line ValueError)."""
+    from xdio_bench.evaluation.diagnose import check_distortion
+
+    task = tasks_by_id().get(profile.task)
+    if task is None:
+        raise ValueError(f"{path}: task {profile.task!r} is not a task of this benchmark")
+    for name, rows in profile.distortions.items():
+        check_distortion(name)
+        for split, row in rows.items():
+            if split not in profile.splits or split not in task.inference_splits:
+                raise ValueError(f"{path}: distortions.{name}.{split}: not an inference split of the profile")
+            if not len(row.returns) == len(row.successes) == len(row.progress):
+                raise ValueError(f"{path}: distortions.{name}.{split}: returns, successes and progress "
+                                 "differ in length")
+    return profile.model_dump()
 
 
 def _tolerance_lines(root: Path) -> list[str]:

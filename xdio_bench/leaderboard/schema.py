@@ -227,21 +227,3 @@ class Profile(_Model):
     splits: list[StrictStr] = Field(min_length=1)
     config: dict[str, Any]
     distortions: dict[str, dict[str, ProfileSplit]]
-
-    def checked(self, path: Path) -> dict[str, Any]:
-        """The profile as a dict, after the checks past the shape (one-line ValueError)."""
-        from xdio_bench.evaluation.diagnose import check_distortion
-        from xdio_bench.leaderboard.validate import tasks_by_id
-
-        task = tasks_by_id().get(self.task)
-        if task is None:
-            raise ValueError(f"{path}: task {self.task!r} is not a task of this benchmark")
-        for name, rows in self.distortions.items():
-            check_distortion(name)
-            for split, row in rows.items():
-                if split not in self.splits or split not in task.inference_splits:
-                    raise ValueError(f"{path}: distortions.{name}.{split}: not an inference split of the profile")
-                if not len(row.returns) == len(row.successes) == len(row.progress):
-                    raise ValueError(f"{path}: distortions.{name}.{split}: returns, successes and progress "
-                                     "differ in length")
-        return self.model_dump()
