@@ -7,7 +7,6 @@ import json
 import math
 import time
 import numpy as np
-import xdio_bench
 from xdio_bench.tasks import get_domain
 from xdio_bench.experts import get_expert
 from xdio_bench.rollout import run_episode, random_policy
