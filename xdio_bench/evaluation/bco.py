@@ -8,8 +8,8 @@ saw to the inverse model's data, relabel, refit.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
-from typing import Any, Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any, Callable, Sequence
 
 import numpy as np
 import torch
@@ -94,19 +94,41 @@ def fit_regression(x: np.ndarray, y: np.ndarray, hidden: Sequence[int], steps: i
     """
     torch.manual_seed(int(rng.integers(2**62)))
     model = MLP(x.shape[1], y.shape[1], hidden, x.mean(0), x.std(0))
-    optimiser = torch.optim.Adam(model.parameters(), lr=lr)
+    # foreach: one call per Adam operation for all parameters instead of a Python loop over them
+    # (the loop was a fifth of a run's time). On the CPU each foreach op applies the same kernel
+    # to each tensor in turn, and the scalar arithmetic is the same, so the weights are the same
+    # bit for bit as the default's (tests/test_bench_protocol.py checks it against the old loop).
+    optimiser = torch.optim.Adam(model.parameters(), lr=lr, foreach=True)
     # Decay to a tenth over the last third: the fit settles instead of jittering at the end.
     schedule = torch.optim.lr_scheduler.MultiStepLR(optimiser, [int(steps * 2 / 3)], 0.1)
-    xt, yt = torch.as_tensor(x, dtype=torch.float32), torch.as_tensor(y, dtype=torch.float32)
-    for _ in range(steps):
-        idx = torch.as_tensor(rng.integers(0, len(x), min(batch_size, len(x))))
-        loss = ((model(xt[idx]) - yt[idx]) ** 2).mean()
-        optimiser.zero_grad()
-        loss.backward()
-        optimiser.step()
-        schedule.step()
+    # Standardised once for all steps rather than per minibatch inside MLP.forward: the same
+    # elementwise float32 ops on the same values, so the same bits.
+    xt = (torch.as_tensor(x, dtype=torch.float32) - model.mean) / model.std
+    yt = torch.as_tensor(y, dtype=torch.float32)
+    layers = [(m.weight, m.bias) for m in model.net if isinstance(m, nn.Linear)]
+    n, b = len(x), min(batch_size, len(x))
+    for first in range(0, steps, _INDEX_CHUNK):
+        # Minibatch indices drawn a chunk of steps at a time: Generator.integers fills an array
+        # element by element from the same stream, so this is the same sequence (and leaves
+        # ``rng`` in the same state) as one draw per step, with one call instead of hundreds.
+        chunk = torch.as_tensor(rng.integers(0, n, (min(_INDEX_CHUNK, steps - first), b)))
+        for idx in chunk:
+            h = xt[idx]
+            for i, (w, bias) in enumerate(layers):  # MLP.net without nn.Module's call overhead
+                h = torch.nn.functional.linear(h, w, bias)
+                if i < len(layers) - 1:
+                    h = torch.relu(h)
+            loss = ((h - yt[idx]) ** 2).mean()
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            schedule.step()
     model.eval()
     return model
+
+
+# Steps whose minibatch indices are drawn at once (2 MB of int64 at batch 256).
+_INDEX_CHUNK = 1_000
 
 
 @dataclass
@@ -149,10 +171,20 @@ def explore(env, n_steps: int, seed: int) -> list[Episode]:
 @dataclass
 class InverseModel:
     model: MLP
-    data: Transitions
+    data: Transitions | None  # None: loaded from a store without its data (see ``transitions``)
     low: np.ndarray
     high: np.ndarray
     invariant: tuple[int, ...] = ()
+    # Recomputes ``data`` (the seeded exploration, deterministic) for a model loaded without it.
+    explore_again: Callable[[], Transitions] | None = field(default=None, repr=False)
+
+    def transitions(self) -> Transitions:
+        """The exploration data the model was fitted on (BCO(α) extends them)."""
+        if self.data is None:
+            if self.explore_again is None:
+                raise ValueError("this inverse model has neither its data nor a way to explore again")
+            self.data = self.explore_again()
+        return self.data
 
     def label(self, states: np.ndarray, next_states: np.ndarray) -> np.ndarray:
         actions = self.model.numpy_forward(inverse_features(states, next_states, self.invariant))
@@ -208,6 +240,6 @@ def bco(env, demos: list[np.ndarray], inverse: InverseModel, body: slice, config
             episodes.append(run_episode(env, noisy, EXPLORATION_SEED + 10_000 * seed + 5_000 + 100 * round_ + i))
             total += episodes[-1].length
             i += 1
-        inverse = fit_inverse_model(inverse.data + Transitions.from_episodes(episodes, body), env, config, rng)
+        inverse = fit_inverse_model(inverse.transitions() + Transitions.from_episodes(episodes, body), env, config, rng)
         policy = behavioural_cloning(demos, inverse, body, config, rng)
     return policy, inverse

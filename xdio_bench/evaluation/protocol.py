@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import time
 import traceback
+import warnings
+from collections import OrderedDict
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Callable, Iterator
 
 import numpy as np
 
 from xdio_bench.data.store import load_references, reference_digest
+from xdio_bench.evaluation import inverse_store
 from xdio_bench.evaluation.bco import (
+    MLP,
     BCOConfig,
     InverseModel,
     Policy,
@@ -72,8 +77,14 @@ def map_error(expert_env, agent_env, expert_states: np.ndarray, mapped_states: n
     return float(np.linalg.norm(p_e - p_a, axis=1).mean())
 
 
-# Inverse models depend only on (agent domain, seed, config): one per process is enough.
-_INVERSE_CACHE: dict[tuple, InverseModel] = {}
+# Inverse models depend only on (agent domain, seed, config): one per process is enough. The
+# most recent few only: a Ray worker runs many seeds, and a locomotion model holds ~100 MB of
+# exploration data.
+_INVERSE_CACHE: OrderedDict[tuple, InverseModel] = OrderedDict()
+_INVERSE_CACHE_SIZE = 4
+# Where inverse models are stored for other processes (None: not stored). ``sweep`` points it at
+# its run store (``use_inverse_store``); see xdio_bench.evaluation.inverse_store.
+_INVERSE_STORE: Path | None = None
 # The domain task the agent explores in for its inverse model, per family: fixed, so that the
 # model does not depend on which task of that agent domain a process happened to run first
 # (V-R2W's write-C, 300 steps, explores differently from corner-NE, 100 steps). These are the
@@ -81,18 +92,67 @@ _INVERSE_CACHE: dict[tuple, InverseModel] = {}
 EXPLORATION_TASK = {"reacher": "corner-NE", "locomotion": "arc-45"}
 
 
+def use_inverse_store(root: str | Path | None) -> None:
+    """Store inverse models under ``root`` and load them from there (None: neither)."""
+    global _INVERSE_STORE
+    _INVERSE_STORE = Path(root) if root is not None else None
+
+
 def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> InverseModel:
     key = (task.agent, seed, config.exploration_steps, config.inverse_hidden, config.inverse_steps,
            config.learning_rate, config.batch_size)
-    if key not in _INVERSE_CACHE:
-        agent = task.domain("agent")
-        explore_in = EXPLORATION_TASK.get(agent.family)
-        env = agent.make(explore_in if explore_in in agent.tasks else next(iter(agent.tasks)))
-        body = env.unwrapped.state_structure.body
+    if key in _INVERSE_CACHE:
+        _INVERSE_CACHE.move_to_end(key)
+        return _INVERSE_CACHE[key]
+    agent = task.domain("agent")
+    explore_in = EXPLORATION_TASK.get(agent.family)
+    explore_in = explore_in if explore_in in agent.tasks else next(iter(agent.tasks))
+    env = agent.make(explore_in)
+    body = env.unwrapped.state_structure.body
+
+    def exploration() -> Transitions:
+        return Transitions.from_episodes(explore(env, config.exploration_steps, seed), body)
+
+    stored_key = path = None
+    model = None
+    if _INVERSE_STORE is not None:
+        stored_key = inverse_store.inverse_key(task.agent, explore_in, seed, config)
+        path = inverse_store.inverse_path(_INVERSE_STORE, stored_key)
+        if path.exists():
+            try:
+                model = stored_inverse_model(path, stored_key, env, config, exploration)
+            except inverse_store.InverseStoreError as e:
+                warnings.warn(f"{e}; fitting it again", inverse_store.InverseStoreWarning, stacklevel=2)
+    if model is None:
         rng = np.random.default_rng([seed, 0x1D])
-        data = Transitions.from_episodes(explore(env, config.exploration_steps, seed), body)
-        _INVERSE_CACHE[key] = fit_inverse_model(data, env, config, rng)
-    return _INVERSE_CACHE[key]
+        model = fit_inverse_model(exploration(), env, config, rng)
+        if path is not None:
+            inverse_store.save_inverse(path, stored_key, model.model.state_dict(),
+                                       {"transitions": len(model.data.actions)})
+    _INVERSE_CACHE[key] = model
+    while len(_INVERSE_CACHE) > _INVERSE_CACHE_SIZE:
+        _INVERSE_CACHE.popitem(last=False)
+    return model
+
+
+def stored_inverse_model(path: Path, stored_key: dict[str, Any], env: Any, config: BCOConfig,
+                         exploration: Callable[[], Transitions]) -> InverseModel:
+    """An inverse model read from the store (its weights bit for bit as fitted; its data
+    re-explored only if BCO(α) asks for them). InverseStoreError if it does not fit ``env``."""
+    structure = env.unwrapped.state_structure
+    invariant = tuple(structure.invariant)
+    n_in = 2 * structure.body_dim - len(set(invariant))
+    n_out = env.action_space.shape[0]
+    tensors, _ = inverse_store.load_inverse(path, stored_key)
+    net = MLP(n_in, n_out, config.inverse_hidden, np.zeros(n_in), np.ones(n_in))
+    try:
+        net.load_state_dict(tensors, strict=True)
+    except RuntimeError as e:
+        raise inverse_store.InverseStoreError(
+            f"{path}: its tensors do not fit this agent's inverse model ({str(e).splitlines()[0]})") from None
+    net.eval()
+    return InverseModel(net, None, env.action_space.low, env.action_space.high, invariant,
+                        explore_again=exploration)
 
 
 def fit_map(method: CorrespondenceMethod, problem: AlignmentProblem, seed: int) -> StateMap | None:

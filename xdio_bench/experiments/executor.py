@@ -10,6 +10,7 @@ never a finished one, and its restart skips what the store holds. A worker kille
 from __future__ import annotations
 
 import functools
+import itertools
 import json
 import os
 import sys
@@ -43,9 +44,13 @@ class SweepReport:
     errors: list[str] = field(default_factory=list)
 
 
-def unit_payload(unit: Unit) -> dict[str, Any]:
-    """What a worker needs to run a unit (plain JSON-able data)."""
-    return {"method": unit.method, "task": unit.task, "seed": unit.seed, "settings": unit.settings}
+def unit_payload(unit: Unit, inverse_store: str | os.PathLike | None = None) -> dict[str, Any]:
+    """What a worker needs to run a unit (plain JSON-able data); ``inverse_store``: the folder
+    its inverse model is loaded from and stored into (shared with the other runs)."""
+    payload = {"method": unit.method, "task": unit.task, "seed": unit.seed, "settings": unit.settings}
+    if inverse_store is not None:
+        payload["inverse_store"] = os.fspath(inverse_store)
+    return payload
 
 
 def bco_config(task: Any, settings: dict[str, Any]) -> Any:
@@ -69,10 +74,11 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
     file's per-run dict, the method's name, the BCO config and this process's provenance."""
     for k, v in THREAD_VARS.items():
         os.environ.setdefault(k, v)
-    from xdio_bench.evaluation.protocol import run
+    from xdio_bench.evaluation.protocol import run, use_inverse_store
     from xdio_bench.methods import resolve_method
     from xdio_bench.tasks import get_task
 
+    use_inverse_store(payload.get("inverse_store"))
     method = resolve_method(payload["method"])
     task = get_task(payload["task"])
     settings = payload["settings"]
@@ -83,16 +89,27 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
             "provenance": _provenance()}
 
 
-def _order(units: list[Unit]) -> list[Unit]:
+def _order(units: list[Unit], interleave: bool = False) -> list[Unit]:
     """Runs that share an inverse model (agent domain, seed, BCO config) side by side, so a
-    process's cache (xdio_bench.evaluation.protocol) trains it once for all of them."""
+    process's cache (xdio_bench.evaluation.protocol) trains it once for all of them.
+
+    ``interleave`` (Ray): the first run of every such group, then the second of every group, and
+    so on. Workers take runs in about this order, so the runs in flight at once need distinct
+    inverse models, and by the time a group's second run starts its first has usually stored
+    the model (STORE/inverse) for it to load, rather than two workers fitting the same one."""
     from xdio_bench.tasks import get_task
 
-    def key(u: Unit) -> tuple:
-        s = u.settings
-        return (get_task(u.task).agent, u.seed, json.dumps(s.get("overrides"), sort_keys=True), u.method, u.task)
+    def group(u: Unit) -> tuple:
+        return (get_task(u.task).agent, u.seed, json.dumps(u.settings.get("overrides"), sort_keys=True))
 
-    return sorted(units, key=key)
+    ordered = sorted(units, key=lambda u: (*group(u), u.method, u.task))
+    if not interleave:
+        return ordered
+    groups: dict[tuple, list[Unit]] = {}
+    for u in ordered:
+        groups.setdefault(group(u), []).append(u)
+    rounds = itertools.zip_longest(*groups.values())
+    return [u for round_ in rounds for u in round_ if u is not None]
 
 
 Callback = Callable[[Unit, "dict[str, Any] | None", "str | None"], None]
@@ -112,7 +129,8 @@ def run_units(units: list[Unit], store: RunStore, *, workers: int | None = None,
     current = installed_hashes() if current_hashes is None else current_hashes
     todo, stale = store.todo(units, current)
     report = SweepReport(total=len(units), skipped=len(units) - len(todo), stale=stale)
-    todo = _order(todo)
+    todo = _order(todo, interleave=workers is not None or address is not None)
+    inverse_root = store.inverse_root
     if on_start:
         on_start(len(todo))
     if not todo:
@@ -129,9 +147,9 @@ def run_units(units: list[Unit], store: RunStore, *, workers: int | None = None,
 
     if workers is None and address is None:
         for unit in todo:
-            finish(unit, execute(unit_payload(unit)), None)
+            finish(unit, execute(unit_payload(unit, inverse_root)), None)
         return report
-    _run_on_ray(todo, finish, workers, address, max_retries)
+    _run_on_ray(todo, finish, workers, address, max_retries, inverse_root)
     return report
 
 
@@ -147,7 +165,7 @@ def ray_runtime_env(local: bool) -> dict[str, Any]:
 
 
 def _run_on_ray(todo: list[Unit], finish: Callable[[Unit, Any, Any], None], workers: int | None,
-                address: str | None, max_retries: int) -> None:
+                address: str | None, max_retries: int, inverse_root: os.PathLike | None = None) -> None:
     import logging
 
     try:
@@ -171,7 +189,7 @@ def _run_on_ray(todo: list[Unit], finish: Callable[[Unit, Any, Any], None], work
         started = True
     try:
         remote = ray.remote(num_cpus=1, max_retries=max_retries, retry_exceptions=False)(execute)
-        pending = {remote.remote(unit_payload(u)): u for u in todo}
+        pending = {remote.remote(unit_payload(u, inverse_root)): u for u in todo}
         while pending:
             ready, _ = ray.wait(list(pending), num_returns=1)
             for ref in ready:

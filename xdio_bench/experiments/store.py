@@ -65,6 +65,12 @@ class RunStore:
         if (self.root / "runs").exists() and not (self.root / "runs").is_dir():
             raise StoreError(f"store {self.root}: {self.root / 'runs'} is a file, not a folder")
 
+    @property
+    def inverse_root(self) -> Path:
+        """Where the runs' inverse models are kept (xdio_bench.evaluation.inverse_store), absolute:
+        Ray workers may run in another working folder. Rebuilt on demand, so safe to delete."""
+        return self.root.resolve() / "inverse"
+
     def path(self, unit: Unit) -> Path:
         return (self.root / "runs" / method_slug(unit.method) / unit.task / unit.settings_hash
                 / f"seed-{unit.seed}.json")

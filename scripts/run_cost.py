@@ -1,0 +1,105 @@
+"""Cost of one reference run, split by phase, and its per-episode returns (for bit-identity checks).
+
+Not part of the product: a measurement tool for docs/sweeps.md ("Where a run's time goes").
+
+    python scripts/run_cost.py METHOD TASK [--seed S] [--out returns.json] [--profile prof.txt]
+    python scripts/run_cost.py --compare a.json b.json      # every per-episode return, bit for bit
+
+Phases are timed by wrapping the protocol's functions in this process only (the package is not
+changed): ``fit_map`` (the method's own fit), ``explore`` (random exploration), the inverse
+model's fit, the BC fits, evaluation, and the rest. ``--profile`` adds cProfile (which slows
+Python-heavy code, so use the timers for ratios and the profile for where).
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import json
+import pstats
+import sys
+import time
+from collections import defaultdict
+from typing import Any, Callable
+
+TIMES: dict[str, float] = defaultdict(float)
+
+
+def _timed(name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        start = time.perf_counter()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            TIMES[name] += time.perf_counter() - start
+    return wrapper
+
+
+def measure(method_spec: str, task: str, seed: int, profile: str | None) -> dict[str, Any]:
+    t0 = time.perf_counter()
+    import torch  # noqa: F401  (imports are a phase of their own)
+
+    import xdio_bench.evaluation.bco as bco
+    import xdio_bench.evaluation.protocol as protocol
+    from xdio_bench.methods import resolve_method
+    TIMES["imports"] = time.perf_counter() - t0
+
+    protocol.fit_map = _timed("method fit", protocol.fit_map)
+    protocol.explore = _timed("exploration", protocol.explore)
+    protocol.fit_inverse_model = _timed("inverse model fit", protocol.fit_inverse_model)
+    bco.behavioural_cloning = _timed("BC fits", bco.behavioural_cloning)
+    protocol.evaluate_policy = _timed("evaluation", protocol.evaluate_policy)
+    if hasattr(protocol, "stored_inverse_model"):  # after the inverse-model store exists
+        protocol.stored_inverse_model = _timed("inverse model (store)", protocol.stored_inverse_model)
+
+    method = resolve_method(method_spec)
+    profiler = cProfile.Profile() if profile else None
+    start = time.perf_counter()
+    if profiler:
+        profiler.enable()
+    result = protocol.run(method, task, seed)
+    if profiler:
+        profiler.disable()
+        text = io.StringIO()
+        pstats.Stats(profiler, stream=text).sort_stats("tottime").print_stats(30)
+        with open(profile, "w") as f:
+            f.write(text.getvalue())
+    total = time.perf_counter() - start
+    inner = sum(v for k, v in TIMES.items() if k != "imports")
+    TIMES["rest of run()"] = total - inner
+    return {"method": method_spec, "task": task, "seed": seed, "status": result.status,
+            "error": result.error, "run_seconds": total, "phases": dict(TIMES),
+            "returns": {s: r["returns"] for s, r in result.inference.items()}, "score": result.score}
+
+
+def compare(a: str, b: str) -> int:
+    ra, rb = (json.load(open(p))["returns"] for p in (a, b))
+    same = ra == rb  # JSON floats round-trip exactly: == is bit-identity
+    n = sum(len(v) for v in ra.values())
+    print(f"{a} vs {b}: {n} episodes, {'bit-identical' if same else 'DIFFERENT'}")
+    return 0 if same else 1
+
+
+def main() -> int:
+    p = argparse.ArgumentParser()
+    p.add_argument("method", nargs="?")
+    p.add_argument("task", nargs="?")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out")
+    p.add_argument("--profile")
+    p.add_argument("--compare", nargs=2)
+    args = p.parse_args()
+    if args.compare:
+        return compare(*args.compare)
+    out = measure(args.method, args.task, args.seed, args.profile)
+    phases = ", ".join(f"{k} {v:.1f}" for k, v in out["phases"].items())
+    print(f"{args.method} {args.task} seed {args.seed}: {out['run_seconds']:.1f} s ({phases}); score {out['score']}")
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(out, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
