@@ -79,7 +79,9 @@ class InvariantFeatures:
         enc_e, enc_a = mlp(dim_e, features, cfg.hidden), mlp(dim_a, features, cfg.hidden)
         dec_e, dec_a = mlp(features, dim_e, cfg.hidden[::-1]), mlp(features, dim_a, cfg.hidden[::-1])
         params = [p for net in (enc_e, enc_a, dec_e, dec_a) for p in net.parameters()]
-        opt = torch.optim.Adam(params, lr=cfg.learning_rate)
+        # foreach: one call per Adam operation for all tensors; the same weights bit for bit as the
+        # default loop on the CPU (see baselines/xdio.py's FOREACH), in less Python time.
+        opt = torch.optim.Adam(params, lr=cfg.learning_rate, foreach=True)
 
         for round_ in range(cfg.rounds):
             # Pair the states of every matched trajectory pair: by time step, then by DTW.

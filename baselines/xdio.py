@@ -118,6 +118,13 @@ class XDIOConfig:
     log_every: int = 0                    # >0: print the losses every so many steps
 
 
+# Adam updates all of an optimiser's tensors with one call per operation instead of a Python loop
+# over them. On the CPU each foreach op runs the same kernel on each tensor in turn, with the same
+# scalar arithmetic, so the weights are the same bit for bit as the default loop's (tested:
+# tests/test_baselines.py), and the shipped results stand.
+FOREACH = True
+
+
 # ---------------------------------------------------------------------------------------------
 # Data: standardised body states as transitions (s, s′) with their temporal position
 # ---------------------------------------------------------------------------------------------
@@ -246,7 +253,7 @@ def fit_position_estimators(transitions: list[Transitions], hidden: Sequence[int
     (a state and its successor both count). Frozen afterwards."""
     dim = transitions[0].pairs.shape[-1]
     net = grouped_mlp(len(transitions), dim, 1, hidden)
-    opt = torch.optim.Adam(net.parameters(), lr=1e-3)
+    opt = torch.optim.Adam(net.parameters(), lr=1e-3, foreach=FOREACH)
     for _ in range(config.position_pretrain_steps):
         states, target, _ = sample(transitions, rng, config.position_batch_size // 2)
         loss = F.mse_loss(net(states.flatten(1, 2)), target.flatten(1, 2).unsqueeze(-1))
@@ -331,15 +338,16 @@ class XDIOTrainer:
         self.disc_a = grouped_mlp(n_tasks, 2 * self.dim_a, 1, sizes.discriminator, spectral=True)
         self.disc_e = grouped_mlp(n_tasks, 2 * self.dim_e, 1, sizes.discriminator, spectral=True)
         betas = cfg.adam_betas
-        self.opt_g = torch.optim.Adam(self.nets.parameters(), lr=cfg.learning_rate, betas=betas)
+        self.opt_g = torch.optim.Adam(self.nets.parameters(), lr=cfg.learning_rate, betas=betas, foreach=FOREACH)
         self.opt_d = torch.optim.Adam([*self.disc_a.parameters(), *self.disc_e.parameters()],
-                                      lr=cfg.learning_rate, betas=betas)
+                                      lr=cfg.learning_rate, betas=betas, foreach=FOREACH)
         self.optimisers = [self.opt_g, self.opt_d]
 
         if cfg.mutual_information:
             # q^j: logit of "this latent transition came from the agent domain".
             self.classifier = grouped_mlp(n_tasks, 2 * latent, 1, sizes.discriminator)
-            self.opt_q = torch.optim.Adam(self.classifier.parameters(), lr=cfg.learning_rate, betas=betas)
+            self.opt_q = torch.optim.Adam(self.classifier.parameters(), lr=cfg.learning_rate, betas=betas,
+                                          foreach=FOREACH)
             self.optimisers.append(self.opt_q)
         if cfg.temporal_preservation:
             self.pos_e = fit_position_estimators(self.expert, sizes.position, cfg, self.rng)
@@ -347,7 +355,8 @@ class XDIOTrainer:
         if cfg.inference_adaptation:
             self.pos_inference = fit_position_estimators(self.inference, sizes.position, cfg, self.rng)
             self.latent_pos = PerPair(grouped_mlp(n_inference, latent, 1, sizes.latent_position))
-            self.opt_pz = torch.optim.Adam(self.latent_pos.parameters(), lr=cfg.learning_rate, betas=betas)
+            self.opt_pz = torch.optim.Adam(self.latent_pos.parameters(), lr=cfg.learning_rate, betas=betas,
+                                           foreach=FOREACH)
             self.optimisers.append(self.opt_pz)
         self.iteration = 0
 

@@ -74,6 +74,19 @@ def test_same_seed_same_map(name, problem):
         assert not np.array_equal(first, tiny(name).fit(problem, seed=4)(x))
 
 
+@pytest.mark.parametrize("name", ["xdio", "if"])
+def test_foreach_adam_maps_as_the_default_loop_did_bit_for_bit(name, problem, monkeypatch):
+    """The step loops run Adam with foreach=True (fewer Python calls); every shipped result was
+    computed with the default per-tensor loop. On the CPU the two give the same weights."""
+    x = np.concatenate(problem.expert_proxy[problem.proxy_splits[0]])[:, problem.expert_structure.body]
+    config = {"xdio": lambda: XDIO(XDIOConfig(**{**TINY_XDIO, "steps": 40})),
+              "if": lambda: InvariantFeatures(IFConfig(rounds=2, steps_per_round=40, batch_size=16))}[name]
+    fast = config().fit(problem, seed=3)(x)
+    adam = torch.optim.Adam
+    monkeypatch.setattr(torch.optim, "Adam", lambda *a, foreach=None, **k: adam(*a, foreach=False, **k))
+    np.testing.assert_array_equal(fast, config().fit(problem, seed=3)(x))
+
+
 ALL_TERMS = {"adversarial", "cycle", "latent", "mi", "position"}
 ADAPTATION_TERMS = {"inference_cycle", "inference_position"}
 
