@@ -36,7 +36,7 @@ def reference_fit_regression(x, y, hidden, steps, lr, batch_size, rng):
     return model
 
 
-@pytest.mark.parametrize("n,hidden,steps", [(2000, (32, 32), 1300), (100, (8,), 7), (40, (16, 16), 3)])
+@pytest.mark.parametrize("n,hidden,steps", [(2000, (32, 32), 1300), (100, (8,), 7), (40, (16, 16), 3), (50, (8,), 1)])
 def test_fit_regression_gives_the_old_loops_weights_bit_for_bit(n, hidden, steps):
     # steps > the index chunk (1000) crosses a chunk boundary; n < batch size draws whole-data batches
     torch.set_num_threads(1)
