@@ -123,6 +123,8 @@ class XDIOConfig:
 # scalar arithmetic, so the weights are the same bit for bit as the default loop's (tested:
 # tests/test_baselines.py), and the shipped results stand.
 FOREACH = True
+# XDIOTrainer._update: differentiate the loss only for the parameters being updated.
+ONLY_UPDATED_GRADIENTS = True
 
 
 # ---------------------------------------------------------------------------------------------
@@ -446,8 +448,20 @@ class XDIOTrainer:
     # -- Algorithm 1 --------------------------------------------------------------------------
 
     def _update(self, optimiser: torch.optim.Optimizer, loss: torch.Tensor) -> None:
-        optimiser.zero_grad(set_to_none=True)
-        loss.backward()
+        if not ONLY_UPDATED_GRADIENTS:
+            optimiser.zero_grad(set_to_none=True)
+            loss.backward()
+            optimiser.step()
+            return
+        # Gradients of the updated networks only: ψ, φ's loss runs through the discriminators,
+        # q^j and P_z^T, whose weight gradients loss.backward() would compute and the next
+        # zero_grad discard. The gradients of the updated parameters are the same computation
+        # (the same backward nodes, in the same order, summed in the same order), so bit for
+        # bit the same (tested against loss.backward(): tests/test_baselines.py).
+        params = [p for group in optimiser.param_groups for p in group["params"]]
+        grads = torch.autograd.grad(loss, params, allow_unused=True)
+        for p, g in zip(params, grads):
+            p.grad = g  # None where unused, as after zero_grad + backward: Adam skips it
         optimiser.step()
 
     def step(self) -> dict[str, torch.Tensor]:

@@ -74,16 +74,21 @@ def test_same_seed_same_map(name, problem):
         assert not np.array_equal(first, tiny(name).fit(problem, seed=4)(x))
 
 
-@pytest.mark.parametrize("name", ["xdio", "if"])
-def test_foreach_adam_maps_as_the_default_loop_did_bit_for_bit(name, problem, monkeypatch):
-    """The step loops run Adam with foreach=True (fewer Python calls); every shipped result was
-    computed with the default per-tensor loop. On the CPU the two give the same weights."""
+@pytest.mark.parametrize("name", ["xdio", "cyclegan", "if"])
+def test_the_faster_step_loops_map_as_the_old_ones_did_bit_for_bit(name, problem, monkeypatch):
+    """The step loops run Adam with foreach=True (fewer Python calls) and xDIO differentiates
+    each loss only for the networks it updates; every shipped result was computed with the
+    default per-tensor Adam and loss.backward(). On the CPU both give the same weights."""
+    import xdio_baselines.xdio as xdio_module
+
     x = np.concatenate(problem.expert_proxy[problem.proxy_splits[0]])[:, problem.expert_structure.body]
     config = {"xdio": lambda: XDIO(XDIOConfig(**{**TINY_XDIO, "steps": 40})),
+              "cyclegan": lambda: CycleGAN(CycleGANConfig(**{**TINY_XDIO, "steps": 40})),
               "if": lambda: InvariantFeatures(IFConfig(rounds=2, steps_per_round=40, batch_size=16))}[name]
     fast = config().fit(problem, seed=3)(x)
     adam = torch.optim.Adam
     monkeypatch.setattr(torch.optim, "Adam", lambda *a, foreach=None, **k: adam(*a, foreach=False, **k))
+    monkeypatch.setattr(xdio_module, "ONLY_UPDATED_GRADIENTS", False)
     np.testing.assert_array_equal(fast, config().fit(problem, seed=3)(x))
 
 

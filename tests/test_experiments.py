@@ -333,3 +333,51 @@ def test_an_entry_off_the_protocols_budgets_never_takes_the_methods_own_file_nam
     tiny, other = entry_suffix({"overrides": {"policy_steps": 500}}), entry_suffix({"overrides": {"policy_steps": 600}})
     assert tiny.startswith("-bco") and other.startswith("-bco") and tiny != other
     assert entry_suffix({"num_demos": 5, "overrides": {"policy_steps": 500}}) == "-k5" + tiny
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.mark.slow
+def test_sweep_with_address_runs_on_a_running_cluster(tmp_path):
+    """`ray start --head` (2 CPUs) as a cluster of its own, then `sweep --address HOST:PORT`:
+    the runs are stored by the driver and score as the in-process executor's. The cluster is
+    ended through its own process group (not `ray stop`, which ends every Ray on the machine)."""
+    import tempfile
+
+    ray_exe = str(Path(sys.executable).parent / "ray")
+    port = _free_port()
+    temp = tempfile.mkdtemp(prefix="xr", dir="/tmp")  # Ray's socket paths must stay short
+    head = subprocess.Popen([ray_exe, "start", "--head", "--block", "--num-cpus", "2", "--include-dashboard=false",
+                             "--port", str(port), "--temp-dir", temp, "--disable-usage-stats"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        store = tmp_path / "store"
+        args = [XDIO_BENCH, "sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "2",
+                "--config", _tiny_config(tmp_path), "--store", str(store), "--out-dir", str(tmp_path / "out")]
+        deadline, result = time.time() + 120, None
+        while time.time() < deadline:  # the head takes a few seconds to accept drivers
+            result = subprocess.run([*args, "--address", f"127.0.0.1:{port}"], capture_output=True, text=True,
+                                    timeout=300)
+            if result.returncode == 0 or "no Ray cluster there" not in result.stdout + result.stderr:
+                break
+            time.sleep(2)
+        assert result is not None and result.returncode == 0, result.stdout + result.stderr
+        assert "2 run(s) done" in result.stdout
+    finally:
+        try:
+            os.killpg(head.pid, signal.SIGTERM)
+            head.wait(timeout=30)
+        except (ProcessLookupError, subprocess.TimeoutExpired):
+            os.killpg(head.pid, signal.SIGKILL)
+    on_cluster = RunStore(store)
+    local = RunStore(tmp_path / "local")
+    run_units(_units([0, 1]), local)
+    for unit in _units([0, 1]):
+        assert on_cluster.get(unit).run["inference"] == local.get(unit).run["inference"]
+    assert list((store / "inverse" / "Reacher2").glob("seed-*.safetensors"))  # the workers shared it
