@@ -5,6 +5,9 @@ Each file is written atomically (temp file in the same folder + ``os.replace``),
 sees a whole run or none, and distinct runs never share a file: any number of processes or
 machines (on one shared file system) can write into one store without losing a run, and the
 same run written twice leaves one file (the later copy). A sweep skips the runs stored here.
+
+``STORE/inverse/`` holds the inverse dynamics models the runs share (one per agent domain, seed
+and BCO budgets; xdio_bench.evaluation.inverse_store): a cache, rebuilt on demand.
 """
 
 from __future__ import annotations
