@@ -7,12 +7,12 @@ the BC fits, evaluation). Per run family (reacher / locomotion task) the two par
 measured after/before ratios, and the inverse models, fitted once per (agent, seed) after the
 change, are added back at their measured cost:
 
-    python scripts/suite_estimate.py --fit xdio=0.89 --fit cyclegan=0.89 \\
-        --imitation reacher=0.59 --imitation locomotion=0.81 \\
+    python scripts/suite_estimate.py --fit xdio:locomotion=0.88 --fit cyclegan:locomotion=0.88 \\
+        --imitation reacher=0.42 --imitation locomotion=0.54 \\
         --inverse reacher=8.3 --inverse locomotion=98
 
-``--fit M=R``: the method fit's ratio for entries of method M (and its -k5, -m2, ablation
-files); unlisted methods keep 1.0. ``--imitation F=R``: the imitation step's ratio in family F.
+``--fit M:F=R``: the method fit's ratio for entries of method M (and its -k5, -m2, ablation
+files) on family F's tasks; unlisted ones keep 1.0. ``--imitation F=R``: the imitation step's ratio in family F.
 ``--inverse F=S``: seconds to explore and fit one inverse model of family F after the change.
 """
 
@@ -39,18 +39,19 @@ def main() -> None:
     p.add_argument("--board", default=str(ROOT / "leaderboard" / "results"))
     args = p.parse_args()
     fit, imitation, inverse = pairs(args.fit), pairs(args.imitation), pairs(args.inverse)
+    methods = {k.split(":")[0] for k in fit}
     before = after = 0.0
     print("| results file | runs | hours before | hours after (estimate) |\n|---|---|---|---|")
     for path in sorted(Path(args.board).glob("*.json")):
         results = json.loads(path.read_text())
         method = results["method"]
-        base = next((m for m in sorted(fit, key=len, reverse=True) if method == m or method.startswith(m + "-")), None)
+        base = next((m for m in sorted(methods, key=len, reverse=True) if method == m or method.startswith(m + "-")), None)
         b = a = 0.0
         for run in results["runs"]:
             total, own = run.get("total_seconds") or 0.0, run.get("fit_seconds") or 0.0
             family = "locomotion" if run["task"].startswith("xDIO/M-A2") else "reacher"
             b += total
-            a += own * fit.get(base, 1.0) + (total - own) * imitation.get(family, 1.0)
+            a += own * fit.get(f"{base}:{family}", 1.0) + (total - own) * imitation.get(family, 1.0)
         before, after = before + b, after + a
         print(f"| {path.name} | {len(results['runs'])} | {b / 3600:.2f} | {a / 3600:.2f} |")
     once = sum(SEEDS_PER_AGENT * n * inverse.get(f, 0.0) for f, n in AGENTS.items())
