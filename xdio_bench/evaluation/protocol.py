@@ -127,8 +127,12 @@ def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> In
         rng = np.random.default_rng([seed, 0x1D])
         model = fit_inverse_model(exploration(), env, config, rng)
         if path is not None:
-            inverse_store.save_inverse(path, stored_key, model.model.state_dict(),
-                                       {"transitions": len(model.data.actions)})
+            try:
+                inverse_store.save_inverse(path, stored_key, model.model.state_dict(),
+                                           {"transitions": len(model.data.actions)})
+            except OSError as e:  # a cache: an unwritable store costs later runs a fit, not this run
+                warnings.warn(f"{path}: inverse model not stored ({e})", inverse_store.InverseStoreWarning,
+                              stacklevel=2)
     _INVERSE_CACHE[key] = model
     while len(_INVERSE_CACHE) > _INVERSE_CACHE_SIZE:
         _INVERSE_CACHE.popitem(last=False)
