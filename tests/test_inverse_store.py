@@ -138,3 +138,15 @@ def test_ray_order_puts_distinct_inverse_models_first():
     assert len(set(inverse[:4])) == 4       # one run of each of the 4 inverse models first
     side_by_side = [(get_task(u.task).agent, u.seed) for u in _order(units)]
     assert side_by_side == sorted(side_by_side)
+
+
+def test_an_unwritable_inverse_store_warns_and_the_run_goes_on(tmp_path):
+    blocked = tmp_path / "inverse"
+    blocked.write_text("a file where the store's folder should be")
+    protocol.use_inverse_store(blocked)
+    try:
+        with pytest.warns(inverse_store.InverseStoreWarning, match="inverse model not stored"):
+            returns = _returns()
+    finally:
+        protocol.use_inverse_store(None)
+    assert returns == _returns()
