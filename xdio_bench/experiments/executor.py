@@ -78,6 +78,7 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
     from xdio_bench.methods import resolve_method
     from xdio_bench.tasks import get_task
 
+    provenance = _provenance()  # before the run: the code as it was when the run started
     use_inverse_store(payload.get("inverse_store"))
     method = resolve_method(payload["method"])
     task = get_task(payload["task"])
@@ -86,7 +87,7 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
     result = run(method, task, payload["seed"], num_proxy=settings.get("num_proxy"),
                  num_demos=settings.get("num_demos"), config=config)
     return {"run": asdict(result), "method_name": method.name, "bco": config.to_dict(),
-            "provenance": _provenance()}
+            "provenance": provenance}
 
 
 def _order(units: list[Unit], interleave: bool = False) -> list[Unit]:

@@ -18,15 +18,15 @@ from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, validate
 from xdio_bench.tasks import TASKS
 
 RESULTS_DIR, CARDS_DIR = "results", "cards"
-# Where a no-learning reference scores within this much of self-demo, the task does not test
-# correspondence learning (SPEC §6), and the table says so beside it.
-TRIVIAL_MARGIN = 0.05
-# The references that learn nothing (xdio_bench/references.py).
+# The references that learn nothing (xdio_bench/references.py), with ``random``, the floor.
 NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts")
-# A task tests correspondence learning where the best state map (the ceiling) beats every map
-# that learns nothing by at least this much.
+# The one rule of what the board ranks (leaderboard/SCHEMA.md):
+# a task tests correspondence learning where the best state map (the ceiling) beats every map
+# that learns nothing by at least this much. A task that does not is shown, never ranked.
 HEADROOM_MARGIN = 0.3
 CEILING_REFERENCE = "ground-truth"
+RANDOM_POLICY = "random policy"  # the normalised score's 0: no map, no imitation
+NOT_TESTING = "the task does not test correspondence (headroom < {margin})"
 
 
 @dataclass
@@ -35,6 +35,7 @@ class Board:
 
     entries: dict[str, Entry] = field(default_factory=dict)
     invalid: dict[str, str] = field(default_factory=dict)
+    root: Path | None = None  # the folder it was collected from (its tolerance profiles)
 
     @property
     def main(self) -> dict[str, Entry]:
@@ -48,6 +49,19 @@ class Board:
     @property
     def other(self) -> dict[str, Entry]:
         return {n: e for n, e in self.entries.items() if not e.default_setting and not e.oracle}
+
+    def verdicts(self) -> dict[str, bool | None]:
+        """Per task with a headroom row: does it test correspondence (None: no ceiling yet)."""
+        return {task: row["tests_correspondence"] for task, row in headroom(self).items()}
+
+    def rank_status(self, entry: Entry, task: str, verdicts: dict[str, bool | None] | None = None) -> str | None:
+        """None if the (entry, task) cell is ranked, else why it is shown but not ranked: the
+        entry's own reasons (oracle, seeds, failures), or the task's headroom verdict."""
+        why = entry.rank_status(task)
+        untested = (self.verdicts() if verdicts is None else verdicts).get(task) is False
+        if untested and not entry.oracle and why != "no scored runs":
+            return NOT_TESTING.format(margin=HEADROOM_MARGIN)  # the task's reason comes first
+        return why
 
 
 def task_ids() -> list[str]:
@@ -71,7 +85,7 @@ def load_entry(root: Path, name: str) -> Entry:
 
 def collect(root: Path) -> Board:
     """Validate every entry under ``root``; a bad entry is listed as invalid, not fatal."""
-    board = Board()
+    board = Board(root=Path(root))
     for path in sorted((Path(root) / RESULTS_DIR).glob("*.json")):
         try:
             board.entries[path.stem] = load_entry(Path(root), path.stem)
@@ -125,28 +139,9 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
 
 # --- the Markdown table ---------------------------------------------------------------------
 
-def trivial_tasks(board: Board) -> dict[str, str]:
-    """Tasks where a no-learning reference comes within TRIVIAL_MARGIN of self-demo (the oracle
-    with every demo), computed from the recomputed means."""
-    top: dict[str, float] = {}
-    for e in board.oracles.values():
-        if e.default_setting and e.method == "self-demo":
-            for task, row in e.summary.items():
-                if "mean" in row:
-                    top[task] = row["mean"]
-    out = {}
-    for e in board.entries.values():
-        if e.method not in NO_LEARNING_REFERENCES or not e.default_setting:
-            continue
-        for task, row in e.summary.items():
-            if "mean" in row and task in top and row["mean"] >= top[task] - TRIVIAL_MARGIN:
-                out[task] = e.method
-    return out
-
-
 def headroom(board: Board) -> dict[str, dict[str, Any]]:
     """Per task: the floor (``random``), the best learning-free reference that applies (the
-    no-learning references and ``random``), the ceiling (``ground-truth``, the best state map,
+    no-learning references, ``random`` and the random policy, whose score is 0), the ceiling (``ground-truth``, the best state map,
     where the task has one; else self-demo, an upper bound on it), and whether the ceiling
     clears the best learning-free map by HEADROOM_MARGIN. Recomputed means, default settings."""
     def means(method: str, pool: dict[str, Entry]) -> dict[str, float]:
@@ -161,9 +156,10 @@ def headroom(board: Board) -> dict[str, dict[str, Any]]:
     floor, ceiling, self_demo = free["random"], means(CEILING_REFERENCE, everyone), means("self-demo", everyone)
     rows = {}
     for task in task_ids():
-        scored = {m: v[task] for m, v in free.items() if task in v}
+        # The score's own zero is the uniform-random policy: learning-free, and on every task.
+        scored = {RANDOM_POLICY: 0.0, **{m: v[task] for m, v in free.items() if task in v}}
         top = ceiling.get(task, self_demo.get(task))
-        if not scored or top is None:
+        if top is None:
             continue
         best = max(scored, key=scored.get)
         rows[task] = {"floor": floor.get(task), "best_no_learning": best, "best_no_learning_score": scored[best],
@@ -174,6 +170,61 @@ def headroom(board: Board) -> dict[str, dict[str, Any]]:
     return rows
 
 
+def untested_tasks(board: Board) -> dict[str, str]:
+    """Tasks the headroom rule says do not test correspondence (marked †, never ranked), with
+    the reason in words."""
+    return {task: (f"ceiling {r['ceiling']:.2f} ({r['ceiling_from']}) − `{r['best_no_learning']}` "
+                   f"{r['best_no_learning_score']:.2f} (learns nothing) = {round(r['headroom'], 2) + 0.0:.2f} "
+                   f"< {HEADROOM_MARGIN}")
+            for task, r in headroom(board).items() if r["tests_correspondence"] is False}
+
+
+TOLERANCE_DIR = "tolerance"
+
+
+def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
+    """The tolerance profiles under ``root/tolerance`` (``xdio-bench diagnose``): per task, each
+    distortion's score (recomputed from its returns and the package's references), success and
+    progress; and the files that are not valid profiles, with the reason."""
+    from xdio_bench._io import read_json
+    from xdio_bench.evaluation.diagnose import profile_rows
+    from xdio_bench.leaderboard.schema import Profile
+
+    found: dict[str, dict[str, Any]] = {}
+    invalid: dict[str, str] = {}
+    for path in sorted((Path(root) / TOLERANCE_DIR).glob("*.json")):
+        try:
+            profile = Profile.model_validate(read_json(path, strict=True)).checked(path)
+        except (ValueError, OSError) as e:  # pydantic's ValidationError is a ValueError
+            invalid[path.name] = str(e).splitlines()[0]
+            continue
+        found[path.stem] = {"task": profile["task"], "splits": profile["splits"],
+                            "alpha": profile["config"]["alpha_iterations"],
+                            "rows": {r["distortion"]: r for r in profile_rows(profile)}}
+    return found, invalid
+
+
+def _tolerance_lines(root: Path) -> list[str]:
+    from xdio_bench.evaluation.diagnose import DISTORTIONS
+
+    found, invalid = tolerance(root)
+    if not found and not invalid:
+        return []
+    lines = ["", "Tolerance (`xdio-bench diagnose TASK`, docs/tolerance.md): self-demo through the same BCO "
+             "step with its demos distorted, seed 0 — how exact a map must be on each task. The last two "
+             "columns hand BCO no expert data, only the agent's own proxy demos (turned by the arena's "
+             "symmetry onto the inference task): learning-free maps over whole trajectories. Score "
+             "(success).", "",
+             "| profile | splits | " + " | ".join(DISTORTIONS) + " |", "|---|---|" + "---|" * len(DISTORTIONS)]
+    for name, p in found.items():
+        cells = [f"{p['rows'][d]['score']:.2f} ({p['rows'][d]['success_rate']:.0%})" if d in p["rows"] else ""
+                 for d in DISTORTIONS]
+        splits = "all" if len(p["splits"]) > 1 else p["splits"][0]
+        lines.append(f"| {name} | {splits} | " + " | ".join(cells) + " |")
+    lines += [f"* invalid profile `{n}`: {why}" for n, why in invalid.items()]
+    return lines
+
+
 def cell_text(entry: Entry, task: str) -> str:
     row = entry.summary.get(task)
     if row is None:
@@ -182,6 +233,8 @@ def cell_text(entry: Entry, task: str) -> str:
         return "n/a"
     text = (f"{row['iqm']:.2f} [{row['iqm_ci_low']:.2f}, {row['iqm_ci_high']:.2f}] "
             f"({row['success_rate']:.0%}, n={row['n_seeds']})")
+    if row.get("progress") is not None:
+        text += f", {row['progress']:.0%} of the way"
     if row.get("map_error") is not None:
         text += f", {100 * row['map_error']:.1f} cm"
     if entry.default_setting and not entry.oracle and entry.rank_status(task) is not None:
@@ -189,9 +242,9 @@ def cell_text(entry: Entry, task: str) -> str:
     return text
 
 
-def _table(entries: dict[str, Entry], trivial: dict[str, str], label: bool) -> list[str]:
+def _table(entries: dict[str, Entry], untested: dict[str, str], label: bool) -> list[str]:
     tasks = task_ids()
-    lines = ["| entry | track | " + " | ".join(t.split("/")[1] + (" †" if t in trivial else "") for t in tasks) + " |",
+    lines = ["| entry | track | " + " | ".join(t.split("/")[1] + (" †" if t in untested else "") for t in tasks) + " |",
              "|---|---|" + "---|" * len(tasks)]
     for name, e in entries.items():
         title = f"{name} ({e.variation})" if label and e.variation else name
@@ -201,12 +254,12 @@ def _table(entries: dict[str, Entry], trivial: dict[str, str], label: bool) -> l
 
 def render_markdown(board: Board) -> str:
     """leaderboard/README.md: the ranked table, the oracles, the other settings, invalid entries."""
-    trivial = trivial_tasks(board)
+    untested = untested_tasks(board)
     lines = ["# Leaderboard", "",
              "Generated by `xdio-bench leaderboard --out leaderboard/README.md` from the entries in "
              "`results/` and `cards/`; every figure is recomputed from the per-episode returns "
              "(`leaderboard/SCHEMA.md`). The web version: `xdio-bench leaderboard --html DIR`.", ""]
-    lines += _table(board.main, trivial, label=False)
+    lines += _table(board.main, untested, label=False)
     lines += ["",
               "Cells: IQM of the normalised score over (seed, inference task) with its 95 % stratified "
               "bootstrap interval (success rate, number of seeds), and the map's ground-truth error where "
@@ -214,17 +267,19 @@ def render_markdown(board: Board) -> str:
               "the proxy tasks only, `adapted` ones also the expert's inference-task states (method card).",
               f"‡ shown, not ranked: a ranked cell needs seeds 0..N-1 with N ≥ {MIN_SEEDS} and no failed run "
               "(M-A2A's entries have 8 seeds so far)."]
-    for task, method in sorted(trivial.items()):
-        lines.append(f"† {task.split('/')[1]}: `{method}` (no learning) scores within {TRIVIAL_MARGIN} of "
-                     "self-demo — this task does not test correspondence learning.")
+    for task, why in untested.items():
+        lines.append(f"† {task.split('/')[1]}: shown, not ranked — it does not test correspondence "
+                     f"learning: {why}.")
     room = headroom(board)
     if room:
         def num(x: float | None) -> str:
             return "—" if x is None else f"{x:.2f}"
 
-        lines += ["", f"Headroom (mean scores): a task tests correspondence learning where its ceiling beats "
-                  f"the best learning-free map by ≥ {HEADROOM_MARGIN}. Ceiling: `{CEILING_REFERENCE}` "
-                  "(the exact state map, privileged) where the task has one, else self-demo (an upper bound).", "",
+        lines += ["", f"Headroom (mean scores), the board's one rule of what it ranks: a task tests "
+                  f"correspondence learning where its ceiling beats the best learning-free map by ≥ "
+                  f"{HEADROOM_MARGIN}. Ceiling: `{CEILING_REFERENCE}` (the best state map known, privileged: "
+                  "the exact map on the arms, a regression on hidden time-aligned pairs on the legs); "
+                  "without one, self-demo only bounds it and the verdict stays open.", "",
                   "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
                   "|---|---|---|---|---|---|---|"]
         for task, r in room.items():
@@ -232,6 +287,7 @@ def render_markdown(board: Board) -> str:
                          f"{r['best_no_learning_score']:.2f} | {r['ceiling']:.2f} ({r['ceiling_from']}) | "
                          f"{num(r['self_demo'])} | {round(r['headroom'], 2) + 0.0:.2f} | "
                          f"{ {True: 'yes', False: 'no', None: 'no ceiling yet'}[r['tests_correspondence']]} |")
+    lines += _tolerance_lines(board.root) if board.root is not None else []
     if board.oracles:
         lines += ["", "Oracles and ceilings (handed the agent's hidden demos, or reading both domains' physics; never ranked):", ""]
         lines += _table(board.oracles, {}, label=True)
@@ -247,15 +303,18 @@ def render_markdown(board: Board) -> str:
 def table_rows(board: Board) -> list[dict[str, Any]]:
     """One row per (entry, task) with a scored run: the CSV/JSON download of the web board."""
     rows = []
+    verdicts = board.verdicts()
     for name, e in board.entries.items():
         for task in task_ids():
             row = e.summary.get(task)
             if not row or "mean" not in row:
                 continue
+            why = board.rank_status(e, task, verdicts)
             rows.append({"entry": name, "method": e.method, "track": e.track,
                          "setting": e.variation or "default", "task": task,
                          "iqm": row["iqm"], "iqm_ci_low": row["iqm_ci_low"], "iqm_ci_high": row["iqm_ci_high"],
                          "mean": row["mean"], "std": row["std"], "success_rate": row["success_rate"],
+                         "progress": row.get("progress"),
                          "map_error_m": row["map_error"], "n_seeds": row["n_seeds"], "n_failed": row["n_failed"],
-                         "ranked": e.rank_status(task) is None, "not_ranked_because": e.rank_status(task) or ""})
+                         "ranked": why is None, "not_ranked_because": why or ""})
     return rows
