@@ -113,6 +113,15 @@ class XDIOConfig:
     log_every: int = 0                    # >0: print the losses every so many steps
 
 
+# Adam updates all of an optimiser's tensors with one call per operation instead of a Python loop
+# over them. On the CPU each foreach op runs the same kernel on each tensor in turn, with the same
+# scalar arithmetic, so the weights are the same bit for bit as the default loop's (tested:
+# tests/test_baselines.py), and the shipped results stand.
+FOREACH = True
+# XDIOTrainer._update: differentiate the loss only for the parameters being updated.
+ONLY_UPDATED_GRADIENTS = True
+
+
 # ---------------------------------------------------------------------------------------------
 # Data: standardised body states as transitions (s, s′) with their temporal position
 # ---------------------------------------------------------------------------------------------
@@ -231,7 +240,7 @@ def fit_position_estimators(transitions: list[TemporalPairs], hidden: Sequence[i
     (a state and its successor both count). Frozen afterwards."""
     dim = transitions[0].pairs.shape[-1]
     net = grouped_mlp(len(transitions), dim, 1, hidden)
-    opt = torch.optim.Adam(net.parameters(), lr=1e-3)
+    opt = torch.optim.Adam(net.parameters(), lr=1e-3, foreach=FOREACH)
     for _ in range(config.position_pretrain_steps):
         states, target, _ = sample(transitions, rng, config.position_batch_size // 2)
         loss = F.mse_loss(net(states.flatten(1, 2)), target.flatten(1, 2).unsqueeze(-1))
@@ -316,15 +325,16 @@ class XDIOTrainer:
         self.disc_a = grouped_mlp(n_tasks, 2 * self.dim_a, 1, sizes.discriminator, spectral=True)
         self.disc_e = grouped_mlp(n_tasks, 2 * self.dim_e, 1, sizes.discriminator, spectral=True)
         betas = cfg.adam_betas
-        self.opt_g = torch.optim.Adam(self.nets.parameters(), lr=cfg.learning_rate, betas=betas)
+        self.opt_g = torch.optim.Adam(self.nets.parameters(), lr=cfg.learning_rate, betas=betas, foreach=FOREACH)
         self.opt_d = torch.optim.Adam([*self.disc_a.parameters(), *self.disc_e.parameters()],
-                                      lr=cfg.learning_rate, betas=betas)
+                                      lr=cfg.learning_rate, betas=betas, foreach=FOREACH)
         self.optimisers = [self.opt_g, self.opt_d]
 
         if cfg.mutual_information:
             # q^j: logit of "this latent transition came from the agent domain".
             self.classifier = grouped_mlp(n_tasks, 2 * latent, 1, sizes.discriminator)
-            self.opt_q = torch.optim.Adam(self.classifier.parameters(), lr=cfg.learning_rate, betas=betas)
+            self.opt_q = torch.optim.Adam(self.classifier.parameters(), lr=cfg.learning_rate, betas=betas,
+                                          foreach=FOREACH)
             self.optimisers.append(self.opt_q)
         if cfg.temporal_preservation:
             self.pos_e = fit_position_estimators(self.expert, sizes.position, cfg, self.rng)
@@ -332,7 +342,8 @@ class XDIOTrainer:
         if cfg.inference_adaptation:
             self.pos_inference = fit_position_estimators(self.inference, sizes.position, cfg, self.rng)
             self.latent_pos = PerPair(grouped_mlp(n_inference, latent, 1, sizes.latent_position))
-            self.opt_pz = torch.optim.Adam(self.latent_pos.parameters(), lr=cfg.learning_rate, betas=betas)
+            self.opt_pz = torch.optim.Adam(self.latent_pos.parameters(), lr=cfg.learning_rate, betas=betas,
+                                           foreach=FOREACH)
             self.optimisers.append(self.opt_pz)
         self.iteration = 0
 
@@ -422,8 +433,20 @@ class XDIOTrainer:
     # -- Algorithm 1 --------------------------------------------------------------------------
 
     def _update(self, optimiser: torch.optim.Optimizer, loss: torch.Tensor) -> None:
-        optimiser.zero_grad(set_to_none=True)
-        loss.backward()
+        if not ONLY_UPDATED_GRADIENTS:
+            optimiser.zero_grad(set_to_none=True)
+            loss.backward()
+            optimiser.step()
+            return
+        # Gradients of the updated networks only: ψ, φ's loss runs through the discriminators,
+        # q^j and P_z^T, whose weight gradients loss.backward() would compute and the next
+        # zero_grad discard. The gradients of the updated parameters are the same computation
+        # (the same backward nodes, in the same order, summed in the same order), so bit for
+        # bit the same (tested against loss.backward(): tests/test_baselines.py).
+        params = [p for group in optimiser.param_groups for p in group["params"]]
+        grads = torch.autograd.grad(loss, params, allow_unused=True)
+        for p, g in zip(params, grads):
+            p.grad = g  # None where unused, as after zero_grad + backward: Adam skips it
         optimiser.step()
 
     def step(self) -> dict[str, torch.Tensor]:

@@ -5,6 +5,9 @@ Each file is written atomically (temp file in the same folder + ``os.replace``),
 sees a whole run or none, and distinct runs never share a file: any number of processes or
 machines (on one shared file system) can write into one store without losing a run, and the
 same run written twice leaves one file (the later copy). A sweep skips the runs stored here.
+
+``STORE/inverse/`` holds the inverse dynamics models the runs share (one per agent domain, seed
+and BCO budgets; xdio_bench.evaluation.inverse_store): a cache, rebuilt on demand.
 """
 
 from __future__ import annotations
@@ -64,6 +67,12 @@ class RunStore:
             raise StoreError(f"store {self.root} is a file, not a folder")
         if (self.root / "runs").exists() and not (self.root / "runs").is_dir():
             raise StoreError(f"store {self.root}: {self.root / 'runs'} is a file, not a folder")
+
+    @property
+    def inverse_root(self) -> Path:
+        """Where the runs' inverse models are kept (xdio_bench.evaluation.inverse_store), absolute:
+        Ray workers may run in another working folder. Rebuilt on demand, so safe to delete."""
+        return self.root.resolve() / "inverse"
 
     def path(self, unit: Unit) -> Path:
         return (self.root / "runs" / method_slug(unit.method) / unit.task / unit.settings_hash
