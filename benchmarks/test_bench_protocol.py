@@ -1,6 +1,6 @@
 """pytest-benchmark figures for the imitation step, at the protocol's real step budgets (slow):
 
-    python -m pytest -m slow tests/test_bench_protocol.py --benchmark-enable
+    python -m pytest benchmarks/test_bench_protocol.py --benchmark-enable -m ""
 """
 
 from __future__ import annotations
