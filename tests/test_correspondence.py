@@ -280,3 +280,17 @@ def test_the_shipped_board_says_which_tasks_test_correspondence():
     assert all(room[t]["ceiling_from"] == "ground-truth" for t in room)
     assert room["xDIO/VC-R2R-v0"]["best_no_learning"] == "random policy"  # identity, moment-matching: n/a
     assert room["xDIO/M-A2A-v0"]["ceiling"] < 0.3 and room["xDIO/M-A2C-v0"]["ceiling"] < 0.3
+
+
+@pytest.mark.slow
+def test_diagnose_resumes_a_profile_of_the_same_setting(tmp_path):
+    import json
+
+    args = ["diagnose", "V-R2R", "--split", "inference-0", "--out", str(tmp_path)]
+    assert runner.invoke(app, [*args, "--distortion", "single-demo"]).exit_code == 0
+    first = json.loads((tmp_path / "V-R2R.json").read_text())["distortions"]["single-demo"]
+    result = runner.invoke(app, [*args, "--distortion", "single-demo", "--distortion", "noise-0.1"])
+    assert result.exit_code == 0, result.output
+    held = json.loads((tmp_path / "V-R2R.json").read_text())["distortions"]
+    assert set(held) == {"single-demo", "noise-0.1"} and held["single-demo"] == first
+    assert "single-demo inference-0 done" not in result.output  # kept, not rerun

@@ -8,6 +8,7 @@ in one line naming the culprit and a non-zero exit, never a traceback.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Optional
 
@@ -350,7 +351,8 @@ def diagnose(
         from xdio_bench._io import read_json
 
         held = read_json(target, strict=True)
-        same = (held.get("task"), held.get("seed"), held.get("config")) == (the_task.env_id, seed, config.to_dict())
+        as_stored = json.loads(json.dumps(config.to_dict()))  # tuples read back as lists
+        same = (held.get("task"), held.get("seed"), held.get("config")) == (the_task.env_id, seed, as_stored)
         if not same or (split and held.get("splits") != list(split)):
             raise UserError(f"{target}: holds a profile of another setting; pass another --out")
         done, split = held["distortions"], held["splits"]
