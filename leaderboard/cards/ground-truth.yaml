@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/evaluation/ceilings.py
-commit: 2228124ac4f445967bcc644a3f6d20be5d50c5be
+commit: 28d86155a6c975e62bab93cc4723dc5b5837fefb
 licence: MIT
 data:
 - privileged-physics
