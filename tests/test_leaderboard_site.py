@@ -47,7 +47,9 @@ def test_the_site_has_every_page_figure_and_download(site):
     rows = list(csv.DictReader((out / "leaderboard.csv").open()))
     assert rows == [{k: str(v) if v is not None else "" for k, v in r.items()} for r in json.loads((out / "leaderboard.json").read_text())]
     xdio = {r["task"]: r for r in rows if r["entry"] == "xdio"}
-    assert xdio["xDIO/M-A2A-v0"]["ranked"] == "False" and "8 seeds" in xdio["xDIO/M-A2A-v0"]["not_ranked_because"]
+    # M-A2A fails the headroom rule: the task's reason comes before the entry's own (8 seeds)
+    assert xdio["xDIO/M-A2A-v0"]["ranked"] == "False"
+    assert xdio["xDIO/M-A2A-v0"]["not_ranked_because"] == "the task does not test correspondence (headroom < 0.3)"
     assert (out / "media" / "xdio" / "render.png").exists() and not (out / "media" / "xdio" / "notes.txt").exists()
     html = index.read_text()
     assert "http://" not in html.replace('href="http', "") and "<script src=\"board.js\">" in html
@@ -106,7 +108,7 @@ def test_the_board_in_a_headless_browser(site, tmp_path):
             page.wait_for_load_state()
             assert page.inner_text("#entry-name") == "xdio"
             assert page.locator("img[src='../media/xdio/render.png']").count() == 1
-            assert "8 seeds (ranking needs 10)" in page.inner_text("table.summary")
+            assert "no: the task does not test correspondence (headroom < 0.3)" in page.inner_text("table.summary")
             page.screenshot(path=str(tmp_path / "entry.png"))
             assert not errors, errors
         finally:

@@ -1,8 +1,9 @@
 # self-demo: the agent's own hidden demos through the same pipeline (the score's upper bound), and
-# ground-truth: the exact state map where the two domains are one arm (the ceiling; privileged).
+# ground-truth: the best state map known (the ceiling; privileged): exact on the arms, a regression
+# on hidden time-aligned pairs on the legs (3 seeds there: ~25 CPU-minutes a run; docs/headroom.md).
 # Neither is a correspondence method, so `--method` leaves these groups out.
 name: upper-bound
-description: "self-demo at K = 200 on the reacher tasks and on the locomotion tasks, the ground-truth ceiling on the arm tasks, 10 seeds"
+description: "self-demo at K = 200 on the reacher tasks and on the locomotion tasks, the ground-truth ceiling on every task (10 seeds; 3 on the legs)"
 groups:
   - methods: [self-demo]
     tasks: [V-R2R, D-R2R, M-R2R, V-R2W, VC-R2R, VC-R2W]
@@ -18,4 +19,8 @@ groups:
   - methods: [ground-truth]
     tasks: [V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R, M-R2R]
     seeds: 10
+    new_methods: false
+  - methods: [ground-truth]
+    tasks: [M-A2A, M-A2C]
+    seeds: 3
     new_methods: false
