@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cca.py
-commit: 94af28940b927c4e16a7922823a2810cc2bed63a
+commit: 0f41019918e9758bd96ab6baf8f4d93469f21cab
 licence: MIT
 data:
 - proxy-tasks
