@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 94af28940b927c4e16a7922823a2810cc2bed63a
+commit: 61c655a324a203bc1e20ae229412891f9645c89f
 licence: MIT
 data:
 - proxy-tasks
