@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cyclegan.py
-commit: 94af28940b927c4e16a7922823a2810cc2bed63a
+commit: 01e0a4a223816e6496298dbe565a8ec0a0e7b0bc
 licence: MIT
 data:
 - proxy-tasks
