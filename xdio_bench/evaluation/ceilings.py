@@ -47,9 +47,9 @@ class GroundTruthMap:
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
         task = get_task(problem.task)
-        expert, agent = task.domain("expert").make(), task.domain("agent").make()
         if task.domain("agent").family == "locomotion":
             return time_aligned_regression(task, problem, seed)
+        expert, agent = task.domain("expert").make(), task.domain("agent").make()
         if not all(hasattr(env, "joint_states") for env in (expert, agent)):
             raise MethodError(f"{self.name}: {problem.task}'s domains are not arms (no exact map)")
         same_arm = (expert.n_links == agent.n_links

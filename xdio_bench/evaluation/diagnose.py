@@ -134,13 +134,11 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
     """Score self-demo under each distortion on ``splits`` (default: every inference task).
 
     Returns ``{"task", "seed", "splits", "config", "distortions": {name: {split: {"returns",
-    "successes", "progress", "score"}}}}``; scores use the package's reference returns. Each
+    "successes", "progress"}}}}``: the episodes only; :func:`profile_rows` scores them. Each
     distortion's BC fits draw from a fresh generator with the protocol's seeding, so a distortion
     is scored the same alone or among others, and ``as-is`` reproduces self-demo's own run on
     these splits when ``splits`` starts at the first inference task.
     """
-    from xdio_bench.data.store import load_references
-
     task = get_task(task) if isinstance(task, str) else task
     splits = list(splits or task.inference_splits)
     for split in splits:
@@ -152,7 +150,6 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
     config = config or default_config(task.domain("agent").family)
     seed_everything(seed)
     problem, hidden = build_problem(task, seed=seed)
-    references = load_references()["tasks"][task.env_id]
     inverse = inverse_model_for(task, seed, config)
     structure = problem.agent_structure
     profile: dict[str, Any] = {"task": task.env_id, "seed": seed, "splits": splits,
@@ -174,12 +171,9 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
                 demos = distort(hidden.agent_inference[split], name, structure, noise)
             policy, _ = bco(env, demos, inverse, structure.body, config, seed, rng)
             episodes = evaluate_policy(env, policy, config.eval_episodes, seed)
-            returns = [e.episode_return for e in episodes]
-            ref = references[split]
-            rows[split] = {"returns": returns, "successes": [e.success for e in episodes],
-                           "progress": [env.episode_progress(e.states) for e in episodes],
-                           "score": normalised_score(float(np.mean(returns)), ref["random"]["mean_return"],
-                                                     ref["expert"]["mean_return"])}
+            rows[split] = {"returns": [e.episode_return for e in episodes],
+                           "successes": [e.success for e in episodes],
+                           "progress": [env.episode_progress(e.states) for e in episodes]}
             env.close()
             if on_done:
                 on_done(name, split)

@@ -36,6 +36,8 @@ class Board:
     entries: dict[str, Entry] = field(default_factory=dict)
     invalid: dict[str, str] = field(default_factory=dict)
     root: Path | None = None  # the folder it was collected from (its tolerance profiles)
+    # headroom(self), computed once: every cell of a rendered board asks for its task's verdict
+    _headroom: dict[str, dict[str, Any]] | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def main(self) -> dict[str, Entry]:
@@ -54,14 +56,13 @@ class Board:
         """Per task with a headroom row: does it test correspondence (None: no ceiling yet)."""
         return {task: row["tests_correspondence"] for task, row in headroom(self).items()}
 
-    def rank_status(self, entry: Entry, task: str, verdicts: dict[str, bool | None] | None = None) -> str | None:
+    def rank_status(self, entry: Entry, task: str) -> str | None:
         """None if the (entry, task) cell is ranked, else why it is shown but not ranked: the
         entry's own reasons (oracle, seeds, failures), or the task's headroom verdict."""
-        why = entry.rank_status(task)
-        untested = (self.verdicts() if verdicts is None else verdicts).get(task) is False
-        if untested and not entry.oracle and why != "no scored runs":
+        scored = "mean" in entry.summary.get(task, {})
+        if scored and not entry.oracle and headroom(self).get(task, {}).get("tests_correspondence") is False:
             return NOT_TESTING.format(margin=HEADROOM_MARGIN)  # the task's reason comes first
-        return why
+        return entry.rank_status(task)
 
 
 def task_ids() -> list[str]:
@@ -143,7 +144,14 @@ def headroom(board: Board) -> dict[str, dict[str, Any]]:
     """Per task: the floor (``random``), the best learning-free reference that applies (the
     no-learning references, ``random`` and the random policy, whose score is 0), the ceiling (``ground-truth``, the best state map,
     where the task has one; else self-demo, an upper bound on it), and whether the ceiling
-    clears the best learning-free map by HEADROOM_MARGIN. Recomputed means, default settings."""
+    clears the best learning-free map by HEADROOM_MARGIN. Recomputed means, default settings;
+    computed once per board."""
+    if board._headroom is None:
+        board._headroom = _headroom_rows(board)
+    return board._headroom
+
+
+def _headroom_rows(board: Board) -> dict[str, dict[str, Any]]:
     def means(method: str, pool: dict[str, Entry]) -> dict[str, float]:
         out: dict[str, float] = {}
         for e in pool.values():
@@ -321,13 +329,12 @@ def render_markdown(board: Board) -> str:
 def table_rows(board: Board) -> list[dict[str, Any]]:
     """One row per (entry, task) with a scored run: the CSV/JSON download of the web board."""
     rows = []
-    verdicts = board.verdicts()
     for name, e in board.entries.items():
         for task in task_ids():
             row = e.summary.get(task)
             if not row or "mean" not in row:
                 continue
-            why = board.rank_status(e, task, verdicts)
+            why = board.rank_status(e, task)
             rows.append({"entry": name, "method": e.method, "track": e.track,
                          "setting": e.variation or "default", "task": task,
                          "iqm": row["iqm"], "iqm_ci_low": row["iqm_ci_low"], "iqm_ci_high": row["iqm_ci_high"],

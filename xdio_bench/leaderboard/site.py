@@ -231,10 +231,9 @@ def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) 
 def ranks_of(board: Board) -> dict[tuple[str, str], int]:
     """(entry, task) -> rank by IQM among the ranked cells of that task (1 is best)."""
     ranks = {}
-    verdicts = board.verdicts()
     for task in task_ids():
         cells = sorted(((e.summary[task]["iqm"], n) for n, e in board.main.items()
-                        if board.rank_status(e, task, verdicts) is None), reverse=True)
+                        if board.rank_status(e, task) is None), reverse=True)
         ranks.update({(n, task): i + 1 for i, (_, n) in enumerate(cells)})
     return ranks
 
