@@ -265,6 +265,16 @@ def test_diagnose_refuses_to_resume_a_profile_of_another_setting(tmp_path):
     assert json.loads((tmp_path / "V-R2R.json").read_text())["seed"] == 3   # nothing lost
 
 
+@pytest.mark.parametrize("body", ["{not json", "[1, 2]", '{"task": "xDIO/V-R2R-v0", "distortions": 7}', "NaN"])
+def test_diagnose_refuses_a_malformed_profile_to_resume_naming_it(tmp_path, body):
+    target = tmp_path / "V-R2R.json"
+    target.write_text(body)
+    result = runner.invoke(app, ["diagnose", "V-R2R", "--distortion", "as-is", "--out", str(tmp_path)])
+    assert result.exit_code == 2 and len(result.output.strip().splitlines()) == 1, result.output
+    assert "V-R2R.json" in result.output and "Traceback" not in result.output
+    assert target.read_text() == body   # nothing overwritten
+
+
 def test_the_shipped_board_says_which_tasks_test_correspondence():
     """The headroom rule on the shipped entries: the camera tasks and M-R2R test correspondence;
     the paper's V-R2R, V-R2W and D-R2R do not (a shift, the identity solve them), nor do the legs

@@ -350,7 +350,12 @@ def diagnose(
     if target.exists():  # resume: keep the distortions a profile of the same setting holds
         from xdio_bench._io import read_json
 
-        held = read_json(target, strict=True)
+        try:
+            held = read_json(target, strict=True)
+        except (OSError, ValueError) as e:
+            raise UserError(f"{target}: not a readable tolerance profile ({e}); pass another --out") from None
+        if not isinstance(held, dict) or not isinstance(held.get("distortions"), dict):
+            raise UserError(f"{target}: not a tolerance profile (no distortions); pass another --out")
         as_stored = json.loads(json.dumps(config.to_dict()))  # tuples read back as lists
         same = (held.get("task"), held.get("seed"), held.get("config")) == (the_task.env_id, seed, as_stored)
         if not same or (split and held.get("splits") != list(split)):
