@@ -18,9 +18,8 @@ from xdio_bench.evaluation.diagnose import (
     check_distortion,
     distort,
     own_proxy_demos,
-    rate_dims,
-    retime,
 )
+from xdio_bench.pace import pace_ratio, rate_dims, retime
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.evaluation.protocol import apply_map, map_error
 from xdio_bench.evaluation.ceilings import (
@@ -304,3 +303,80 @@ def test_diagnose_resumes_a_profile_of_the_same_setting(tmp_path):
     held = json.loads((tmp_path / "V-R2R.json").read_text())["distortions"]
     assert set(held) == {"single-demo", "noise-0.1"} and held["single-demo"] == first
     assert "single-demo inference-0 done" not in result.output  # kept, not rerun
+
+
+# --- pace, the v1 legs' lookups ---------------------------------------------------------------
+
+def test_pace_ratio_is_the_agents_proxy_length_over_the_experts():
+    problem, _ = build_problem("M-A2A-v1", seed=0)
+    ratio = pace_ratio(problem.expert_proxy, problem.agent_proxy)
+    lengths = {side: np.mean([len(d) - 1 for ds in demos.values() for d in ds])
+               for side, demos in (("e", problem.expert_proxy), ("a", problem.agent_proxy))}
+    assert ratio == pytest.approx(lengths["a"] / lengths["e"]) and 0.7 < ratio < 0.8  # Ant4 is faster
+    with pytest.raises(ValueError, match="proxy task"):
+        pace_ratio({"proxy-0": []}, {"proxy-1": []})
+
+
+def test_match_pace_is_recorded_only_where_a_task_sets_it():
+    from xdio_bench.evaluation.bco import task_config
+    from xdio_bench.tasks import get_task
+
+    assert task_config(get_task("M-A2A-v1")).match_pace
+    assert "match_pace" not in task_config(get_task("M-A2A")).to_dict()  # v0 results read as before
+    assert task_config(get_task("M-A2A-v1")).to_dict()["match_pace"] is True
+
+
+def test_the_imitation_step_walks_mapped_demos_at_the_agents_pace():
+    from xdio_bench.evaluation import protocol
+    from xdio_bench.evaluation.bco import task_config
+    from xdio_bench.tasks import get_task
+
+    task = get_task("M-A2A-v1")
+    problem, hidden = build_problem(task, seed=0, num_demos=3)
+    seen = []
+    original = protocol.bco
+
+    class Seen(Exception):
+        pass
+
+    def spy(env, demos, *args, **kwargs):
+        seen.append([len(d) for d in demos])
+        raise Seen
+
+    protocol.bco = spy
+    try:
+        zeros = lambda s: np.zeros((len(s), problem.agent_structure.body_dim))  # noqa: E731
+        with pytest.raises(Seen):
+            next(protocol.imitate(task, problem, hidden, zeros, "zeros", 0, task_config(task), None))
+    finally:
+        protocol.bco = original
+    ratio = pace_ratio(problem.expert_proxy, problem.agent_proxy)
+    expected = [round(ratio * (len(d) - 1)) + 1 for d in problem.expert_inference["inference-0"]]
+    assert seen == [expected]
+
+
+def test_the_v1_ceiling_hands_bco_rank_paired_hidden_agent_demos():
+    problem, _ = build_problem("M-A2A-v1", seed=0, num_demos=5)
+    mapped = apply_map(GroundTruthMap().fit(problem, seed=0), problem, problem.expert_inference["inference-0"],
+                       "ground-truth")
+    hidden = load_trajectories("Ant4", "detour-45").states
+    for demo, out in zip(problem.expert_inference["inference-0"], mapped):
+        assert len(out) == len(demo)  # the expert's time course
+        starts = [np.abs(np.asarray(h[0, :15], np.float64) - out[0, :15]).max() for h in hidden]
+        assert min(starts) < 1e-6  # it starts in the pose of one of the agent's own hidden demos
+        assert np.linalg.norm(out[-1, :2]) < 0.5  # and ends at the goal
+
+
+def test_proxy_replay_turns_the_agents_proxy_demos_onto_each_expert_start():
+    from xdio_bench.references import ProxyReplay, start_bearing
+
+    problem, _ = build_problem("M-A2A", seed=0, num_demos=4)
+    demos = problem.expert_inference["inference-1"]  # arc-135
+    mapped = apply_map(ProxyReplay().fit(problem, seed=0), problem, demos, "proxy-replay")
+    for demo, out in zip(demos, mapped):
+        assert len(out) == len(demo)
+        assert start_bearing(out[0], problem.agent_structure) == pytest.approx(
+            start_bearing(demo[0], problem.expert_structure), abs=1e-6)
+        assert np.linalg.norm(out[-1, :2]) < 0.5  # a proxy walk to the centre, turned
+    with pytest.raises(Exception, match="not a legged task"):
+        ProxyReplay().fit(build_problem("V-R2R", seed=0)[0], seed=0)

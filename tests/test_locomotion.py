@@ -37,9 +37,14 @@ def test_tasks_table():
         assert t.splits == {"proxy-0": "arc-0", "proxy-1": "arc-90", "proxy-2": "arc-180",
                             "proxy-3": "arc-270", "inference-0": "arc-45", "inference-1": "arc-135",
                             "inference-2": "arc-225", "inference-3": "arc-315"}
+    detours = {f"detour-{a}" for a in (45, 135, 225, 315)}
     for d in LOCO_DOMAINS:
         assert DOMAINS[d].family == "locomotion"
-        assert set(DOMAINS[d].tasks) == set(ARC_ANGLES)
+        assert set(DOMAINS[d].tasks) == set(ARC_ANGLES) | (detours if d != "HalfCheetah" else set())
+    v1 = TASKS["M-A2A-v1"]
+    assert (v1.env_id, v1.expert, v1.agent, v1.proxy) == ("xDIO/M-A2A-v1", "Ant6", "Ant4", a2a.proxy)
+    assert list(v1.inference.values()) == sorted(detours, key=lambda t: int(t.split("-")[1]))
+    assert dict(v1.bco) == {"match_pace": True} and not a2a.bco
 
 
 @pytest.mark.parametrize("domain", LOCO_DOMAINS)
@@ -481,7 +486,7 @@ def test_datasets_verify_and_match_the_layout(domain):
     from xdio_bench.data.store import file_key, load_manifest, load_trajectories
 
     files = [t for d, t in required_files(domain)]
-    assert len(files) == 8
+    assert len(files) == (8 if domain == "HalfCheetah" else 12)  # the ants' 4 detours (M-A2A-v1)
     manifest = load_manifest()["files"]
     if not any(file_key(domain, t) in manifest for t in files):
         pytest.skip(f"no datasets for {domain} yet")
@@ -553,14 +558,31 @@ def test_the_safety_filter_passes_a_safe_action_and_else_takes_the_latest_fall()
     assert guard.steps_to_fall(ant, scratch, chosen, net) == latest <= guard.horizon
 
 
-def test_only_ant6_has_a_safety_filter_and_its_id_says_so():
+def test_only_ant6_has_a_safety_filter_and_ant4_one_on_routes_and_their_ids_say_so():
     from xdio_bench.experts import get_expert
 
     for domain in LOCO_DOMAINS:
         _shipped_weights(domain)
         expert = get_expert(domain)
-        assert ("filter=lookahead" in expert.expert_id) == (domain == "Ant6")
+        assert (",filter=lookahead" in expert.expert_id) == (domain == "Ant6")
+        assert ("route_filter=lookahead" in expert.expert_id) == (domain == "Ant4")
         assert "filter=" not in get_expert(domain, safety_filter=False).expert_id
+
+
+def test_ant4s_route_filter_acts_only_where_there_is_a_waypoint():
+    from xdio_bench.experts import get_expert
+
+    for task, filtered in (("arc-45", False), ("detour-45", True)):
+        env = make("Ant4", task)
+        env.reset(seed=0)
+        expert, calls = get_expert("Ant4", noise_std=0.0), []
+        original = type(expert.route_safety).__call__
+        try:
+            type(expert.route_safety).__call__ = lambda self, *a: calls.append(1) or a[1]
+            expert.act(env)
+        finally:
+            type(expert.route_safety).__call__ = original
+        assert bool(calls) == filtered
 
 
 def test_the_safety_filter_turns_a_bounce_of_the_policy_into_a_success():
@@ -582,3 +604,68 @@ def test_the_safety_filter_turns_a_bounce_of_the_policy_into_a_success():
         outcome[safety] = (episode.success, float(env.unwrapped.data.qpos[2]))
     assert not outcome[False][0] and outcome[False][1] > 1.0
     assert outcome[True][0]
+
+
+# -- routes: a waypoint before the goal (the v1 detours) ----------------------------------------
+def _place_torso(env, xy) -> None:
+    qpos, qvel = env.data.qpos.copy(), np.zeros(env.model.nv)
+    qpos[:2], qpos[2], qpos[3:7] = xy, 0.75, (1.0, 0.0, 0.0, 0.0)
+    env.set_state(qpos, qvel)
+
+
+def test_a_detour_counts_the_goal_only_after_the_waypoint():
+    env = make("Ant4", "detour-45")
+    assert env.via_polar == (2.5, 60.0) and env.via_tolerance == 1.0
+    np.testing.assert_allclose(env.via, 2.5 * np.array([math.cos(math.radians(105)), math.sin(math.radians(105))]))
+    env.reset(seed=0)
+    np.testing.assert_array_equal(env.target, env.via)  # the experts steer to the waypoint first
+    zero = np.zeros(env.action_space.shape)
+    _place_torso(env, [0.0, 0.0])  # straight to the goal: no success, the route still to go
+    _, _, term, _, info = env.step(zero)
+    assert not term and not info["is_success"] and not info["via_passed"]
+    assert info["distance"] == pytest.approx(np.linalg.norm(env.torso_xy() - env.via) + 2.5)
+    _place_torso(env, env.via + [0.5, 0.0])  # within 1 m of the waypoint: passed
+    _, _, term, _, info = env.step(zero)
+    assert info["via_passed"] and not term and info["distance"] == pytest.approx(env.goal_distance())
+    np.testing.assert_array_equal(env.target, env.goal)
+    _place_torso(env, [0.1, 0.0])
+    _, _, term, _, info = env.step(zero)
+    assert term and info["is_success"]
+    env.reset(seed=1)
+    assert not env.unwrapped._leg and np.array_equal(env.target, env.via)  # a new episode starts over
+
+
+def test_a_detour_recomputes_its_rewards_and_progress_from_states():
+    from xdio_bench.experts import get_expert
+    from xdio_bench.rollout import ActorPolicy, evaluate
+
+    env = DOMAINS["Ant4"].make("detour-135")
+    (episode,) = evaluate(env, ActorPolicy(get_expert("Ant4"), env), [5])
+    assert episode.success and np.linalg.norm(episode.states[:, :2] - env.unwrapped.via, axis=1).min() < 1.0
+    rewards, terminated, truncated = env.unwrapped.rewards_from_states(episode.states, episode.actions)
+    np.testing.assert_allclose(rewards, episode.rewards, rtol=0, atol=1e-9)
+    assert terminated and not truncated
+    assert env.unwrapped.episode_progress(episode.states) == 1.0
+    # stopped where the waypoint is reached: the route's first leg of 4.33 m of 6.83 m is closed
+    passed = int(np.flatnonzero(np.linalg.norm(episode.states[1:, :2] - env.unwrapped.via, axis=1) < 1.0)[0]) + 1
+    first_leg = env.unwrapped.episode_progress(episode.states[:passed])
+    assert 0.4 < first_leg < 0.6
+
+
+def test_a_cheetah_waypoint_lies_on_its_track():
+    env = make("HalfCheetah", "arc-45", via=(2.0, 180.0), via_tolerance=0.5)
+    np.testing.assert_array_equal(env.via, [2.0])  # past the goal along the track
+    env.reset(seed=0)
+    assert env.distance() == pytest.approx(abs(env.data.qpos[0] - 2.0) + 2.0)
+    with pytest.raises(ValueError, match="planar"):
+        make("HalfCheetah", "arc-45", via=(2.5, 60.0))
+
+
+def test_no_waypoint_leaves_the_v0_reward_and_features_as_they_were():
+    from xdio_bench.experts.locomotion import ant_features, features
+
+    env = make("Ant4", "arc-45")
+    env.reset(seed=0)
+    assert env.via is None and env.target is env.goal
+    np.testing.assert_array_equal(features(env), ant_features(env.data, env.goal))
+    assert env.distance() == env.goal_distance()

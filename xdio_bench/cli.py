@@ -99,7 +99,9 @@ def data_info(markdown: bool = typer.Option(False, help="print a Markdown table"
 @user_errors
 def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. Reacher2"),
                check: bool = typer.Option(False, help="regenerate in memory and compare with the "
-                                                         "manifest instead of writing")) -> None:
+                                                         "manifest instead of writing"),
+               task: Optional[list[str]] = typer.Option(None, "--task", help="only this domain task's file "
+                                                        "(repeatable), e.g. detour-45")) -> None:
     """Regenerate a domain's datasets (and the references of tasks it is the agent of) from the
     recorded seeds."""
     from rich.progress import Progress
@@ -112,6 +114,12 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
     pairs = builder.required_files(domain)
     if not pairs:
         raise UserError(f"domain {domain} is used by no task")
+    if task:
+        unknown = sorted(set(task) - {t for _, t in pairs})
+        if unknown:
+            raise UserError(f"--task {unknown[0]}: no task uses {domain}'s {unknown[0]}; valid: "
+                            f"{', '.join(t for _, t in pairs)}")
+        pairs = [p for p in pairs if p[1] in task]
     with Progress(console=console) as progress:
         bar = progress.add_task(f"{domain}", total=len(pairs) * builder.N_TRAJECTORIES)
 
@@ -124,7 +132,7 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
                 raise UserError(f"regenerated data differs from the manifest: {', '.join(mismatched)}")
             console.print(f"{len(pairs)} files of {domain} reproduce their manifest sha256 exactly")
             return
-        builder.build_domain(domain, progress=advance)
+        builder.build_domain(domain, progress=advance, tasks=task)
     console.print(f"rebuilt {len(pairs)} files of {domain} under {data_root()}")
 
 
@@ -277,7 +285,7 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
                 err_console.print(f"[yellow]{r.status}:[/] {r.error}", highlight=False, soft_wrap=True)
 
         results = run_evaluation(
-            plan, on_run_start=lambda t, s: progress.update(bar, description=f"{name} {t.name} seed {s}"),
+            plan, on_run_start=lambda t, s: progress.update(bar, description=f"{name} {t.key} seed {s}"),
             on_inference_done=lambda split: progress.advance(bar), on_run_done=run_done)
     print_summary(results, [t.env_id for t in plan.tasks])
     console.print(f"results: {plan.out}")
@@ -334,18 +342,16 @@ def diagnose(
 ) -> None:
     """A task's tolerance profile: self-demo through BCO under controlled distortions (tempo,
     state noise, a single demo), so you see how exact a map must be here (docs/tolerance.md)."""
-    from dataclasses import replace
-
     from xdio_bench._io import atomic_write_json
-    from xdio_bench.evaluation.bco import default_config
+    from xdio_bench.evaluation.bco import task_config
     from xdio_bench.evaluation.diagnose import DISTORTIONS, check_distortion, profile_rows, tolerance_profile
     from xdio_bench.evaluation.results import provenance
     from xdio_bench.tasks import get_task
 
     the_task = get_task(task)
     names = [check_distortion(d) for d in (distortion or DISTORTIONS)]
-    config = replace(default_config(the_task.domain("agent").family), alpha_iterations=alpha)
-    target = out / f"{the_task.name}{f'-alpha{alpha}' if alpha else ''}.json"
+    config = task_config(the_task, alpha_iterations=alpha)
+    target = out / f"{the_task.key}{f'-alpha{alpha}' if alpha else ''}.json"
     done: dict = {}
     if target.exists():  # resume: keep the distortions a profile of the same setting holds
         from xdio_bench._io import read_json

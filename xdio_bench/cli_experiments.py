@@ -89,7 +89,7 @@ def sweep(
             raise UserError("give --suite NAME (`--suite list` lists them) or --method")
         from xdio_bench.data.store import available_tasks
 
-        tasks = task or [t.name for t in available_tasks()]
+        tasks = task or [t.key for t in available_tasks()]
         seed_list = seed_list or list(range(seed_start, seed_start + 10))
     try:
         setting = S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha)

@@ -82,6 +82,7 @@ REFERENCE_METHODS: dict[str, str] = {
     "moment-matching": "xdio_bench.references:MomentMatching",
     "random": "xdio_bench.references:RandomLinear",
     "shared-parts": "xdio_bench.references:SharedParts",
+    "proxy-replay": "xdio_bench.references:ProxyReplay",
     "self-demo": "xdio_bench.references:SelfDemo",
     "ground-truth": "xdio_bench.evaluation.ceilings:GroundTruthMap",
     "xdio": "xdio_baselines.xdio:XDIO",

@@ -3,16 +3,22 @@
 They tell which tasks a method must actually learn: where ``identity`` or ``moment-matching``
 comes within the headroom margin of the task's ceiling (``ground-truth``:
 :mod:`xdio_bench.evaluation.ceilings`), the task does not test correspondence learning. ``shared-parts``
-(copy the dimensions both bodies name alike) is the diagnostic for the cross-morphology tasks.
+(copy the dimensions both bodies name alike) is the diagnostic for the cross-morphology tasks;
+``proxy-replay`` (the agent's own proxy demos, turned by the arena's symmetry onto each expert
+demo's start) is the legged tasks' learning-free replay of whole behaviours.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
+from xdio_bench.envs.base import StateStructure
 from xdio_bench.methods import AlignmentProblem, MethodError, StateMap
+from xdio_bench.pace import retime
 from xdio_bench.seeding import SALT_RANDOM_MAP, stream
 
 
@@ -112,3 +118,61 @@ class SelfDemo:
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
         return lambda s: np.asarray(s, dtype=np.float64).copy()
+
+
+def lookup_map(keys: Sequence[np.ndarray], values: Sequence[np.ndarray]) -> StateMap:
+    """The state map that returns, for each state, the value row of its nearest key row (one
+    nearest neighbour, scikit-learn): exact on the states it was built from. ``keys[i]`` and
+    ``values[i]`` are arrays with one row per state."""
+    from sklearn.neighbors import KNeighborsRegressor
+
+    table = KNeighborsRegressor(n_neighbors=1).fit(np.concatenate(keys), np.concatenate(values))
+    return lambda body_states: table.predict(np.asarray(body_states, dtype=np.float64))
+
+
+def start_bearing(state: np.ndarray, structure: StateStructure) -> float | None:
+    """The bearing (rad) of the torso from the goal in a full ``state``; None for a body whose
+    state has no torso position in the plane (an arm, the cheetah's track coordinate)."""
+    names = list(structure.names)
+    if "torso_x" not in names or "torso_y" not in names:
+        return None
+    goal = state[structure.goal]
+    return math.atan2(state[names.index("torso_y")] - goal[1], state[names.index("torso_x")] - goal[0])
+
+
+class ProxyReplay:
+    """Hand BCO the agent's *own* proxy demos instead of a mapped expert: for expert inference
+    demo i, pooled agent proxy demo i (cycling through them), turned about the goal by the
+    arena's rotational symmetry from its start's bearing to the expert demo's, and stretched to
+    the expert demo's length (a state map keeps the expert's time course).
+
+    It learns nothing and reads no hidden data: it uses the expert demos only to tell where each
+    starts, and the agent env only for the symmetry (``env.rotate_states``). Where the inference
+    tasks are rigid images of proxy tasks it solves them (the v0 legs: docs/headroom.md); a task
+    that tests correspondence must leave it far below its ceiling. It looks each expert state up
+    in the demos it was built from (:func:`lookup_map`), so it maps those demos, not states in
+    general: it is a reference, not a method to learn from."""
+
+    name = "proxy-replay"
+
+    def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
+        from xdio_bench.tasks import get_task
+
+        task = get_task(problem.task)
+        if task.domain("agent").family != "locomotion":
+            raise MethodError(f"{self.name}: {problem.task} is not a legged task (nothing to replay)")
+        env = task.domain("agent").make().unwrapped
+        e, a = problem.expert_structure, problem.agent_structure
+        pooled = [np.asarray(d, dtype=np.float64) for split in problem.agent_proxy for d in problem.agent_proxy[split]]
+        keys, values = [], []
+        for demos in problem.expert_inference.values():
+            for i, demo in enumerate(demos):
+                replay = pooled[i % len(pooled)]
+                expert_bearing, agent_bearing = start_bearing(demo[0], e), start_bearing(replay[0], a)
+                if expert_bearing is not None and agent_bearing is not None:
+                    replay = env.rotate_states(replay, expert_bearing - agent_bearing)
+                replay = retime(replay, (len(demo) - 1) / (len(replay) - 1), a)
+                keys.append(np.asarray(demo[:, e.body], dtype=np.float64))
+                values.append(replay[:, a.body])
+        env.close()
+        return lookup_map(keys, values)

@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 import re
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
@@ -37,7 +37,7 @@ import numpy as np
 
 from xdio_bench._io import atomic_write_json, read_json
 from xdio_bench.envs.locomotion import LocomotionEnv
-from xdio_bench.evaluation.bco import BCOConfig, default_config
+from xdio_bench.evaluation.bco import BCOConfig, task_config
 from xdio_bench.families import get_family
 from xdio_bench.methods import CorrespondenceMethod, MethodError, resolve_method
 from xdio_bench.tasks import CrossDomainTask, get_task
@@ -94,8 +94,7 @@ def bco_config(source: RenderSource, task: CrossDomainTask) -> BCOConfig:
     recorded = (source.results or {}).get("config", {}).get("bco", {}).get(task.env_id)
     if recorded:
         return BCOConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in recorded.items()})
-    return replace(default_config(task.domain("agent").family),
-                   **{"alpha_iterations": source.alpha_iterations, **source.overrides})
+    return task_config(task, **{"alpha_iterations": source.alpha_iterations, **source.overrides})
 
 
 # -- frames -----------------------------------------------------------------------------------
@@ -314,7 +313,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
     setup_seconds = time.perf_counter() - start
 
     rendered = []
-    name = f"{task.name}-seed{seed}"
+    name = f"{task.key}-seed{seed}"
     for imitation in imitate(task, problem, hidden, state_map, source.method.name, seed, config, inverse,
                              oracle=oracle):
         if imitation.split not in splits:  # trained only to advance BC's generator as eval does
@@ -347,7 +346,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
         paths = {"expert demo": task_space_path(expert_env, expert_demo),
                  "mapped demo": task_space_path(agent_env, mapped_demo),
                  "BCO policy": task_space_path(agent_env, rollout.states, start_angle)}
-        title = (f"{source.entry} on {task.name} {split} ({task.domain_task(split)}), seed {seed}\n"
+        title = (f"{source.entry} on {task.key} {split} ({task.domain_task(split)}), seed {seed}\n"
                  f"demo {episode}; policy episode {episode}: return {rollout.episode_return:.2f}, "
                  f"{'success' if rollout.success else 'no success'}")
         plot_paths(files["paths"], task, split, agent_env, paths, title)

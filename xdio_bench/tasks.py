@@ -33,10 +33,18 @@ class Domain:
     tasks: Mapping[str, Mapping[str, Any]]
     description: str
     version: int = 0
+    # Settings of the imitation step that differ from the agent family's (BCOConfig fields),
+    # the same for every method on this task: e.g. the v1 legged tasks' ``match_pace``.
+    bco: tuple[tuple[str, Any], ...] = ()
 
     @property
     def env_id(self) -> str:
         return f"{NAMESPACE}/{self.name}-v{self.version}"
+
+    @property
+    def key(self) -> str:
+        """The short name commands take: ``M-A2A`` for version 0, ``M-A2A-v1`` after it."""
+        return self.name if self.version == 0 else f"{self.name}-v{self.version}"
 
     def make(self, task: str | None = None, **overrides: Any) -> gymnasium.Env:
         """Build the unwrapped env of this domain on ``task`` (default: its first task)."""
@@ -61,10 +69,18 @@ class CrossDomainTask:
     inference: Mapping[str, str]  # split name -> domain task
     description: str
     version: int = 0
+    # Settings of the imitation step that differ from the agent family's (BCOConfig fields),
+    # the same for every method on this task: e.g. the v1 legged tasks' ``match_pace``.
+    bco: tuple[tuple[str, Any], ...] = ()
 
     @property
     def env_id(self) -> str:
         return f"{NAMESPACE}/{self.name}-v{self.version}"
+
+    @property
+    def key(self) -> str:
+        """The short name commands take: ``M-A2A`` for version 0, ``M-A2A-v1`` after it."""
+        return self.name if self.version == 0 else f"{self.name}-v{self.version}"
 
     @property
     def splits(self) -> dict[str, str]:
@@ -133,6 +149,18 @@ LOCOMOTION_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
     {name: {"arc_center_deg": float(name.split("-")[1])} for name in PROXY_ARCS + INFERENCE_ARCS}
 )
 
+# The v1 legged benchmarks' inference tasks (docs/headroom.md): from the inference arcs' starts,
+# round a waypoint 2.5 m from the goal and 60 degrees round from the start's direction (passed
+# within 1 m), then on to the goal. No proxy task is a symmetric image of them, so the agent's own
+# proxy demos turned onto the arc (a learning-free replay) miss the waypoint.
+DETOUR_VIA = (2.5, 60.0)
+DETOURS = tuple(f"detour-{arc.split('-')[1]}" for arc in INFERENCE_ARCS)
+DETOUR_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
+    {name: {"arc_center_deg": float(name.split("-")[1]), "via": DETOUR_VIA, "via_tolerance": 1.0}
+     for name in DETOURS}
+)
+ANT_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType({**LOCOMOTION_TASKS, **DETOUR_TASKS})
+
 _ANT = "xdio_bench.envs.locomotion:AntEnv"
 _CHEETAH = "xdio_bench.envs.locomotion:HalfCheetahEnv"
 
@@ -151,9 +179,9 @@ DOMAINS: dict[str, Domain] = {
                "Reacher2 seen from a 180-degree planar offset: theta1 reported as theta1 + pi"),
         Domain("Reacher2Camera", "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
                "Reacher2 seen by a tilted, rolled pinhole camera: image-plane elbow and fingertip"),
-        Domain("Ant4", "locomotion", _ANT, {"xml_file": "ant4.xml"}, LOCOMOTION_TASKS,
+        Domain("Ant4", "locomotion", _ANT, {"xml_file": "ant4.xml"}, ANT_TASKS,
                "gymnasium's 4-legged ant"),
-        Domain("Ant6", "locomotion", _ANT, {"xml_file": "ant4.xml", "n_legs": 6}, LOCOMOTION_TASKS,
+        Domain("Ant6", "locomotion", _ANT, {"xml_file": "ant4.xml", "n_legs": 6}, ANT_TASKS,
                "the ant with two more legs along +-x (same joint ranges, 12 actuators)"),
         Domain("HalfCheetah", "locomotion", _CHEETAH, {"xml_file": "halfcheetah.xml"},
                LOCOMOTION_TASKS, "gymnasium's planar half-cheetah on a track along the radius"),
@@ -163,9 +191,10 @@ DOMAINS: dict[str, Domain] = {
 _WALLS = tuple(WALL_GOALS)
 _CORNERS = {f"inference-{j}": t for j, t in enumerate(CORNER_GOALS)}
 _ARCS = {f"inference-{j}": t for j, t in enumerate(INFERENCE_ARCS)}
+_DETOURS = {f"inference-{j}": t for j, t in enumerate(DETOURS)}
 
 TASKS: dict[str, CrossDomainTask] = {
-    t.name: t
+    t.key: t
     for t in (
         CrossDomainTask("D-R2R", "Reacher2Friction", "Reacher2", _WALLS, _CORNERS,
                         "dynamics: doubled joint friction -> nominal arm"),
@@ -183,14 +212,19 @@ TASKS: dict[str, CrossDomainTask] = {
                         "morphology: 6-legged ant -> 4-legged ant"),
         CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _ARCS,
                         "morphology: 4-legged ant -> planar half-cheetah"),
+        # v1: the same bodies and proxy arcs, inference tasks no proxy task is a symmetric image
+        # of, and an imitation step that walks the mapped demos at the agent's own pace
+        CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _DETOURS,
+                        "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1,
+                        bco=(("match_pace", True),)),
     )
 }
 
 
 def get_task(name: str) -> CrossDomainTask:
-    """Look a cross-domain task up by short name (``V-R2R``) or id (``xDIO/V-R2R-v0``)."""
+    """Look a cross-domain task up by key (``V-R2R``, ``M-A2A-v1``) or id (``xDIO/V-R2R-v0``)."""
     for task in TASKS.values():
-        if name in (task.name, task.env_id, task.env_id.split("/")[1]):
+        if name in (task.key, task.env_id, task.env_id.split("/")[1]):
             return task
     raise ValueError(f"unknown task {name!r}; valid: {', '.join(TASKS)}")
 
@@ -221,7 +255,7 @@ def register_envs() -> None:
     for t in TASKS.values():
         if t.env_id not in gymnasium.registry:
             gymnasium.register(t.env_id, entry_point=f"{__name__}:make_cross_domain_env",
-                               kwargs={"benchmark_task": t.name}, disable_env_checker=False)
+                               kwargs={"benchmark_task": t.key}, disable_env_checker=False)
     for d in DOMAINS.values():
         if d.env_id not in gymnasium.registry:
             gymnasium.register(d.env_id, entry_point=f"{__name__}:make_domain_env",

@@ -168,8 +168,12 @@ def pin_references(root: Path | None = None) -> None:
                  {"format": "xdio-bench-manifest-v1", "files": {}})
 
 
-def build_domain(domain: str, root: Path | None = None, progress: Progress | None = None) -> None:
-    """Rebuild every file of ``domain`` and the references of the tasks it is the agent of."""
+def build_domain(domain: str, root: Path | None = None, progress: Progress | None = None,
+                 tasks: Iterable[str] | None = None) -> None:
+    """Rebuild every file of ``domain`` (only those of ``tasks``, its domain tasks, if given)
+    and the references of the cross-domain tasks it is the agent of (those using ``tasks``)."""
     get_domain(domain)  # a clear error for an unknown name
-    build_files(required_files(domain), root, progress)
-    build_references([t.name for t in TASKS.values() if t.agent == domain], root)
+    only = set(tasks) if tasks else None
+    build_files([p for p in required_files(domain) if only is None or p[1] in only], root, progress)
+    build_references([t.key for t in TASKS.values() if t.agent == domain
+                      and (only is None or only & set(t.splits.values()))], root)

@@ -1,12 +1,15 @@
 """The legged bodies of xDIO: Ant4, Ant6 and HalfCheetah, all reaching the centre of a circle.
 
 Every locomotion task (docs/specification.md §3) starts the body on a 2° arc of a circle of radius 5 m centred at
-the task's angle, facing the centre; the goal is the centre. :class:`LocomotionEnv` holds what the
+the task's angle, facing the centre; the goal is the centre. A task may also set a waypoint
+(``via``) that the body must pass within ``via_tolerance`` of before the goal counts: the route
+tasks of the v1 legged benchmarks (docs/headroom.md). :class:`LocomotionEnv` holds what the
 three bodies share (goal, success, reward, its orderings); :class:`AntEnv` and
 :class:`HalfCheetahEnv` say what each body measures and how it is placed.
 
 Per step the reward is ``reward_progress + reward_step + reward_ctrl + reward_success +
-reward_fall``: progress toward the goal per second (the distance clamped at the success radius),
+reward_fall``: progress toward the goal per second (the distance clamped at the success radius;
+with a waypoint, the length of the route still to go: to the waypoint, then on to the goal),
 -1, a control cost, +100 on success, and on a fall the forfeited steps at the worst per-step
 cost. That design makes a faster success beat a slower one and any success beat any fall; the
 derivation is docs/specification.md §3, the tests are in ``tests/test_locomotion.py``.
@@ -41,6 +44,8 @@ class LocomotionEnv(XDIOMujocoEnv):
         arc_width_deg: float = 2.0,
         start_radius: float = 5.0,
         start_yaw_offset: float = 0.0,
+        via: Sequence[float] | None = None,
+        via_tolerance: float = 1.0,
         goal_radius: float = 0.5,
         success_reward: float = 100.0,
         step_reward: float = -1.0,
@@ -57,6 +62,11 @@ class LocomotionEnv(XDIOMujocoEnv):
         self.arc_width_deg = float(arc_width_deg)
         self.start_radius = float(start_radius)
         self.start_yaw_offset = float(start_yaw_offset)  # 0: facing the goal; pi: facing away
+        # The waypoint, (distance from the goal in m, bearing in degrees from the arc's centre):
+        # (2.5, 60) lies 2.5 m from the goal, 60 degrees round from the start's direction.
+        self.via_polar = None if via is None else (float(via[0]), float(via[1]))
+        self.via_tolerance = float(via_tolerance)
+        self._leg = 0  # 0: on the way to the waypoint; 1: on to the goal (always 1 without one)
         self.goal_radius = float(goal_radius)
         self.success_reward = float(success_reward)
         self.step_reward = float(step_reward)
@@ -68,15 +78,53 @@ class LocomotionEnv(XDIOMujocoEnv):
         self._reset_options: dict[str, Any] = {}
         super().__init__(xml_file, frame_skip, max_episode_steps, model_edit=model_edit, **kwargs)
         self.model.body("goal_marker").pos[:2] = self.goal  # cosmetic: the mocap marker
+        self.via = None if self.via_polar is None else self._via_point(*self.via_polar)
+        self._leg = 0 if self.via is not None else 1
 
     # -- what every body measures -----------------------------------------------------------
     def torso_xy(self) -> np.ndarray:
         """The torso's horizontal position in the world frame shared by the domains of a task."""
         raise NotImplementedError
 
-    def distance(self) -> float:
+    def goal_distance(self) -> float:
         """The torso's horizontal distance to the goal."""
         return float(np.linalg.norm(self.torso_xy() - self.goal))
+
+    def distance(self) -> float:
+        """What the reward and success measure: the distance to the goal, or with a waypoint the
+        route still to go (to the waypoint and on to the goal until it is passed)."""
+        if self._leg == 1:
+            return self.goal_distance()
+        return self._via_distance() + self._via_to_goal
+
+    @property
+    def target(self) -> np.ndarray:
+        """Where the body is heading now, in the coordinates of :meth:`_via_point`: the
+        waypoint until it is passed, then the goal. The experts steer by it."""
+        return self.via if self._leg == 0 else self._goal_point()
+
+    def _via_point(self, radius: float, bearing_deg: float) -> np.ndarray:
+        """The waypoint in the body's route coordinates (an ant: world x, y)."""
+        angle = math.radians(self.arc_center_deg + bearing_deg)
+        return self.goal + radius * np.array([math.cos(angle), math.sin(angle)])
+
+    def _goal_point(self) -> np.ndarray:
+        return self.goal
+
+    def _via_distance(self) -> float:
+        return float(np.linalg.norm(self.torso_xy() - self.via))
+
+    def _route_positions(self, states: np.ndarray) -> np.ndarray:
+        """Each full state's position in route coordinates (an ant: torso x, y)."""
+        raise NotImplementedError
+
+    @property
+    def _via_to_goal(self) -> float:
+        return float(np.linalg.norm(self.via - self._goal_point()))
+
+    def _update_leg(self) -> None:
+        if self._leg == 0 and self._via_distance() < self.via_tolerance:
+            self._leg = 1
 
     def _fallen(self) -> bool:
         return False
@@ -94,9 +142,21 @@ class LocomotionEnv(XDIOMujocoEnv):
     def _valid_qpos(self, qpos: np.ndarray) -> np.ndarray:
         return qpos
 
-    def _distances(self, states: np.ndarray) -> np.ndarray:
+    def _goal_distances(self, states: np.ndarray) -> np.ndarray:
         """The torso's distance to the goal in each row of ``states`` (full states)."""
         raise NotImplementedError
+
+    def _distances(self, states: np.ndarray) -> np.ndarray:
+        """:meth:`distance` at each row of a recorded episode ``states`` (T + 1, dim), the
+        waypoint counted as passed from the first state after the reset within its tolerance
+        (as :meth:`step` decides it)."""
+        goal = self._goal_distances(states)
+        if self.via is None:
+            return goal
+        to_via = np.linalg.norm(self._route_positions(states) - self.via[None], axis=1)
+        near = np.flatnonzero(to_via[1:] < self.via_tolerance)
+        passed = len(states) if len(near) == 0 else int(near[0]) + 1
+        return np.concatenate([to_via[:passed] + self._via_to_goal, goal[passed:]])
 
     def _fallen_states(self, states: np.ndarray) -> np.ndarray:
         return np.zeros(len(states), dtype=bool)
@@ -104,9 +164,10 @@ class LocomotionEnv(XDIOMujocoEnv):
     def episode_progress(self, states: np.ndarray) -> float:
         """The graded measure of a recorded episode (states ``(T + 1, dim)``), in [0, 1]: the
         fraction of the start's distance to the goal radius closed by the last state (a fall
-        counts where the torso came down). A walk that stalls 1 m short scores about 0.15 but
-        closes 0.78 of the way: partial imitation the score hides."""
-        distance = self._distances(np.asarray(states, dtype=np.float64)[[0, -1]])
+        counts where the torso came down; with a waypoint, of the route's length). A walk that
+        stalls 1 m short scores about 0.15 but closes 0.78 of the way: partial imitation the
+        score hides."""
+        distance = self._distances(np.asarray(states, dtype=np.float64))[[0, -1]]  # every state: the waypoint
         return closed_fraction(float(distance[0]), float(distance[1]), self.goal_radius)
 
     def rewards_from_states(self, states: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, bool, bool]:
@@ -139,6 +200,8 @@ class LocomotionEnv(XDIOMujocoEnv):
     def step(self, action: np.ndarray):
         applied = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
         self.do_simulation(applied, self.frame_skip)
+        if self.via is not None:
+            self._update_leg()
         distance = self.distance()
         clamped = max(distance, self.goal_radius)
         fallen = self._fallen()
@@ -157,6 +220,8 @@ class LocomotionEnv(XDIOMujocoEnv):
         self._clamped_distance = clamped
         terminated = success or fallen
         info.update(distance=distance, is_success=success, fallen=fallen, torso_xy=self.torso_xy())
+        if self.via is not None:
+            info["via_passed"] = self._leg == 1
         if self.render_mode == "human":
             self.render()
         return self._get_obs(), reward, terminated, truncated and not terminated, info
@@ -169,6 +234,7 @@ class LocomotionEnv(XDIOMujocoEnv):
             angle = math.radians(self.arc_center_deg) + self.np_random.uniform(-half, half)
         radius = float(opts.get("radius", self.start_radius))
         self.start_angle = float(angle)
+        self._leg = 0 if self.via is not None else 1
         self._place(float(angle), radius, float(opts.get("yaw_offset", self.start_yaw_offset)))
         self._clamped_distance = max(self.distance(), self.goal_radius)
         return self._get_obs()
@@ -315,8 +381,11 @@ class AntEnv(LocomotionEnv):
         qpos[3:7] = qpos[3:7] / norm if norm > 1e-9 else (1.0, 0.0, 0.0, 0.0)
         return qpos
 
-    def _distances(self, states: np.ndarray) -> np.ndarray:
+    def _goal_distances(self, states: np.ndarray) -> np.ndarray:
         return np.linalg.norm(states[:, :2] - self.goal[None], axis=1)
+
+    def _route_positions(self, states: np.ndarray) -> np.ndarray:
+        return states[:, :2]
 
     def _fallen_states(self, states: np.ndarray) -> np.ndarray:
         low, high = self.healthy_z_range
@@ -413,11 +482,28 @@ class HalfCheetahEnv(LocomotionEnv):
     def torso_xy(self) -> np.ndarray:
         return self.goal - float(self.data.qpos[0]) * self._track_direction
 
-    def distance(self) -> float:
+    def goal_distance(self) -> float:
         return abs(float(self.data.qpos[0]))
 
-    def _distances(self, states: np.ndarray) -> np.ndarray:
+    def _goal_distances(self, states: np.ndarray) -> np.ndarray:
         return np.abs(states[:, 0])
+
+    # The cheetah's route coordinate is rootx (the goal at 0): a waypoint must lie on its track,
+    # on the near side of the goal (bearing 0) or past it (bearing 180).
+    def _via_point(self, radius: float, bearing_deg: float) -> np.ndarray:
+        if bearing_deg % 360.0 not in (0.0, 180.0):
+            raise ValueError(f"HalfCheetah is planar: a waypoint must lie on its track (bearing 0 or 180 "
+                             f"degrees), got {bearing_deg!r}")
+        return np.array([radius if bearing_deg % 360.0 == 180.0 else -radius])
+
+    def _goal_point(self) -> np.ndarray:
+        return np.zeros(1)
+
+    def _via_distance(self) -> float:
+        return abs(float(self.data.qpos[0]) - float(self.via[0]))
+
+    def _route_positions(self, states: np.ndarray) -> np.ndarray:
+        return states[:, :1]
 
     def rotate_states(self, states: np.ndarray, angle: float) -> np.ndarray:
         """The arena's symmetry leaves the cheetah's state as it is: the state is measured

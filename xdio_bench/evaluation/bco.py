@@ -8,7 +8,7 @@ saw to the inverse model's data, relabel, refit.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -43,14 +43,27 @@ class BCOConfig:
     alpha_iterations: int = 0        # BCO(α): post-demonstration rounds (0: plain BCO)
     alpha_steps: int = 10_000        # policy steps collected per round
     alpha_noise: float = 0.1         # action noise while collecting them
+    # Walk mapped demos at the agent's pace: resample them in time by the ratio of the two
+    # domains' proxy demo lengths before BC (docs/protocol.md, "Pace"). A per-state map keeps the
+    # expert's time course, and a slower body cannot follow a faster one's: the v1 legged tasks.
+    match_pace: bool = False
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        out = asdict(self)
+        if not self.match_pace:  # results written before the setting existed record none
+            del out["match_pace"]
+        return out
 
 
 def default_config(family: str) -> BCOConfig:
     """The protocol's BCO settings for an agent of ``family`` (:data:`xdio_bench.families.FAMILIES`)."""
     return BCOConfig(**get_family(family).bco)
+
+
+def task_config(task: Any, **settings: Any) -> BCOConfig:
+    """The protocol's BCO settings on ``task``: its agent family's, then the task's own
+    (``task.bco``), then ``settings`` (BCO(α), a run's overrides)."""
+    return replace(default_config(task.domain("agent").family), **{**dict(task.bco), **settings})
 
 
 class MLP(nn.Module):

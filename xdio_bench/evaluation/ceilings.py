@@ -13,6 +13,8 @@ import numpy as np
 from xdio_bench.data.store import load_trajectories
 from xdio_bench.evaluation.bco import fit_regression
 from xdio_bench.methods import AlignmentProblem, MethodError, StateMap
+from xdio_bench.pace import retime
+from xdio_bench.references import lookup_map
 from xdio_bench.seeding import SALT_GROUND_TRUTH_FIT, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
@@ -35,9 +37,12 @@ class GroundTruthMap:
       velocities follow the fingertip's velocity through the agent's Jacobian (damped near the
       straight arm, where it is singular: every episode starts there).
     * Two legged bodies (M-A2A, M-A2C): no exact map exists (a gait is not a function of the
-      other body's state), so the ceiling is the best per-state regression we know: an MLP
+      other body's state). On v0 the ceiling is the best per-state regression we know: an MLP
       fitted on *hidden* time-aligned pairs of every inference task
-      (:func:`time_aligned_regression`).
+      (:func:`time_aligned_regression`). It blurs the gaits (0.03 on M-A2A), so from v1 on the
+      ceiling looks each expert demo's states up in a hidden agent demo of the same task, of the
+      same rank by length, stretched to the expert demo's length (:func:`time_aligned_lookup`):
+      it hands BCO the agent's own demos in the expert's time course.
 
     Privileged: it reads both domains' physics or hidden data, which no method may; its entry is
     shown apart from the ranked ones, as the best a state map can do under the protocol."""
@@ -48,6 +53,8 @@ class GroundTruthMap:
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
         task = get_task(problem.task)
         if task.domain("agent").family == "locomotion":
+            if task.version >= 1:
+                return time_aligned_lookup(task, problem)
             return time_aligned_regression(task, problem, seed)
         expert, agent = task.domain("expert").make(), task.domain("agent").make()
         if not all(hasattr(env, "joint_states") for env in (expert, agent)):
@@ -159,3 +166,24 @@ def time_aligned_regression(task: CrossDomainTask, problem: AlignmentProblem, se
     rng = stream(seed, SALT_GROUND_TRUTH_FIT)
     model = fit_regression(x, (y - mean) / std, _ALIGNED_HIDDEN, _ALIGNED_STEPS, 1e-3, 256, rng)
     return lambda body_states: model.numpy_forward(body_states) * std + mean
+
+
+def time_aligned_lookup(task: CrossDomainTask, problem: AlignmentProblem) -> StateMap:
+    """The v1 legs' ceiling map: each state of an expert inference demo -> the state of a
+    *hidden* agent demo of the same task at the same fraction of its episode. Demos are paired
+    by rank of length (the expert's k-th shortest with the agent's demo at the same quantile), so
+    every pair stretches by about the same factor: pairing demo i with demo i mixes tempos
+    (docs/headroom.md measures what that costs). Privileged: no method sees the agent's inference
+    data."""
+    e, a = problem.expert_structure, problem.agent_structure
+    keys, values = [], []
+    for split, demos in problem.expert_inference.items():
+        hidden = load_trajectories(task.agent, task.domain_task(split)).states
+        by_length = sorted(range(len(hidden)), key=lambda j: (len(hidden[j]), j))
+        rank = np.argsort(np.argsort([len(d) for d in demos], kind="stable"), kind="stable")
+        for i, demo in enumerate(demos):
+            quantile = rank[i] / max(len(demos) - 1, 1)
+            agent = np.asarray(hidden[by_length[int(round(quantile * (len(hidden) - 1)))]], dtype=np.float64)
+            keys.append(np.asarray(demo[:, e.body], dtype=np.float64))
+            values.append(retime(agent, (len(demo) - 1) / (len(agent) - 1), a)[:, a.body])
+    return lookup_map(keys, values)

@@ -28,7 +28,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from xdio_bench.envs.base import StateStructure
-from xdio_bench.evaluation.bco import BCOConfig, bco, default_config, evaluate_policy
+from xdio_bench.evaluation.bco import BCOConfig, bco, evaluate_policy, task_config
+from xdio_bench.pace import retime
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.evaluation.protocol import inverse_model_for
 from xdio_bench.evaluation.scoring import normalised_score
@@ -54,26 +55,6 @@ def check_distortion(name: str) -> str:
     if (tempo is not None and not 0.1 <= float(tempo) <= 10.0) or (noise is not None and not 0.0 < float(noise) <= 10.0):
         raise DistortionError(f"distortion {name!r}: factor out of range (tempo 0.1–10, noise above 0 up to 10)")
     return name
-
-
-def rate_dims(structure: StateStructure) -> np.ndarray:
-    """Indices of the body dims that are rates of change (named ``d…``, ``vel_…``, ``angvel_…``)."""
-    names = structure.names[structure.body]
-    return np.array([i for i, n in enumerate(names) if n.startswith(("d", "vel_", "angvel_"))], dtype=int)
-
-
-def retime(demo: np.ndarray, factor: float, structure: StateStructure) -> np.ndarray:
-    """``demo`` (T + 1, dim) resampled to round(factor T) + 1 states over the same path."""
-    steps = len(demo) - 1
-    n = max(int(round(factor * steps)), 1) + 1
-    at = np.linspace(0.0, steps, n)
-    body = structure.body
-    out = np.empty((n, demo.shape[1]))
-    for j in range(body.stop):
-        out[:, j] = np.interp(at, np.arange(steps + 1), demo[:, j])
-    out[:, rate_dims(structure)] /= factor
-    out[:, structure.goal] = demo[np.floor(at).astype(int), structure.goal]  # a goal is held, not blended
-    return out
 
 
 def distort(demos: list[np.ndarray], name: str, structure: StateStructure,
@@ -147,7 +128,7 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
                              f"{', '.join(task.inference_splits)}")
     for name in distortions:
         check_distortion(name)
-    config = config or default_config(task.domain("agent").family)
+    config = config or task_config(task)
     seed_everything(seed)
     problem, hidden = build_problem(task, seed=seed)
     inverse = inverse_model_for(task, seed, config)

@@ -21,11 +21,12 @@ from xdio_bench.evaluation.bco import (
     Policy,
     Transitions,
     bco,
-    default_config,
+    task_config,
     evaluate_policy,
     explore,
     fit_inverse_model,
 )
+from xdio_bench.pace import pace_ratio, retime
 from xdio_bench.evaluation.problem import HiddenData, build_problem
 from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.families import FAMILIES
@@ -184,11 +185,14 @@ def imitate(task: CrossDomainTask, problem: AlignmentProblem, hidden: HiddenData
     policy depends on the splits before it, so this is the one way to reproduce any of them
     (``xdio-bench eval`` scores them, ``xdio-bench render`` films one)."""
     rng = stream(seed, SALT_BEHAVIOURAL_CLONING)  # BC's own stream, whatever the method drew
+    pace = pace_ratio(problem.expert_proxy, problem.agent_proxy) if config.match_pace else 1.0
     for split in task.inference_splits:
         if oracle:
             demos = hidden.agent_inference[split]
         else:
             demos = apply_map(state_map, problem, problem.expert_inference[split], method_name)
+            if config.match_pace:  # the agent's own demos (oracle) are at its pace already
+                demos = [retime(d, pace, problem.agent_structure) for d in demos]
         env = task.make(domain="agent", task=split)
         body = env.unwrapped.state_structure.body
         policy, _ = bco(env, demos, inverse, body, config, seed, rng)
@@ -223,7 +227,7 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     one-line reason; the caller goes on with the next run.
     """
     task = get_task(task) if isinstance(task, str) else task
-    config = config or default_config(task.domain("agent").family)
+    config = config or task_config(task)
     start = time.perf_counter()
     result = RunResult(method.name, task.env_id, seed)
     problem, hidden = build_problem(task, seed=seed, num_proxy=num_proxy, num_demos=num_demos)

@@ -7,13 +7,13 @@ that a killed evaluation keeps what it finished. The CLI only prints what the ca
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
 from xdio_bench.data.store import available_tasks, installed_hashes
 from xdio_bench.evaluation import results as results_io
-from xdio_bench.evaluation.bco import BCOConfig, default_config
+from xdio_bench.evaluation.bco import BCOConfig, task_config
 from xdio_bench.evaluation.protocol import RunResult, run
 from xdio_bench.methods import CorrespondenceMethod, resolve_method
 from xdio_bench.tasks import CrossDomainTask, get_task
@@ -53,8 +53,7 @@ def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int =
     if seeds < 1:
         raise ValueError(f"--seeds must be at least 1, got {seeds}")
     overrides = overrides or {}
-    configs = {t.name: replace(default_config(t.domain("agent").family),
-                               **{"alpha_iterations": alpha, **overrides})
+    configs = {t.key: task_config(t, **{"alpha_iterations": alpha, **overrides})
                for t in chosen}
     settings = results_io.normalise({"num_demos": num_demos, "num_proxy": num_proxy,
                                      "alpha_iterations": alpha, "overrides": overrides})
@@ -69,7 +68,7 @@ def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int =
     else:
         results = results_io.new_results(entry.name, method, {"settings": settings, "bco": {}})
     for t in chosen:
-        results["config"]["bco"][t.env_id] = configs[t.name].to_dict()
+        results["config"]["bco"][t.env_id] = configs[t.key].to_dict()
 
     notes = []
     done = results_io.finished(results, installed_hashes())
@@ -99,7 +98,7 @@ def run_evaluation(plan: EvaluationPlan, *,
         if on_run_start:
             on_run_start(t, s)
         result = run(plan.method, t, s, num_proxy=plan.num_proxy, num_demos=plan.num_demos,
-                     config=plan.configs[t.name], on_inference_done=on_inference_done)
+                     config=plan.configs[t.key], on_inference_done=on_inference_done)
         if on_run_done:
             on_run_done(t, result)
         results_io.add_run(plan.results, result, plan.out)

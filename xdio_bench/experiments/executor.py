@@ -55,11 +55,10 @@ def unit_payload(unit: Unit, inverse_store: str | os.PathLike | None = None) -> 
 
 def bco_config(task: Any, settings: dict[str, Any]) -> Any:
     """The BCO configuration of a run: the agent family's defaults, BCO(α), the overrides."""
-    from xdio_bench.evaluation.bco import default_config
+    from xdio_bench.evaluation.bco import task_config
 
     overrides = {k: tuple(v) if isinstance(v, list) else v for k, v in settings.get("overrides", {}).items()}
-    return replace(default_config(task.domain("agent").family),
-                   **{"alpha_iterations": settings.get("alpha_iterations", 0), **overrides})
+    return task_config(task, **{"alpha_iterations": settings.get("alpha_iterations", 0), **overrides})
 
 
 @functools.lru_cache(maxsize=1)

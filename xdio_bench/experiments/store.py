@@ -147,7 +147,7 @@ def import_results(paths: list[Path], store: RunStore, overwrite: bool = False) 
         if not isinstance(settings, dict):
             raise StoreError(f"{path}: no config.settings (not written by eval or sweep)")
         for run in results["runs"]:
-            unit = make_unit(results["method_spec"], get_task(run["task"]).name, run["seed"], settings)
+            unit = make_unit(results["method_spec"], get_task(run["task"]).key, run["seed"], settings)
             if not overwrite and store.path(unit).exists():
                 kept += 1
                 continue

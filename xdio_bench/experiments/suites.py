@@ -158,7 +158,7 @@ class Unit:
 def make_unit(method: str, task: str, seed: int, settings: dict[str, Any], entry: str | None = None) -> Unit:
     from xdio_bench.tasks import get_task
 
-    task = get_task(task).name  # an unknown task: ValueError naming it
+    task = get_task(task).key  # an unknown task: ValueError naming it
     template = entry or "{method}{suffix}"
     name = template.format(method=method_slug(method), suffix=entry_suffix(settings))
     return Unit(method, task, seed, json.dumps(settings, sort_keys=True), name)
@@ -235,12 +235,12 @@ def expand(suite: Suite, methods: list[str] | None = None, tasks: list[str] | No
     replaces every group's seeds; ``overrides`` (BCO) are laid over every group's."""
     from xdio_bench.tasks import TASKS, get_task
 
-    keep = {get_task(t).name for t in tasks} if tasks else None
+    keep = {get_task(t).key for t in tasks} if tasks else None
     units: dict[tuple, Unit] = {}
     for group in suite.groups:
         if methods and not group.new_methods:
             continue
-        names = list(TASKS) if group.tasks == "all" else [get_task(t).name for t in group.tasks]
+        names = list(TASKS) if group.tasks == "all" else [get_task(t).key for t in group.tasks]
         bco = {**group.bco, **check_overrides(overrides or {})}
         for method in methods or group.methods:
             for setting in group.settings:

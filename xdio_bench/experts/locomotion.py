@@ -34,10 +34,11 @@ OBS_EPS = 1e-8
 def features(env: Any) -> np.ndarray:
     """The expert's egocentric observation of the unwrapped locomotion ``env``."""
     if isinstance(env, AntEnv):
-        return ant_features(env.data, env.goal)
+        return ant_features(env.data, env.target)  # the goal, or the waypoint until it is passed
     if isinstance(env, HalfCheetahEnv):
         data = env.data
-        ahead = float(np.clip(-data.qpos[0], -2.0, 7.0))
+        to_go = -data.qpos[0] if env.via is None else env.target[0] - data.qpos[0]
+        ahead = float(np.clip(to_go, -2.0, 7.0))
         return np.concatenate([data.qpos[1:], data.qvel, [ahead]])
     raise TypeError(f"no expert features for {type(env).__name__}")
 
@@ -162,12 +163,12 @@ class SafetyFilter:
             scratch.ctrl[:] = np.clip(action, -1.0, 1.0)
             mujoco.mj_step(env.model, scratch, nstep=env.frame_skip)
             mujoco.mj_rnePostConstraint(env.model, scratch)
-            if float(np.hypot(*(scratch.qpos[:2] - env.goal))) < env.goal_radius:
+            if float(np.hypot(*(scratch.qpos[:2] - env.target))) < env.goal_radius:
                 return self.horizon + 1
             z = float(scratch.qpos[2])
             if not (self.z_min <= z <= self.z_max) or torso_up_z(scratch.qpos) < self.up_min:
                 return k
-            action = net.act(ant_features(scratch, env.goal))
+            action = net.act(ant_features(scratch, env.target))
         return self.horizon + 1
 
     def __call__(self, env: AntEnv, action: np.ndarray, net: "PolicyNet", scratch: Any) -> np.ndarray:
@@ -182,8 +183,14 @@ class SafetyFilter:
 
 
 # The domains whose expert is its PPO policy behind a :class:`SafetyFilter`. Ant4 and HalfCheetah
-# meet docs/specification.md §4's bar without one, and their datasets stay as they were built.
+# meet docs/specification.md §4's bar without one on the arcs, and their datasets stay as they were built.
 SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant6": SafetyFilter()}
+# ... and on a route with a waypoint (the v1 detours) only: Ant4 flips over in up to 8 % of the
+# detours, turning at the waypoint (detour-45 without noise: 92 % success alone, 98 % behind
+# Ant6's filter, yet 93 % on detour-225 with noise); looking 20 steps ahead instead of 12 it
+# meets the bar on every detour, 97-99 % (docs/experts_locomotion.md). It never acts where the
+# env has no waypoint, so Ant4's v0 datasets are what they were.
+ROUTE_SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant4": SafetyFilter(horizon=20)}
 
 
 @dataclass
@@ -196,22 +203,26 @@ class LocomotionExpert:
     digest: str
     noise_std: float = 0.0
     safety: SafetyFilter | None = None
+    route_safety: SafetyFilter | None = None  # the filter on routes with a waypoint, if ``safety`` is None
     # the safety filter's scratch MjData, made for (and kept with) the model it was last used on
     _scratch: tuple[Any, Any] | None = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def expert_id(self) -> str:
         guard = f",filter={self.safety.filter_id}" if self.safety is not None else ""
+        if self.route_safety is not None:
+            guard += f",route_filter={self.route_safety.filter_id}"
         return f"ppo-{self.domain}-v0(weights={self.digest[:12]},noise_std={self.noise_std}{guard})"
 
     def act(self, env: Any, rng: np.random.Generator | None = None) -> np.ndarray:
         action = self.net.act(features(env))
-        if self.safety is not None:
+        safety = self.safety if self.safety is not None or env.via is None else self.route_safety
+        if safety is not None:
             import mujoco
 
             if self._scratch is None or self._scratch[0] is not env.model:
                 self._scratch = (env.model, mujoco.MjData(env.model))
-            action = self.safety(env, action, self.net, self._scratch[1])
+            action = safety(env, action, self.net, self._scratch[1])
         if self.noise_std > 0:
             if rng is None:
                 raise ValueError("a noisy expert needs an rng")
@@ -223,7 +234,8 @@ def load_expert(path: Path, domain: str, noise_std: float = 0.0, safety: bool = 
     """The policy in ``path`` as ``domain``'s expert; ``safety=False`` leaves out the domain's
     safety filter (to measure the policy alone)."""
     net, meta = load_policy(path)
-    return LocomotionExpert(domain, net, meta["sha256"], noise_std, SAFETY_FILTERS.get(domain) if safety else None)
+    return LocomotionExpert(domain, net, meta["sha256"], noise_std, SAFETY_FILTERS.get(domain) if safety else None,
+                            ROUTE_SAFETY_FILTERS.get(domain) if safety else None)
 
 
 def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety: bool = True) -> LocomotionExpert:

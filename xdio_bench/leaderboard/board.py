@@ -19,7 +19,7 @@ from xdio_bench.tasks import TASKS
 
 RESULTS_DIR, CARDS_DIR = "results", "cards"
 # The references that learn nothing (xdio_bench/references.py), with ``random``, the floor.
-NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts")
+NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts", "proxy-replay")
 # The one rule of what the board ranks (leaderboard/SCHEMA.md):
 # a task tests correspondence learning where the best state map (the ceiling) beats every map
 # that learns nothing by at least this much. A task that does not is shown, never ranked.

@@ -13,7 +13,7 @@ the method's ``oracle`` attribute, resolved from the entry's ``method_spec``, an
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +21,7 @@ import numpy as np
 
 import xdio_bench
 from xdio_bench.data.store import reference_digest, shipped_hashes, shipped_references, shipped_references_sha256
-from xdio_bench.evaluation.bco import BCOConfig, default_config
+from xdio_bench.evaluation.bco import BCOConfig, task_config
 from xdio_bench.evaluation.problem import dataset_keys
 from xdio_bench.evaluation.results import normalise, summarise_runs
 from xdio_bench.evaluation.scoring import normalised_score
@@ -116,8 +116,7 @@ def expected_bco(task: CrossDomainTask, settings: dict[str, Any], where: str = "
     unknown = sorted(set(overrides) - fields)
     if unknown:
         raise EntryError(f"{where}: config.settings.overrides: unknown BCO settings {unknown}")
-    config = replace(default_config(task.domain("agent").family),
-                     alpha_iterations=settings.get("alpha_iterations", 0), **overrides)
+    config = task_config(task, **{"alpha_iterations": settings.get("alpha_iterations", 0), **overrides})
     return normalise(config.to_dict())
 
 
