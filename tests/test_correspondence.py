@@ -380,3 +380,16 @@ def test_proxy_replay_turns_the_agents_proxy_demos_onto_each_expert_start():
         assert np.linalg.norm(out[-1, :2]) < 0.5  # a proxy walk to the centre, turned
     with pytest.raises(Exception, match="not a legged task"):
         ProxyReplay().fit(build_problem("V-R2R", seed=0)[0], seed=0)
+
+
+def test_a_paced_run_scores_and_measures_its_map_state_for_state():
+    from xdio_bench.evaluation.bco import task_config
+    from xdio_bench.evaluation.protocol import run
+    from xdio_bench.methods import resolve_method
+    from xdio_bench.tasks import get_task
+
+    task = get_task("M-A2A-v1")
+    tiny = task_config(task, exploration_steps=400, inverse_steps=5, policy_steps=5, eval_episodes=1)
+    result = run(resolve_method("ground-truth"), task, 0, num_demos=2, config=tiny)
+    assert result.status == "ok", result.error
+    assert result.map_error is not None and result.map_error < 1.0  # torso on torso, before pacing

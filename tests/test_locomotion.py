@@ -38,9 +38,10 @@ def test_tasks_table():
                             "proxy-3": "arc-270", "inference-0": "arc-45", "inference-1": "arc-135",
                             "inference-2": "arc-225", "inference-3": "arc-315"}
     detours = {f"detour-{a}" for a in (45, 135, 225, 315)}
+    overshoots = {f"overshoot-{a}" for a in (45, 135, 225, 315)}
     for d in LOCO_DOMAINS:
         assert DOMAINS[d].family == "locomotion"
-        assert set(DOMAINS[d].tasks) == set(ARC_ANGLES) | (detours if d != "HalfCheetah" else set())
+        assert set(DOMAINS[d].tasks) == set(ARC_ANGLES) | overshoots | (detours if d != "HalfCheetah" else set())
     v1 = TASKS["M-A2A-v1"]
     assert (v1.env_id, v1.expert, v1.agent, v1.proxy) == ("xDIO/M-A2A-v1", "Ant6", "Ant4", a2a.proxy)
     assert list(v1.inference.values()) == sorted(detours, key=lambda t: int(t.split("-")[1]))
@@ -486,7 +487,7 @@ def test_datasets_verify_and_match_the_layout(domain):
     from xdio_bench.data.store import file_key, load_manifest, load_trajectories
 
     files = [t for d, t in required_files(domain)]
-    assert len(files) == (8 if domain == "HalfCheetah" else 12)  # the ants' 4 detours (M-A2A-v1)
+    assert len(files) == {"Ant4": 16, "Ant6": 12, "HalfCheetah": 12}[domain]  # + detours (M-A2A-v1), overshoots (M-A2C-v1)
     manifest = load_manifest()["files"]
     if not any(file_key(domain, t) in manifest for t in files):
         pytest.skip(f"no datasets for {domain} yet")
@@ -669,3 +670,48 @@ def test_no_waypoint_leaves_the_v0_reward_and_features_as_they_were():
     assert env.via is None and env.target is env.goal
     np.testing.assert_array_equal(features(env), ant_features(env.data, env.goal))
     assert env.distance() == env.goal_distance()
+
+
+def test_the_cheetahs_route_policy_drives_only_routes_and_its_absence_is_named(monkeypatch):
+    from xdio_bench.experts import locomotion as loco
+
+    expert = loco.get_locomotion_expert("HalfCheetah", noise_std=0.0)
+    if expert.route_net is None:
+        pytest.skip("no HalfCheetah-routes weights yet")
+    assert f"route_weights={expert.route_digest[:12]}" in expert.expert_id
+    for task, net in (("arc-45", expert.net), ("overshoot-45", expert.route_net)):
+        env = make("HalfCheetah", task)
+        env.reset(seed=0)
+        np.testing.assert_array_equal(expert.act(env), np.clip(net.act(loco.features(env)), -1, 1).astype(np.float32))
+    bare = loco.LocomotionExpert("HalfCheetah", expert.net, expert.digest)
+    env = make("HalfCheetah", "overshoot-45")
+    env.reset(seed=0)
+    with pytest.raises(FileNotFoundError, match="HalfCheetah-routes"):
+        bare.act(env)
+
+
+def test_route_training_mixes_overshoots_starts_past_the_goal_and_v0_runs():
+    from xdio_bench.experts.training import TRAIN_CONFIG, TrainingEnv
+
+    cfg = TRAIN_CONFIG["HalfCheetah-routes"]
+    env = TrainingEnv(make("HalfCheetah", "arc-0"), cfg["radius"], cfg["wide_yaw_prob"], None, cfg)
+    env.reset(seed=0)
+    kinds = []
+    for _ in range(200):
+        env.reset()
+        body = env.unwrapped
+        kinds.append("overshoot" if body.via is not None else ("behind" if body.data.qpos[0] > 0 else "run"))
+        if body.via is not None:
+            assert 1.5 <= body.via[0] <= 3.5 and body.data.qpos[0] < 0
+    counts = {k: kinds.count(k) / len(kinds) for k in ("overshoot", "behind", "run")}
+    assert abs(counts["overshoot"] - 0.6) < 0.1 and abs(counts["behind"] - 0.2) < 0.1
+
+
+def test_m_a2c_v1_overshoots_the_goal_and_comes_back():
+    v1 = TASKS["M-A2C-v1"]
+    assert (v1.env_id, v1.expert, v1.agent) == ("xDIO/M-A2C-v1", "Ant4", "HalfCheetah")
+    assert list(v1.inference.values()) == ["overshoot-45", "overshoot-135", "overshoot-225", "overshoot-315"]
+    assert not v1.bco  # both experts take about as many steps on the overshoot: no pace matching
+    ant, cheetah = v1.make("expert").unwrapped, v1.make("agent").unwrapped
+    np.testing.assert_allclose(ant.via, -2.5 * np.array([math.cos(math.radians(45)), math.sin(math.radians(45))]))
+    np.testing.assert_array_equal(cheetah.via, [2.5])  # past the goal along its track

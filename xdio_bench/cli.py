@@ -170,11 +170,13 @@ def experts_train(
     quick_episodes: int = typer.Option(5, help="episodes per task of each candidate's quick evaluation"),
     candidates: int = typer.Option(2, help="candidates evaluated in full at the end"),
 ) -> None:
-    """Train (resuming) a legged body's PPO expert (the arms' analytic controller needs none)."""
+    """Train (resuming) a legged body's PPO expert (the arms' analytic controller needs none), or
+    a body's policy on routes (HalfCheetah-routes)."""
+    from xdio_bench.experts.training import TRAIN_CONFIG
     from xdio_bench.families import get_family
     from xdio_bench.tasks import get_domain
 
-    if get_family(get_domain(domain).family).expert == "analytic":
+    if get_family(get_domain(TRAIN_CONFIG.get(domain, {}).get("body", domain)).family).expert == "analytic":
         from xdio_bench.experts.arm import ArmExpert
 
         console.print(f"{domain}: the expert is the analytic IK + PD controller {ArmExpert().expert_id}; "

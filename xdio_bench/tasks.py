@@ -159,7 +159,18 @@ DETOUR_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
     {name: {"arc_center_deg": float(name.split("-")[1]), "via": DETOUR_VIA, "via_tolerance": 1.0}
      for name in DETOURS}
 )
-ANT_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType({**LOCOMOTION_TASKS, **DETOUR_TASKS})
+# ... and M-A2C-v1's: from the inference arcs' starts, through the goal to a waypoint 2.5 m past
+# it (passed within 1 m), then back to the goal. The planar cheetah can do it only by running
+# back, which no proxy arc shows it: its own proxy demos run forward and never return.
+OVERSHOOT_VIA = (2.5, 180.0)
+OVERSHOOTS = tuple(f"overshoot-{arc.split('-')[1]}" for arc in INFERENCE_ARCS)
+OVERSHOOT_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
+    {name: {"arc_center_deg": float(name.split("-")[1]), "via": OVERSHOOT_VIA, "via_tolerance": 1.0}
+     for name in OVERSHOOTS}
+)
+ANT_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType({**LOCOMOTION_TASKS, **DETOUR_TASKS,
+                                                                **OVERSHOOT_TASKS})
+CHEETAH_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType({**LOCOMOTION_TASKS, **OVERSHOOT_TASKS})
 
 _ANT = "xdio_bench.envs.locomotion:AntEnv"
 _CHEETAH = "xdio_bench.envs.locomotion:HalfCheetahEnv"
@@ -184,7 +195,7 @@ DOMAINS: dict[str, Domain] = {
         Domain("Ant6", "locomotion", _ANT, {"xml_file": "ant4.xml", "n_legs": 6}, ANT_TASKS,
                "the ant with two more legs along +-x (same joint ranges, 12 actuators)"),
         Domain("HalfCheetah", "locomotion", _CHEETAH, {"xml_file": "halfcheetah.xml"},
-               LOCOMOTION_TASKS, "gymnasium's planar half-cheetah on a track along the radius"),
+               CHEETAH_TASKS, "gymnasium's planar half-cheetah on a track along the radius"),
     )
 }
 
@@ -192,6 +203,7 @@ _WALLS = tuple(WALL_GOALS)
 _CORNERS = {f"inference-{j}": t for j, t in enumerate(CORNER_GOALS)}
 _ARCS = {f"inference-{j}": t for j, t in enumerate(INFERENCE_ARCS)}
 _DETOURS = {f"inference-{j}": t for j, t in enumerate(DETOURS)}
+_OVERSHOOTS = {f"inference-{j}": t for j, t in enumerate(OVERSHOOTS)}
 
 TASKS: dict[str, CrossDomainTask] = {
     t.key: t
@@ -217,6 +229,12 @@ TASKS: dict[str, CrossDomainTask] = {
         CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _DETOURS,
                         "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1,
                         bco=(("match_pace", True),)),
+        # v1: overshoot the goal and come back; no pace matching: on the overshoot the two experts
+        # take about as many steps (Ant4 105, HalfCheetah's route policy 93), while the proxy
+        # arcs' ratio (1.5) is the v0 cheetah policy's, which drives no route
+        CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _OVERSHOOTS,
+                        "morphology: 4-legged ant -> planar half-cheetah, overshoot the goal and come back",
+                        version=1),
     )
 }
 

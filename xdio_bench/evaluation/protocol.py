@@ -176,6 +176,7 @@ class Imitation:
     demos: list[np.ndarray]
     policy: Policy
     env: Any
+    mapped: list[np.ndarray] | None = None  # the map's output, state for state (demos before pacing)
 
 
 def imitate(task: CrossDomainTask, problem: AlignmentProblem, hidden: HiddenData,
@@ -187,16 +188,17 @@ def imitate(task: CrossDomainTask, problem: AlignmentProblem, hidden: HiddenData
     rng = stream(seed, SALT_BEHAVIOURAL_CLONING)  # BC's own stream, whatever the method drew
     pace = pace_ratio(problem.expert_proxy, problem.agent_proxy) if config.match_pace else 1.0
     for split in task.inference_splits:
+        mapped = None
         if oracle:
             demos = hidden.agent_inference[split]
         else:
-            demos = apply_map(state_map, problem, problem.expert_inference[split], method_name)
+            demos = mapped = apply_map(state_map, problem, problem.expert_inference[split], method_name)
             if config.match_pace:  # the agent's own demos (oracle) are at its pace already
-                demos = [retime(d, pace, problem.agent_structure) for d in demos]
+                demos = [retime(d, pace, problem.agent_structure) for d in mapped]
         env = task.make(domain="agent", task=split)
         body = env.unwrapped.state_structure.body
         policy, _ = bco(env, demos, inverse, body, config, seed, rng)
-        yield Imitation(split, demos, policy, env)
+        yield Imitation(split, demos, policy, env, mapped)
 
 
 @dataclass
@@ -247,9 +249,9 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
         for imitation in imitate(task, problem, hidden, state_map, method.name, seed, config, inverse,
                                  oracle=oracle):
             split, demos, env = imitation.split, imitation.demos, imitation.env
-            if not oracle:
+            if not oracle:  # the map's own error, state for state (before any pacing)
                 err = map_error(*position_envs, np.concatenate(problem.expert_inference[split]),
-                                np.concatenate(demos))
+                                np.concatenate(imitation.mapped))
                 if err is not None:
                     errors.append(err)
             episodes = evaluate_policy(env, imitation.policy, config.eval_episodes, seed)

@@ -191,6 +191,10 @@ SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant6": SafetyFilter()}
 # meets the bar on every detour, 97-99 % (docs/experts_locomotion.md). It never acts where the
 # env has no waypoint, so Ant4's v0 datasets are what they were.
 ROUTE_SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant4": SafetyFilter(horizon=20)}
+# The domains whose expert drives routes with a policy of its own: the v0 HalfCheetah policy
+# only runs forward, and an overshoot (M-A2C-v1) asks it to run back. Its weights are
+# ``weights/<name>.safetensors``, trained by ``xdio-bench experts train HalfCheetah-routes``.
+ROUTE_POLICIES: dict[str, str] = {"HalfCheetah": "HalfCheetah-routes"}
 
 
 @dataclass
@@ -204,6 +208,8 @@ class LocomotionExpert:
     noise_std: float = 0.0
     safety: SafetyFilter | None = None
     route_safety: SafetyFilter | None = None  # the filter on routes with a waypoint, if ``safety`` is None
+    route_net: PolicyNet | None = None  # the policy on routes with a waypoint, if not ``net``
+    route_digest: str = ""
     # the safety filter's scratch MjData, made for (and kept with) the model it was last used on
     _scratch: tuple[Any, Any] | None = field(default=None, init=False, repr=False, compare=False)
 
@@ -212,10 +218,19 @@ class LocomotionExpert:
         guard = f",filter={self.safety.filter_id}" if self.safety is not None else ""
         if self.route_safety is not None:
             guard += f",route_filter={self.route_safety.filter_id}"
+        if self.route_net is not None:
+            guard += f",route_weights={self.route_digest[:12]}"
         return f"ppo-{self.domain}-v0(weights={self.digest[:12]},noise_std={self.noise_std}{guard})"
 
     def act(self, env: Any, rng: np.random.Generator | None = None) -> np.ndarray:
-        action = self.net.act(features(env))
+        net = self.net
+        if env.via is not None and self.domain in ROUTE_POLICIES:
+            if self.route_net is None:
+                raise FileNotFoundError(f"{weights_path(ROUTE_POLICIES[self.domain])}: {self.domain} has no "
+                                        f"policy for routes (train it with `xdio-bench experts train "
+                                        f"{ROUTE_POLICIES[self.domain]}`)")
+            net = self.route_net
+        action = net.act(features(env))
         safety = self.safety if self.safety is not None or env.via is None else self.route_safety
         if safety is not None:
             import mujoco
@@ -230,12 +245,15 @@ class LocomotionExpert:
         return np.clip(action, -1.0, 1.0).astype(np.float32)
 
 
-def load_expert(path: Path, domain: str, noise_std: float = 0.0, safety: bool = True) -> LocomotionExpert:
-    """The policy in ``path`` as ``domain``'s expert; ``safety=False`` leaves out the domain's
-    safety filter (to measure the policy alone)."""
+def load_expert(path: Path, domain: str, noise_std: float = 0.0, safety: bool = True,
+                route_path: Path | None = None) -> LocomotionExpert:
+    """The policy in ``path`` as ``domain``'s expert (with the policy in ``route_path`` on routes,
+    if given); ``safety=False`` leaves out the domain's safety filters (to measure the policy alone)."""
     net, meta = load_policy(path)
+    route_net, route_meta = load_policy(route_path) if route_path is not None else (None, {})
     return LocomotionExpert(domain, net, meta["sha256"], noise_std, SAFETY_FILTERS.get(domain) if safety else None,
-                            ROUTE_SAFETY_FILTERS.get(domain) if safety else None)
+                            ROUTE_SAFETY_FILTERS.get(domain) if safety else None, route_net,
+                            route_meta.get("sha256", ""))
 
 
 def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety: bool = True) -> LocomotionExpert:
@@ -246,4 +264,6 @@ def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety
                                 f"`xdio-bench experts train {domain}`)")
     if "sha256" not in read_json(path.with_suffix(".json")):
         raise ValueError(f"{path}: its sidecar {path.with_suffix('.json').name} records no sha256")
-    return load_expert(path, domain, noise_std, safety)
+    route = ROUTE_POLICIES.get(domain)
+    route_path = weights_path(route) if route is not None and weights_path(route).exists() else None
+    return load_expert(path, domain, noise_std, safety, route_path)

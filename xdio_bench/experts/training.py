@@ -48,6 +48,12 @@ TRAIN_CONFIG: dict[str, dict[str, Any]] = {
     "Ant4": {"total_steps": 1_300_000, "radius": (1.0, 6.5), "wide_yaw_prob": 0.5},
     "Ant6": {"total_steps": 1_800_000, "radius": (1.0, 6.5), "wide_yaw_prob": 0.5},
     "HalfCheetah": {"total_steps": 400_000, "radius": (0.8, 7.0), "wide_yaw_prob": 0.0},
+    # HalfCheetah's policy on routes (M-A2C-v1's overshoots): of the training episodes 60 % run
+    # past the goal to a waypoint 1.5-3.5 m beyond it and back, 20 % start 0.8-4 m past the goal
+    # (run back from rest), 20 % are the v0 runs; it drives the cheetah wherever env.via is set.
+    "HalfCheetah-routes": {"total_steps": 1_200_000, "radius": (0.8, 7.0), "wide_yaw_prob": 0.0,
+                           "body": "HalfCheetah", "overshoot": 0.6, "behind": 0.2,
+                           "via": (1.5, 3.5), "behind_radius": (0.8, 4.0)},
 }
 PPO_CONFIG: dict[str, Any] = {
     "n_envs": 4, "n_steps": 1024, "batch_size": 256, "n_epochs": 10, "gamma": 0.99,
@@ -72,8 +78,9 @@ class TrainingEnv(gymnasium.Wrapper):
     """A benchmark env with wider starts, the expert's features and a shaped reward."""
 
     def __init__(self, env: gymnasium.Env, radius: tuple[float, float], wide_yaw_prob: float,
-                 shaping: dict[str, float] | None = None):
+                 shaping: dict[str, float] | None = None, routes: dict[str, Any] | None = None):
         super().__init__(env)
+        self.routes = routes  # a route policy's episode mix (TRAIN_CONFIG's "HalfCheetah-routes")
         self.radius = radius
         self.wide_yaw_prob = float(wide_yaw_prob)
         self.shaping = {**SHAPING, **(shaping or {})}
@@ -84,11 +91,29 @@ class TrainingEnv(gymnasium.Wrapper):
         if seed is not None:
             self.env.reset(seed=seed)
         rng = self.env.unwrapped.np_random
+        if self.routes is not None:
+            return self._reset_route(rng)
         yaw = rng.uniform(-math.pi, math.pi) if rng.random() < self.wide_yaw_prob else rng.uniform(-0.3, 0.3)
         options = {"angle": rng.uniform(0, 2 * math.pi), "radius": rng.uniform(*self.radius),
                    "yaw_offset": yaw}
         _, info = self.env.reset(options=options)
         return features(self.env.unwrapped), info
+
+    def _reset_route(self, rng: np.random.Generator):
+        """A route policy's episode: an overshoot (a waypoint past the goal, on the cheetah's
+        track), a start past the goal, or a v0 run (``self.routes`` gives the mix)."""
+        body, r = self.env.unwrapped, self.routes
+        kind = rng.random()
+        if kind < r["overshoot"]:
+            body.via, body.via_tolerance = np.array([rng.uniform(*r["via"])]), 1.0
+            radius = rng.uniform(*self.radius)
+        elif kind < r["overshoot"] + r["behind"]:
+            body.via, radius = None, -rng.uniform(*r["behind_radius"])
+        else:
+            body.via, radius = None, rng.uniform(*self.radius)
+        _, info = self.env.reset(options={"angle": rng.uniform(0, 2 * math.pi), "radius": radius,
+                                          "yaw_offset": 0.0})
+        return features(body), info
 
     def step(self, action):
         _, _, terminated, truncated, info = self.env.step(action)
@@ -219,9 +244,17 @@ def load_checkpoint(model: Any, venv: Any, path: Path) -> None:
 # -- training --------------------------------------------------------------------------------
 def _evaluate_candidate(path: Path, domain: str, n_episodes: int, seed_base: int) -> dict[str, dict[str, float]]:
     """The per-task table of the policy in ``path`` as ``domain``'s noisy demonstrator (through
-    its safety filter), on episodes ``seed_base + i``."""
-    return evaluate_expert(domain, n_episodes, expert=load_expert(path, domain, DEMO_NOISE_STD),
-                           seed_base=seed_base)
+    its safety filter), on episodes ``seed_base + i``; a route policy (``body`` in its config)
+    as its body's policy on routes, on the body's route tasks."""
+    body = TRAIN_CONFIG[domain].get("body")
+    if body is None:
+        return evaluate_expert(domain, n_episodes, expert=load_expert(path, domain, DEMO_NOISE_STD),
+                               seed_base=seed_base)
+    from xdio_bench.tasks import get_domain
+
+    routes = [t for t, kw in get_domain(body).tasks.items() if kw.get("via") is not None]
+    expert = load_expert(weights_path(body), body, DEMO_NOISE_STD, route_path=path)
+    return evaluate_expert(body, n_episodes, tasks=routes, expert=expert, seed_base=seed_base)
 
 
 def _score(table: dict[str, dict[str, float]]) -> tuple[float, float]:
@@ -266,7 +299,7 @@ def train(domain: str, out_dir: str | Path | None = None, total_steps: int | Non
     cand_dir = out / "candidates"
     cand_dir.mkdir(parents=True, exist_ok=True)
     ppo = PPO_CONFIG
-    spec = get_domain(domain)
+    spec = get_domain(cfg.get("body", domain))
     if shaping:
         unknown = set(shaping) - set(SHAPING)
         if unknown:
@@ -277,7 +310,8 @@ def train(domain: str, out_dir: str | Path | None = None, total_steps: int | Non
 
     def make_env(rank: int):
         def thunk():
-            env = TrainingEnv(spec.make(next(iter(spec.tasks))), cfg["radius"], cfg["wide_yaw_prob"], shaping)
+            env = TrainingEnv(spec.make(next(iter(spec.tasks))), cfg["radius"], cfg["wide_yaw_prob"], shaping,
+                              cfg if "body" in cfg else None)
             env.reset(seed=seed * EXPERT_TRAINING_STRIDE + rank)
             return env
         return thunk
