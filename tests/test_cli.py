@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 from typer.testing import CliRunner
 
 from xdio_bench.cli import app
@@ -45,6 +47,25 @@ def test_experts_evaluate_writes_a_table(tmp_path):
     result = runner.invoke(app, ["experts", "evaluate", "Reacher2", "--episodes", "5", "--out", str(out)])
     assert result.exit_code == 0, result.output
     assert out.exists()
+
+
+def test_a_task_no_one_uses_is_refused_by_name_and_nothing_is_built(tmp_path):
+    from xdio_bench.data.store import load_manifest
+
+    before = load_manifest()
+    result = runner.invoke(app, ["data", "build", "HalfCheetah", "--task", "detour-45"], env={"COLUMNS": "300"})
+    assert result.exit_code == 2 and "--task detour-45" in result.output and "Traceback" not in result.output
+    assert load_manifest() == before
+    result = runner.invoke(app, ["experts", "evaluate", "Ant4", "--task", "arc-46"], env={"COLUMNS": "300"})
+    assert result.exit_code == 2 and "--task arc-46: not a task of Ant4" in result.output
+
+
+def test_experts_evaluate_one_task(tmp_path):
+    out = tmp_path / "t.json"
+    result = runner.invoke(app, ["experts", "evaluate", "Reacher2", "--task", "corner-NE", "--episodes", "3",
+                                 "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert list(json.loads(out.read_text())["tasks"]) == ["corner-NE"]
 
 
 def _tiny_config(tmp_path) -> str:

@@ -216,12 +216,18 @@ def experts_evaluate(domain: str, episodes: int = typer.Option(100, help="seeded
                      random: bool = typer.Option(False, "--random", help="the uniform random policy instead"),
                      safety_filter: bool = typer.Option(True, help="a locomotion expert's safety filter (Ant6); "
                                                         "--no-safety-filter measures its policy alone"),
+                     task: Optional[list[str]] = typer.Option(None, "--task", help="only this domain task "
+                                                              "(repeatable), e.g. overshoot-45"),
                      out: Optional[Path] = typer.Option(None, help="write the table as JSON")) -> None:
     """Success rate, mean return and steps to goal of a domain's expert on each of its tasks."""
     from xdio_bench._io import atomic_write_json
     from xdio_bench.experts import evaluate_expert, safety_filter_id
+    from xdio_bench.tasks import get_domain
 
-    table = evaluate_expert(domain, episodes, noise, random=random, safety_filter=safety_filter)
+    unknown = sorted(set(task or ()) - set(get_domain(domain).tasks))
+    if unknown:
+        raise UserError(f"--task {unknown[0]}: not a task of {domain}; valid: {', '.join(get_domain(domain).tasks)}")
+    table = evaluate_expert(domain, episodes, noise, tasks=task, random=random, safety_filter=safety_filter)
     who = "random policy" if random else f"expert, noise {noise}" + ("" if safety_filter else ", no safety filter")
     view = Table(title=f"{domain} {who}, {episodes} episodes per task")
     for col in ("task", "success", "mean return", "steps to goal"):

@@ -329,6 +329,9 @@ class AntEnv(LocomotionEnv):
 
     ## Version History
     * v0: initial release (docs/specification.md §2–§3). timestep 0.01 s, frame skip 5 (dt 0.05 s).
+    * The ``via`` / ``via_tolerance`` arguments (a waypoint before the goal) came with the v1
+      legged tasks (M-A2A-v1's detours, M-A2C-v1's overshoots); without them every number is
+      what it was.
     """
 
     def __init__(
@@ -462,6 +465,9 @@ class HalfCheetahEnv(LocomotionEnv):
 
     ## Version History
     * v0: initial release (docs/specification.md §2–§3). timestep 0.01 s, frame skip 5 (dt 0.05 s).
+    * The ``via`` / ``via_tolerance`` arguments (a waypoint before the goal) came with the v1
+      legged tasks (M-A2A-v1's detours, M-A2C-v1's overshoots); without them every number is
+      what it was.
     """
 
     def __init__(
