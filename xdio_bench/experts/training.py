@@ -246,12 +246,13 @@ def _evaluate_candidate(path: Path, domain: str, n_episodes: int, seed_base: int
     """The per-task table of the policy in ``path`` as ``domain``'s noisy demonstrator (through
     its safety filter), on episodes ``seed_base + i``; a route policy (``body`` in its config)
     as its body's policy on routes, on the body's route tasks."""
-    body = TRAIN_CONFIG[domain].get("body")
-    if body is None:
-        return evaluate_expert(domain, n_episodes, expert=load_expert(path, domain, DEMO_NOISE_STD),
-                               seed_base=seed_base)
     from xdio_bench.tasks import get_domain
 
+    body = TRAIN_CONFIG[domain].get("body")
+    if body is None:  # a body's own policy: on the tasks without a waypoint, which it was trained for
+        arcs = [t for t, kw in get_domain(domain).tasks.items() if kw.get("via") is None]
+        return evaluate_expert(domain, n_episodes, tasks=arcs, expert=load_expert(path, domain, DEMO_NOISE_STD),
+                               seed_base=seed_base)
     routes = [t for t, kw in get_domain(body).tasks.items() if kw.get("via") is not None]
     expert = load_expert(weights_path(body), body, DEMO_NOISE_STD, route_path=path)
     return evaluate_expert(body, n_episodes, tasks=routes, expert=expert, seed_base=seed_base)
