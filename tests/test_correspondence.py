@@ -275,9 +275,9 @@ def test_diagnose_refuses_a_malformed_profile_to_resume_naming_it(tmp_path, body
 
 
 def test_the_shipped_board_says_which_tasks_test_correspondence():
-    """The headroom rule on the shipped entries: the camera tasks and M-R2R test correspondence;
-    the paper's V-R2R, V-R2W and D-R2R do not (a shift, the identity solve them), nor do the legs
-    (no state map, not even the privileged ceiling, gets near 0.3)."""
+    """The headroom rule on the shipped entries: the camera tasks, M-R2R and the v1 legs test
+    correspondence; the paper's V-R2R, V-R2W and D-R2R do not (a shift, the identity solve them),
+    nor do the v0 legs (no state map, not even the privileged ceiling, gets near 0.3)."""
     from pathlib import Path
 
     from xdio_bench.leaderboard.board import collect, headroom
@@ -285,10 +285,13 @@ def test_the_shipped_board_says_which_tasks_test_correspondence():
     room = headroom(collect(Path(__file__).parent.parent / "leaderboard"))
     verdict = {task.split("/")[1].removesuffix("-v0"): row["tests_correspondence"] for task, row in room.items()}
     assert verdict == {"D-R2R": False, "V-R2R": False, "V-R2W": False, "VC-R2R": True, "VC-R2W": True,
-                       "M-R2R": True, "M-A2A": False, "M-A2C": False}
+                       "M-R2R": True, "M-A2A": False, "M-A2C": False, "M-A2A-v1": True, "M-A2C-v1": True}
     assert all(room[t]["ceiling_from"] == "ground-truth" for t in room)
     assert room["xDIO/VC-R2R-v0"]["best_no_learning"] == "random policy"  # identity, moment-matching: n/a
     assert room["xDIO/M-A2A-v0"]["ceiling"] < 0.3 and room["xDIO/M-A2C-v0"]["ceiling"] < 0.3
+    assert room["xDIO/M-A2A-v1"]["ceiling"] >= 0.8 and room["xDIO/M-A2C-v1"]["ceiling"] >= 0.8
+    assert room["xDIO/M-A2C-v1"]["best_no_learning"] == "proxy-replay"  # the cheetah's forward runs
+    assert sum(row["tests_correspondence"] for row in room.values()) == 5
 
 
 @pytest.mark.slow

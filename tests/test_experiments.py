@@ -57,8 +57,9 @@ def test_the_paper_suite_names_every_shipped_entry_with_its_method_and_settings(
 def test_method_replaces_a_suites_methods_and_leaves_out_its_reference_groups():
     units = expand(load_suite("table1"), methods=["my_pkg.mod:Mine"])
     assert {u.method for u in units} == {"my_pkg.mod:Mine"} and {u.entry for u in units} == {"my_pkg.mod.Mine"}
-    assert {u.task for u in units} == {"V-R2R", "V-R2W", "VC-R2R", "VC-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C"}
-    assert len(units) == 80  # 8 tasks x 10 seeds, once each though three groups name the arms
+    assert {u.task for u in units} == {"V-R2R", "V-R2W", "VC-R2R", "VC-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C",
+                                       "M-A2A-v1", "M-A2C-v1"}
+    assert len(units) == 100  # 10 tasks x 10 seeds, once each though several groups name a task
     figures = expand(load_suite("figures"), methods=["mine"], tasks=["M-R2R"], seeds=[0])
     assert sorted(u.entry for u in figures) == ["mine-k20", "mine-k5", "mine-m1", "mine-m2", "mine-m3"]
 

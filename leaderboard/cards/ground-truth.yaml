@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/evaluation/ceilings.py
-commit: 28d86155a6c975e62bab93cc4723dc5b5837fefb
+commit: 614f22676d6d1b6d5717658d4e66ae5ed2cef957
 licence: MIT
 data:
 - privileged-physics
@@ -14,5 +14,6 @@ description: 'Ceiling: the best state map known for each task, privileged (shown
   ranked). The arm tasks whose two domains are one arm (V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R): the
   exact kinematic map read off both domains'' physics. M-R2R: the fingertip-preserving map (forward
   kinematics of the 3-link arm, inverse kinematics of the 2-link one, on the elbow side of the
-  agent''s proxy demos; velocities through the damped Jacobian). The legs (M-A2A, M-A2C): an MLP
-  fitted on hidden time-aligned pairs of every inference task (docs/headroom.md).'
+  agent''s proxy demos; velocities through the damped Jacobian). The v0 legs (M-A2A, M-A2C): an MLP
+  fitted on hidden time-aligned pairs of every inference task; the v1 legs: each expert demo''s
+  states looked up in a rank-paired hidden agent demo of the same task (docs/headroom.md).'

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 94af28940b927c4e16a7922823a2810cc2bed63a
+commit: 614f22676d6d1b6d5717658d4e66ae5ed2cef957
 licence: MIT
 data:
 - proxy-tasks

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: add966b7a3e78b5949aaed86f726c7b6344180ee
+commit: 614f22676d6d1b6d5717658d4e66ae5ed2cef957-dirty
 licence: MIT
 data:
 - proxy-tasks

@@ -304,7 +304,8 @@ def render_markdown(board: Board) -> str:
         lines += ["", f"Headroom (mean scores), the board's one rule of what it ranks: a task tests "
                   f"correspondence learning where its ceiling beats the best learning-free map by ≥ "
                   f"{HEADROOM_MARGIN}. Ceiling: `{CEILING_REFERENCE}` (the best state map known, privileged: "
-                  "the exact map on the arms, a regression on hidden time-aligned pairs on the legs); "
+                  "the exact map on the arms, a regression on hidden time-aligned pairs on the v0 legs, a lookup into "
+                  "hidden agent demos on the v1 legs); "
                   "without one, self-demo only bounds it and the verdict stays open.", "",
                   "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
                   "|---|---|---|---|---|---|---|"]

@@ -91,10 +91,14 @@ def task_figure(board: Board, task: str) -> bytes | None:
 
 
 def comparable(board: Board) -> tuple[list[str], dict[str, Entry]]:
-    """The tasks the headroom rule says test correspondence learning, and the ranked-table
+    """The tasks the headroom rule says test correspondence learning, less those that fewer than
+    half as many ranked-table entries have runs on as the best-covered one (a new task version
+    that only the references have been run on would leave those alone to compare), and the
     entries with runs on every one of them: what the aggregate figures compare."""
     verdicts = board.verdicts()
-    tasks = [t for t in task_ids() if verdicts.get(t)]
+    covered = {t: sum(t in e.per_seed for e in board.main.values()) for t in task_ids() if verdicts.get(t)}
+    most = max(covered.values(), default=0)
+    tasks = [t for t, n in covered.items() if n and 2 * n >= most]
     entries = {n: e for n, e in board.main.items() if tasks and all(t in e.per_seed for t in tasks)}
     return tasks, entries
 
@@ -262,7 +266,8 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     agg_tasks, agg_entries = comparable(board)
     for name, svg, caption in (
             ("profile", profile_figure(agg_tasks, agg_entries),
-             "Performance profiles over the tasks that test correspondence learning"),
+             "Performance profiles over the tasks that test correspondence learning and have entries: "
+             + ", ".join(short(t) for t in agg_tasks)),
             ("improvement", improvement_figure(agg_tasks, agg_entries),
              "Probability of improvement P(row > column) over the same tasks"),
             ("score-vs-K", sweep_figure(board, "num_demos", 200, "inference demos K"),

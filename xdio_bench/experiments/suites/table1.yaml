@@ -1,7 +1,7 @@
 # Table 1 (docs/specification.md §6): every entry on every task it was run on, 10 seeds; the self-demo upper bound
 # comes from the upper-bound suite.
 name: table1
-description: "Table 1: references on the arms, the paper's baselines on all eight tasks, shared-parts on M-A2A, self-demo, the ground-truth ceiling"
+description: "Table 1: references on the arms, the paper's baselines on all eight v0 tasks, shared-parts on M-A2A, the v1 legs' learning-free references, self-demo, the ground-truth ceiling"
 include: [upper-bound]
 groups:
   - description: no-learning references on the reacher tasks
@@ -14,5 +14,9 @@ groups:
     seeds: 10
   - description: copy the dimensions both bodies name alike (only the two ants share names)
     methods: [shared-parts]
-    tasks: [M-A2A]
+    tasks: [M-A2A, M-A2A-v1]
+    seeds: 10
+  - description: the learning-free references of the v1 legged tasks (docs/headroom.md)
+    methods: [random, proxy-replay]
+    tasks: [M-A2A-v1, M-A2C-v1]
     seeds: 10

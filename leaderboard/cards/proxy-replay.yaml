@@ -1,0 +1,16 @@
+# Method card of the leaderboard entry proxy-replay (leaderboard/SCHEMA.md)
+name: proxy-replay
+method: proxy-replay
+version: 0.1.0
+authors:
+- xdio_bench maintainers
+code_url: repo:xdio_bench/references.py
+commit: 614f22676d6d1b6d5717658d4e66ae5ed2cef957
+licence: MIT
+data:
+- proxy-tasks
+- expert-inference-states
+description: 'No-learning reference of the legged tasks: hand BCO the agent''s own proxy demos,
+  turned by the arena''s rotational symmetry onto each expert demo''s start and stretched to its
+  length. It solves a task whose inference behaviours are rigid images of proxy ones (the v0 legs)
+  and must stay far below the ceiling where a task tests correspondence (docs/headroom.md).'
