@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 614f22676d6d1b6d5717658d4e66ae5ed2cef957-dirty
+commit: 93847777613f1a722525a443930c45f9ec1eb628
 licence: MIT
 data:
 - proxy-tasks
