@@ -320,13 +320,13 @@ def test_pace_ratio_is_the_agents_proxy_length_over_the_experts():
         pace_ratio({"proxy-0": []}, {"proxy-1": []})
 
 
-def test_match_pace_is_recorded_only_where_a_task_sets_it():
+def test_match_pace_is_recorded_only_where_it_is_on():
     from xdio_bench.evaluation.bco import task_config
     from xdio_bench.tasks import get_task
 
-    assert task_config(get_task("M-A2A-v1")).match_pace
-    assert "match_pace" not in task_config(get_task("M-A2A")).to_dict()  # v0 results read as before
-    assert task_config(get_task("M-A2A-v1")).to_dict()["match_pace"] is True
+    assert not task_config(get_task("M-A2A-v1")).match_pace  # no task turns it on (docs/headroom.md)
+    assert "match_pace" not in task_config(get_task("M-A2A")).to_dict()  # older results read as before
+    assert task_config(get_task("M-A2A-v1"), match_pace=True).to_dict()["match_pace"] is True
 
 
 def test_the_imitation_step_walks_mapped_demos_at_the_agents_pace():
@@ -350,7 +350,7 @@ def test_the_imitation_step_walks_mapped_demos_at_the_agents_pace():
     try:
         zeros = lambda s: np.zeros((len(s), problem.agent_structure.body_dim))  # noqa: E731
         with pytest.raises(Seen):
-            next(protocol.imitate(task, problem, hidden, zeros, "zeros", 0, task_config(task), None))
+            next(protocol.imitate(task, problem, hidden, zeros, "zeros", 0, task_config(task, match_pace=True), None))
     finally:
         protocol.bco = original
     ratio = pace_ratio(problem.expert_proxy, problem.agent_proxy)
@@ -392,7 +392,7 @@ def test_a_paced_run_scores_and_measures_its_map_state_for_state():
     from xdio_bench.tasks import get_task
 
     task = get_task("M-A2A-v1")
-    tiny = task_config(task, exploration_steps=400, inverse_steps=5, policy_steps=5, eval_episodes=1)
+    tiny = task_config(task, exploration_steps=400, inverse_steps=5, policy_steps=5, eval_episodes=1, match_pace=True)
     result = run(resolve_method("ground-truth"), task, 0, num_demos=2, config=tiny)
     assert result.status == "ok", result.error
     assert result.map_error is not None and result.map_error < 1.0  # torso on torso, before pacing

@@ -45,7 +45,7 @@ def test_tasks_table():
     v1 = TASKS["M-A2A-v1"]
     assert (v1.env_id, v1.expert, v1.agent, v1.proxy) == ("xDIO/M-A2A-v1", "Ant6", "Ant4", a2a.proxy)
     assert list(v1.inference.values()) == sorted(detours, key=lambda t: int(t.split("-")[1]))
-    assert dict(v1.bco) == {"match_pace": True} and not a2a.bco
+    assert not v1.bco and not a2a.bco  # plain BCO: pace matching measured not to help (docs/headroom.md)
 
 
 @pytest.mark.parametrize("domain", LOCO_DOMAINS)

@@ -225,10 +225,10 @@ TASKS: dict[str, CrossDomainTask] = {
         CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _ARCS,
                         "morphology: 4-legged ant -> planar half-cheetah"),
         # v1: the same bodies and proxy arcs, inference tasks no proxy task is a symmetric image
-        # of, and an imitation step that walks the mapped demos at the agent's own pace
+        # of; plain BCO (walking the mapped demos at the agent's pace, BCOConfig.match_pace, was
+        # measured not to raise the ceiling here: docs/headroom.md)
         CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _DETOURS,
-                        "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1,
-                        bco=(("match_pace", True),)),
+                        "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1),
         # v1: overshoot the goal and come back; no pace matching: on the overshoot the two experts
         # take about as many steps (Ant4 105, HalfCheetah's route policy 93), while the proxy
         # arcs' ratio (1.5) is the v0 cheetah policy's, which drives no route
