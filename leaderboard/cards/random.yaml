@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 614f22676d6d1b6d5717658d4e66ae5ed2cef957
+commit: 965b71dd3d3cade93523e8c5435486b8bfc22ea6
 licence: MIT
 data:
 - proxy-tasks

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 93847777613f1a722525a443930c45f9ec1eb628
+commit: 965b71dd3d3cade93523e8c5435486b8bfc22ea6
 licence: MIT
 data:
 - proxy-tasks
