@@ -45,7 +45,10 @@ def test_tasks_table():
     v1 = TASKS["M-A2A-v1"]
     assert (v1.env_id, v1.expert, v1.agent, v1.proxy) == ("xDIO/M-A2A-v1", "Ant6", "Ant4", a2a.proxy)
     assert list(v1.inference.values()) == sorted(detours, key=lambda t: int(t.split("-")[1]))
-    assert not v1.bco and not a2a.bco  # plain BCO: pace matching measured not to help (docs/headroom.md)
+    from xdio_bench.evaluation.bco import default_config, task_config
+
+    # plain BCO: pace matching measured not to help (docs/headroom.md)
+    assert task_config(v1) == task_config(a2a) == default_config("locomotion") and not task_config(v1).match_pace
 
 
 @pytest.mark.parametrize("domain", LOCO_DOMAINS)
@@ -711,7 +714,10 @@ def test_m_a2c_v1_overshoots_the_goal_and_comes_back():
     v1 = TASKS["M-A2C-v1"]
     assert (v1.env_id, v1.expert, v1.agent) == ("xDIO/M-A2C-v1", "Ant4", "HalfCheetah")
     assert list(v1.inference.values()) == ["overshoot-45", "overshoot-135", "overshoot-225", "overshoot-315"]
-    assert not v1.bco  # both experts take about as many steps on the overshoot: no pace matching
+    from xdio_bench.evaluation.bco import default_config, task_config
+
+    # both experts take about as many steps on the overshoot: plain BCO, no pace matching
+    assert task_config(v1) == default_config("locomotion") and not task_config(v1).match_pace
     ant, cheetah = v1.make("expert").unwrapped, v1.make("agent").unwrapped
     np.testing.assert_allclose(ant.via, -2.5 * np.array([math.cos(math.radians(45)), math.sin(math.radians(45))]))
     np.testing.assert_array_equal(cheetah.via, [2.5])  # past the goal along its track

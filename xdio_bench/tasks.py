@@ -33,18 +33,10 @@ class Domain:
     tasks: Mapping[str, Mapping[str, Any]]
     description: str
     version: int = 0
-    # Settings of the imitation step that differ from the agent family's (BCOConfig fields),
-    # the same for every method on this task: e.g. the v1 legged tasks' ``match_pace``.
-    bco: tuple[tuple[str, Any], ...] = ()
 
     @property
     def env_id(self) -> str:
         return f"{NAMESPACE}/{self.name}-v{self.version}"
-
-    @property
-    def key(self) -> str:
-        """The short name commands take: ``M-A2A`` for version 0, ``M-A2A-v1`` after it."""
-        return self.name if self.version == 0 else f"{self.name}-v{self.version}"
 
     def make(self, task: str | None = None, **overrides: Any) -> gymnasium.Env:
         """Build the unwrapped env of this domain on ``task`` (default: its first task)."""
@@ -69,9 +61,6 @@ class CrossDomainTask:
     inference: Mapping[str, str]  # split name -> domain task
     description: str
     version: int = 0
-    # Settings of the imitation step that differ from the agent family's (BCOConfig fields),
-    # the same for every method on this task: e.g. the v1 legged tasks' ``match_pace``.
-    bco: tuple[tuple[str, Any], ...] = ()
 
     @property
     def env_id(self) -> str:
@@ -229,9 +218,8 @@ TASKS: dict[str, CrossDomainTask] = {
         # measured not to raise the ceiling here: docs/headroom.md)
         CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _DETOURS,
                         "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1),
-        # v1: overshoot the goal and come back; no pace matching: on the overshoot the two experts
-        # take about as many steps (Ant4 105, HalfCheetah's route policy 93), while the proxy
-        # arcs' ratio (1.5) is the v0 cheetah policy's, which drives no route
+        # v1: overshoot the goal and come back; plain BCO: on the overshoots the two experts take
+        # about as many steps (Ant4 103-106, HalfCheetah's route policy 102-105)
         CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _OVERSHOOTS,
                         "morphology: 4-legged ant -> planar half-cheetah, overshoot the goal and come back",
                         version=1),

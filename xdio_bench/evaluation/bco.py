@@ -44,8 +44,8 @@ class BCOConfig:
     alpha_steps: int = 10_000        # policy steps collected per round
     alpha_noise: float = 0.1         # action noise while collecting them
     # Walk mapped demos at the agent's pace: resample them in time by the ratio of the two
-    # domains' proxy demo lengths before BC (docs/protocol.md, "Pace"). A per-state map keeps the
-    # expert's time course, and a slower body cannot follow a faster one's: the v1 legged tasks.
+    # domains' proxy demo lengths before BC (docs/protocol.md, "Pace"). An option no task turns
+    # on: measured on M-A2A-v1, it did not raise the ceiling.
     match_pace: bool = False
 
     def to_dict(self) -> dict[str, Any]:
@@ -61,9 +61,9 @@ def default_config(family: str) -> BCOConfig:
 
 
 def task_config(task: Any, **settings: Any) -> BCOConfig:
-    """The protocol's BCO settings on ``task``: its agent family's, then the task's own
-    (``task.bco``), then ``settings`` (BCO(α), a run's overrides)."""
-    return replace(default_config(task.domain("agent").family), **{**dict(task.bco), **settings})
+    """The protocol's BCO settings on ``task``: its agent family's, then ``settings`` (BCO(α),
+    a run's overrides)."""
+    return replace(default_config(task.domain("agent").family), **settings)
 
 
 class MLP(nn.Module):
