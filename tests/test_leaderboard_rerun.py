@@ -28,6 +28,10 @@ def test_sampling_is_seeded_and_printed():
     assert sample_runs(entry, 3, seed=7) == sample_runs(entry, 3, seed=7)
     assert sample_runs(entry, 3, seed=7) != sample_runs(entry, 3, seed=8)
     assert all(t == "xDIO/V-R2W-v0" for t, _ in sample_runs(entry, 4, task="V-R2W"))
+    legs = load_entry(ROOT, "ground-truth")  # a task's key names one version: M-A2A is v0, M-A2A-v1 v1
+    assert {t for t, _ in sample_runs(legs, 20, task="M-A2A")} == {"xDIO/M-A2A-v0"}
+    assert {t for t, _ in sample_runs(legs, 20, task="M-A2A-v1")} == {"xDIO/M-A2A-v1"}
+    assert {t for t, _ in sample_runs(legs, 20, task="xDIO/M-A2A-v1")} == {"xDIO/M-A2A-v1"}
 
 
 def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tmp_path):

@@ -41,8 +41,11 @@ class RerunOutcome:
 def sample_runs(entry: Entry, k: int, seed: int = 0, task: str | None = None) -> list[tuple[str, int]]:
     """K distinct finished (task, seed) runs of ``entry``, drawn with ``seed`` (printed, so anyone
     can redraw the same sample)."""
+    from xdio_bench.tasks import get_task
+
+    wanted = None if task is None else get_task(task).env_id  # M-A2A is v0, M-A2A-v1 v1
     runs = sorted((r["task"], r["seed"]) for r in entry.results["runs"] if r["status"] == "ok"
-                  and (task is None or task in (r["task"], r["task"].split("/")[1].rsplit("-v", 1)[0])))
+                  and (wanted is None or r["task"] == wanted))
     if not runs:
         raise ValueError(f"entry {entry.name!r} has no finished run" + (f" on {task}" if task else ""))
     k = min(k, len(runs))
