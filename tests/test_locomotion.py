@@ -399,6 +399,30 @@ def _shipped_weights(domain):
     return path
 
 
+def test_the_cheetahs_route_weights_are_checked_like_its_own(tmp_path, monkeypatch):
+    """A flipped byte in, or a sidecar without the sha256 of, weights/HalfCheetah-routes is an
+    error naming the file: it would otherwise drive the overshoots as another policy."""
+    from xdio_bench.experts import locomotion
+
+    for name in ("HalfCheetah", "HalfCheetah-routes"):
+        src = _shipped_weights(name)
+        shutil.copy(src, tmp_path / src.name)
+        shutil.copy(src.with_suffix(".json"), tmp_path / src.with_suffix(".json").name)
+    monkeypatch.setattr(locomotion, "WEIGHTS_DIR", tmp_path)
+    assert locomotion.get_locomotion_expert("HalfCheetah").route_net is not None  # the intact copies load
+    route = tmp_path / "HalfCheetah-routes.safetensors"
+    payload = bytearray(route.read_bytes())
+    payload[len(payload) - 100] ^= 0x01
+    route.write_bytes(bytes(payload))
+    with pytest.raises(ValueError, match=r"HalfCheetah-routes\.safetensors: sha256 does not match"):
+        locomotion.get_locomotion_expert("HalfCheetah")
+    meta = read_json(route.with_suffix(".json"))
+    del meta["sha256"]
+    route.with_suffix(".json").write_text(json.dumps(meta))
+    with pytest.raises(ValueError, match="HalfCheetah-routes.json records no sha256"):
+        locomotion.get_locomotion_expert("HalfCheetah")
+
+
 @pytest.mark.parametrize("domain", LOCO_DOMAINS)
 def test_expert_weights_are_plain_tensors_and_act(domain):
     from safetensors import safe_open

@@ -37,8 +37,7 @@ def features(env: Any) -> np.ndarray:
         return ant_features(env.data, env.target)  # the goal, or the waypoint until it is passed
     if isinstance(env, HalfCheetahEnv):
         data = env.data
-        to_go = -data.qpos[0] if env.via is None else env.target[0] - data.qpos[0]
-        ahead = float(np.clip(to_go, -2.0, 7.0))
+        ahead = float(np.clip(env.target[0] - data.qpos[0], -2.0, 7.0))  # the goal is rootx = 0
         return np.concatenate([data.qpos[1:], data.qvel, [ahead]])
     raise TypeError(f"no expert features for {type(env).__name__}")
 
@@ -185,7 +184,7 @@ class SafetyFilter:
 # The domains whose expert is its PPO policy behind a :class:`SafetyFilter`. Ant4 and HalfCheetah
 # meet docs/specification.md §4's bar without one on the arcs, and their datasets stay as they were built.
 SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant6": SafetyFilter()}
-# ... and on a route with a waypoint (the v1 detours) only: Ant4 flips over in up to 8 % of the
+# ... and on a route with a waypoint (the v1 detours and overshoots) only: Ant4 flips over in up to 8 % of the
 # detours, turning at the waypoint (detour-45 without noise: 92 % success alone, 98 % behind
 # Ant6's filter, yet 93 % on detour-225 with noise); looking 20 steps ahead instead of 12 it
 # meets the bar on every detour, 97-99 % (docs/experts_locomotion.md). It never acts where the
@@ -237,7 +236,7 @@ class LocomotionExpert:
 
             if self._scratch is None or self._scratch[0] is not env.model:
                 self._scratch = (env.model, mujoco.MjData(env.model))
-            action = safety(env, action, self.net, self._scratch[1])
+            action = safety(env, action, net, self._scratch[1])  # it looks ahead with the acting policy
         if self.noise_std > 0:
             if rng is None:
                 raise ValueError("a noisy expert needs an rng")
@@ -256,14 +255,21 @@ def load_expert(path: Path, domain: str, noise_std: float = 0.0, safety: bool = 
                             route_meta.get("sha256", ""))
 
 
-def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety: bool = True) -> LocomotionExpert:
-    """The shipped expert of ``domain`` (``xdio_bench/experts/weights/<domain>.safetensors``)."""
-    path = weights_path(domain)
+def shipped_weights(name: str) -> Path:
+    """``weights/<name>.safetensors``, present and with the sha256 its sidecar must record (which
+    :func:`load_policy` then checks)."""
+    path = weights_path(name)
     if not path.exists():
-        raise FileNotFoundError(f"{path}: no weights for {domain} (train them with "
-                                f"`xdio-bench experts train {domain}`)")
+        raise FileNotFoundError(f"{path}: no weights for {name} (train them with "
+                                f"`xdio-bench experts train {name}`)")
     if "sha256" not in read_json(path.with_suffix(".json")):
         raise ValueError(f"{path}: its sidecar {path.with_suffix('.json').name} records no sha256")
+    return path
+
+
+def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety: bool = True) -> LocomotionExpert:
+    """The shipped expert of ``domain`` (``xdio_bench/experts/weights/<domain>.safetensors``, and
+    its route policy's where it has one)."""
     route = ROUTE_POLICIES.get(domain)
-    route_path = weights_path(route) if route is not None and weights_path(route).exists() else None
-    return load_expert(path, domain, noise_std, safety, route_path)
+    route_path = shipped_weights(route) if route is not None and weights_path(route).exists() else None
+    return load_expert(shipped_weights(domain), domain, noise_std, safety, route_path)

@@ -39,6 +39,7 @@ from xdio_bench.experts.locomotion import (
     PolicyNet,
     features,
     load_expert,
+    shipped_weights,
     weights_path,
 )
 from xdio_bench.seeding import EXPERT_EVALUATION_SEED, EXPERT_SELECTION_SEED, EXPERT_TRAINING_STRIDE
@@ -254,7 +255,7 @@ def _evaluate_candidate(path: Path, domain: str, n_episodes: int, seed_base: int
         return evaluate_expert(domain, n_episodes, tasks=arcs, expert=load_expert(path, domain, DEMO_NOISE_STD),
                                seed_base=seed_base)
     routes = [t for t, kw in get_domain(body).tasks.items() if kw.get("via") is not None]
-    expert = load_expert(weights_path(body), body, DEMO_NOISE_STD, route_path=path)
+    expert = load_expert(shipped_weights(body), body, DEMO_NOISE_STD, route_path=path)
     return evaluate_expert(body, n_episodes, tasks=routes, expert=expert, seed_base=seed_base)
 
 
