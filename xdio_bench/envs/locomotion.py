@@ -66,7 +66,8 @@ class LocomotionEnv(XDIOMujocoEnv):
         # (2.5, 60) lies 2.5 m from the goal, 60 degrees round from the start's direction.
         self.via_polar = None if via is None else (float(via[0]), float(via[1]))
         self.via_tolerance = float(via_tolerance)
-        self._leg = 0  # 0: on the way to the waypoint; 1: on to the goal (always 1 without one)
+        self.via = None if self.via_polar is None else self._via_point(*self.via_polar)
+        self._leg = 0 if self.via is not None else 1  # 0: on the way to the waypoint; 1: on to the goal
         self.goal_radius = float(goal_radius)
         self.success_reward = float(success_reward)
         self.step_reward = float(step_reward)
@@ -78,8 +79,6 @@ class LocomotionEnv(XDIOMujocoEnv):
         self._reset_options: dict[str, Any] = {}
         super().__init__(xml_file, frame_skip, max_episode_steps, model_edit=model_edit, **kwargs)
         self.model.body("goal_marker").pos[:2] = self.goal  # cosmetic: the mocap marker
-        self.via = None if self.via_polar is None else self._via_point(*self.via_polar)
-        self._leg = 0 if self.via is not None else 1
 
     # -- what every body measures -----------------------------------------------------------
     def torso_xy(self) -> np.ndarray:
