@@ -29,10 +29,10 @@ import numpy as np
 
 from xdio_bench.envs.base import StateStructure
 from xdio_bench.evaluation.bco import BCOConfig, bco, evaluate_policy, task_config
-from xdio_bench.pace import retime
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.evaluation.protocol import inverse_model_for
 from xdio_bench.evaluation.scoring import normalised_score
+from xdio_bench.pace import retime
 from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_TOLERANCE_NOISE, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 

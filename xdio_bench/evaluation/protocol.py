@@ -21,16 +21,16 @@ from xdio_bench.evaluation.bco import (
     Policy,
     Transitions,
     bco,
-    task_config,
     evaluate_policy,
     explore,
     fit_inverse_model,
+    task_config,
 )
-from xdio_bench.pace import pace_ratio, retime
 from xdio_bench.evaluation.problem import HiddenData, build_problem
 from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.families import FAMILIES
 from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
+from xdio_bench.pace import pace_ratio, retime
 from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 

@@ -14,7 +14,7 @@ import itertools
 import json
 import os
 import sys
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from typing import Any, Callable
 
 from xdio_bench.experiments.store import RunStore, StoredRun
