@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -130,6 +130,21 @@ def lookup_map(keys: Sequence[np.ndarray], values: Sequence[np.ndarray]) -> Stat
     return lambda body_states: table.predict(np.asarray(body_states, dtype=np.float64))
 
 
+def replay_map(problem: AlignmentProblem,
+               agent_demo_for: Callable[[str, int, np.ndarray], np.ndarray]) -> StateMap:
+    """The lookup map (:func:`lookup_map`) that hands BCO, for expert inference demo i of each
+    split, the agent demo ``agent_demo_for(split, i, demo)`` (full states) stretched to the
+    expert demo's length: a state map keeps the expert's time course."""
+    e, a = problem.expert_structure, problem.agent_structure
+    keys, values = [], []
+    for split, demos in problem.expert_inference.items():
+        for i, demo in enumerate(demos):
+            agent = np.asarray(agent_demo_for(split, i, demo), dtype=np.float64)
+            keys.append(np.asarray(demo[:, e.body], dtype=np.float64))
+            values.append(retime(agent, (len(demo) - 1) / (len(agent) - 1), a)[:, a.body])
+    return lookup_map(keys, values)
+
+
 def start_bearing(state: np.ndarray, structure: StateStructure) -> float | None:
     """The bearing (rad) of the torso from the goal in a full ``state``; None for a body whose
     state has no torso position in the plane (an arm, the cheetah's track coordinate)."""
@@ -164,15 +179,14 @@ class ProxyReplay:
         env = task.domain("agent").make().unwrapped
         e, a = problem.expert_structure, problem.agent_structure
         pooled = [np.asarray(d, dtype=np.float64) for split in problem.agent_proxy for d in problem.agent_proxy[split]]
-        keys, values = [], []
-        for demos in problem.expert_inference.values():
-            for i, demo in enumerate(demos):
-                replay = pooled[i % len(pooled)]
-                expert_bearing, agent_bearing = start_bearing(demo[0], e), start_bearing(replay[0], a)
-                if expert_bearing is not None and agent_bearing is not None:
-                    replay = env.rotate_states(replay, expert_bearing - agent_bearing)
-                replay = retime(replay, (len(demo) - 1) / (len(replay) - 1), a)
-                keys.append(np.asarray(demo[:, e.body], dtype=np.float64))
-                values.append(replay[:, a.body])
+
+        def turned_proxy_demo(split: str, i: int, demo: np.ndarray) -> np.ndarray:
+            replay = pooled[i % len(pooled)]
+            expert_bearing, agent_bearing = start_bearing(demo[0], e), start_bearing(replay[0], a)
+            if expert_bearing is None or agent_bearing is None:
+                return replay
+            return env.rotate_states(replay, expert_bearing - agent_bearing)
+
+        state_map = replay_map(problem, turned_proxy_demo)
         env.close()
-        return lookup_map(keys, values)
+        return state_map

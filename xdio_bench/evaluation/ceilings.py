@@ -13,8 +13,7 @@ import numpy as np
 from xdio_bench.data.store import load_trajectories
 from xdio_bench.evaluation.bco import fit_regression
 from xdio_bench.methods import AlignmentProblem, MethodError, StateMap
-from xdio_bench.pace import retime
-from xdio_bench.references import lookup_map
+from xdio_bench.references import replay_map
 from xdio_bench.seeding import SALT_GROUND_TRUTH_FIT, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
@@ -175,15 +174,11 @@ def time_aligned_lookup(task: CrossDomainTask, problem: AlignmentProblem) -> Sta
     every pair stretches by about the same factor: pairing demo i with demo i mixes tempos
     (docs/headroom.md measures what that costs). Privileged: no method sees the agent's inference
     data."""
-    e, a = problem.expert_structure, problem.agent_structure
-    keys, values = [], []
+    pairs: dict[str, list[np.ndarray]] = {}
     for split, demos in problem.expert_inference.items():
         hidden = load_trajectories(task.agent, task.domain_task(split)).states
         by_length = sorted(range(len(hidden)), key=lambda j: (len(hidden[j]), j))
         rank = np.argsort(np.argsort([len(d) for d in demos], kind="stable"), kind="stable")
-        for i, demo in enumerate(demos):
-            quantile = rank[i] / max(len(demos) - 1, 1)
-            agent = np.asarray(hidden[by_length[int(round(quantile * (len(hidden) - 1)))]], dtype=np.float64)
-            keys.append(np.asarray(demo[:, e.body], dtype=np.float64))
-            values.append(retime(agent, (len(demo) - 1) / (len(agent) - 1), a)[:, a.body])
-    return lookup_map(keys, values)
+        quantiles = rank / max(len(demos) - 1, 1)
+        pairs[split] = [hidden[by_length[int(round(q * (len(hidden) - 1)))]] for q in quantiles]
+    return replay_map(problem, lambda split, i, demo: pairs[split][i])
