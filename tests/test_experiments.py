@@ -245,6 +245,20 @@ def test_report_rebuilds_docs_results_md_byte_for_byte_from_the_shipped_entries(
     assert results_doc(entries, ROOT / "docs") == (ROOT / "docs" / "results.md").read_text()
 
 
+def test_report_puts_the_v1_tasks_in_their_own_tables_with_the_papers_v0_number_beside():
+    """A v1 task's column reads the entry's v1 row (never its v0 one); the paper never ran v1,
+    so its row under a method is labelled as the number of the v0 task of that name."""
+    from xdio_bench.experiments.report import results_tables
+
+    row = {"mean": 0.5, "std": 0.1, "n_seeds": 2, "success_rate": 0.25, "progress": 0.75, "iqm": 0.5,
+           "iqm_ci_low": 0.4, "iqm_ci_high": 0.6, "map_error": None, "fit_seconds": 1.0}
+    entries = {"xdio": {"summary": {"xDIO/M-A2A-v1": row, "xDIO/M-A2A-v0": {**row, "mean": 0.01}}, "runs": []}}
+    v1 = results_tables(entries).split("### v1 legged tasks")[1:]
+    assert len(v1) == 3
+    assert "| xdio | 0.500 ± 0.100 (n=2) | — |" in v1[0] and "| xdio (paper, on v0) | 0.78 | 1.00 |" in v1[0]
+    assert "| xdio | 25% | — |" in v1[1] and "| xdio | 75% | — |" in v1[2]
+
+
 def test_report_paired_compares_two_entries_seed_by_seed():
     result = runner.invoke(app, ["report", "paired", "xdio", "cyclegan", "--task", "M-R2R", "--board", str(BOARD)])
     assert result.exit_code == 0, result.output

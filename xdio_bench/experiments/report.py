@@ -15,6 +15,9 @@ from typing import Any, Optional
 import numpy as np
 
 TASKS = ["V-R2R", "V-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C"]
+# The legged tasks a correct map can solve (docs/headroom.md, "v1"); the paper never ran them.
+V1_TASKS = ["M-A2A-v1", "M-A2C-v1"]
+V1_ENTRIES = ["ground-truth", "self-demo", "proxy-replay", "shared-parts", "random", "xdio", "cca", "if", "cyclegan"]
 # docs/specification.md §6: the paper's Table 1 (normalised by expert).
 PAPER = {
     "xdio": [0.95, 0.93, 0.99, 0.96, 0.78, 1.00],
@@ -59,9 +62,11 @@ def _entry(entries: Entries, name: str) -> Optional[dict[str, Any]]:
 
 
 def cell(entry: Optional[dict[str, Any]], task: str, what: str = "score") -> str:
+    from xdio_bench.tasks import get_task
+
     if entry is None:
         return "—"
-    row = entry["summary"].get(f"xDIO/{task}-v0")
+    row = entry["summary"].get(get_task(task).env_id)
     if row is None:
         return "—"
     if "mean" not in row:
@@ -72,6 +77,8 @@ def cell(entry: Optional[dict[str, Any]], task: str, what: str = "score") -> str
         return f"{row['iqm']:.3f} [{row['iqm_ci_low']:.3f}, {row['iqm_ci_high']:.3f}]"
     if what == "success":
         return f"{row['success_rate']:.0%}"
+    if what == "progress":
+        return f"{row['progress']:.0%}" if row.get("progress") is not None else "—"
     if what == "map":
         return f"{100 * row['map_error']:.2f}" if row.get("map_error") is not None else "—"
     if what == "fit":
@@ -79,12 +86,17 @@ def cell(entry: Optional[dict[str, Any]], task: str, what: str = "score") -> str
     raise ValueError(what)
 
 
-def table(title: str, rows: list[tuple[str, Optional[dict[str, Any]]]], what: str, paper: bool = False) -> str:
-    out = [f"### {title}", "", "| entry | " + " | ".join(TASKS) + " |", "|---|" + "---|" * len(TASKS)]
+def table(title: str, rows: list[tuple[str, Optional[dict[str, Any]]]], what: str, paper: bool = False,
+          tasks: list[str] = TASKS) -> str:
+    """One table of docs/results.md: an entry a row, a task a column; ``paper`` adds the paper's
+    number under each of its methods (on a v1 task: its number on the v0 task of that name)."""
+    out = [f"### {title}", "", "| entry | " + " | ".join(tasks) + " |", "|---|" + "---|" * len(tasks)]
     for name, entry in rows:
-        out.append(f"| {name} | " + " | ".join(cell(entry, t, what) for t in TASKS) + " |")
+        out.append(f"| {name} | " + " | ".join(cell(entry, t, what) for t in tasks) + " |")
         if paper and name in PAPER:
-            out.append(f"| {name} (paper) | " + " | ".join(f"{v:.2f}" for v in PAPER[name]) + " |")
+            values = [PAPER[name][TASKS.index(t.split("-v")[0])] for t in tasks]
+            label = f"{name} (paper)" if tasks == TASKS else f"{name} (paper, on v0)"
+            out.append(f"| {label} | " + " | ".join(f"{v:.2f}" for v in values) + " |")
     return "\n".join(out) + "\n"
 
 
@@ -122,10 +134,14 @@ def settings_table(entries: Entries, task: str, methods: list[str]) -> str:
 
 def results_tables(entries: Entries) -> str:
     """The generated middle of docs/results.md (each table followed by a blank line)."""
+    from xdio_bench.tasks import get_task
+
     rows = [(n, _entry(entries, n)) for n in MAIN_ENTRIES]
     rows = [(n, e) for n, e in rows if e is not None]
     demos = [(f"self-demo K={k}", entries.get(f"self-demo-k{k}")) for k in (200, 20, 5)]
     demos = [d for d in demos if d[1]]
+    v1 = [(n, _entry(entries, n)) for n in V1_ENTRIES]
+    v1 = [(n, e) for n, e in v1 if e is not None and any(get_task(t).env_id in e["summary"] for t in V1_TASKS)]
     parts = [table("Normalised score, mean ± std over seeds", rows, "score", paper=True),
              table("IQM [95 % stratified bootstrap CI]", rows, "iqm"),
              table("Success rate", rows, "success"),
@@ -134,7 +150,11 @@ def results_tables(entries: Entries) -> str:
              sweep_times(entries),
              settings_table(entries, "M-R2R", ["self-demo", "xdio", "cca", "if"]),
              table("self-demo vs number of inference demos K", demos, "score"),
-             table("self-demo success vs K", demos, "success")]
+             table("self-demo success vs K", demos, "success"),
+             table("v1 legged tasks: normalised score, mean ± std over seeds", v1, "score", paper=True,
+                   tasks=V1_TASKS),
+             table("v1 legged tasks: success rate", v1, "success", tasks=V1_TASKS),
+             table("v1 legged tasks: fraction of the route closed", v1, "progress", tasks=V1_TASKS)]
     return "".join(p + "\n" for p in parts)
 
 
