@@ -186,10 +186,11 @@ class SafetyFilter:
 SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant6": SafetyFilter()}
 # ... and on a route with a waypoint (the v1 detours and overshoots) only: Ant4 flips over in up to 8 % of the
 # detours, turning at the waypoint (detour-45 without noise: 92 % success alone, 98 % behind
-# Ant6's filter, yet 93 % on detour-225 with noise); looking 20 steps ahead instead of 12 it
-# meets the bar on every detour, 97-99 % (docs/experts_locomotion.md). It never acts where the
-# env has no waypoint, so Ant4's v0 datasets are what they were.
-ROUTE_SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant4": SafetyFilter(horizon=20)}
+# Ant6's filter, yet 93 % on detour-225 with noise), and with a 20-step look-ahead still in up to
+# 8 % of the overshoots' 180° turn; looking 30 steps ahead it meets the bar on every route, 96-100 %
+# (docs/experts_locomotion.md). It never acts where the env has no waypoint, so Ant4's v0
+# datasets are what they were.
+ROUTE_SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant4": SafetyFilter(horizon=30)}
 # The domains whose expert drives routes with a policy of its own: the v0 HalfCheetah policy
 # only runs forward, and an overshoot (M-A2C-v1) asks it to run back. Its weights are
 # ``weights/<name>.safetensors``, trained by ``xdio-bench experts train HalfCheetah-routes``.
