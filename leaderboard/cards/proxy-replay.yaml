@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 965b71dd3d3cade93523e8c5435486b8bfc22ea6
+commit: 7ccfb17678e58fbd01faac1175fbb84f20f1d6c8
 licence: MIT
 data:
 - proxy-tasks

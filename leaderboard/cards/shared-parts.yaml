@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 965b71dd3d3cade93523e8c5435486b8bfc22ea6
+commit: b0229bf454b7b3ffce2bb59d8435ade41842c281
 licence: MIT
 data:
 - proxy-tasks
