@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cca.py
-commit: 0f41019918e9758bd96ab6baf8f4d93469f21cab
+commit: c554a5868634fb0b32446f94e863ce1882c32e1b
 licence: MIT
 data:
 - proxy-tasks

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/invariant_features.py
-commit: 01e0a4a223816e6496298dbe565a8ec0a0e7b0bc
+commit: c554a5868634fb0b32446f94e863ce1882c32e1b
 licence: MIT
 data:
 - proxy-tasks

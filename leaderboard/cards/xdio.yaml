@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 61c655a324a203bc1e20ae229412891f9645c89f
+commit: c554a5868634fb0b32446f94e863ce1882c32e1b
 licence: MIT
 data:
 - proxy-tasks
