@@ -90,12 +90,15 @@ def table(title: str, rows: list[tuple[str, Optional[dict[str, Any]]]], what: st
           tasks: list[str] = TASKS) -> str:
     """One table of docs/results.md: an entry a row, a task a column; ``paper`` adds the paper's
     number under each of its methods (on a v1 task: its number on the v0 task of that name)."""
+    from xdio_bench.tasks import get_task
+
     out = [f"### {title}", "", "| entry | " + " | ".join(tasks) + " |", "|---|" + "---|" * len(tasks)]
     for name, entry in rows:
         out.append(f"| {name} | " + " | ".join(cell(entry, t, what) for t in tasks) + " |")
         if paper and name in PAPER:
-            values = [PAPER[name][TASKS.index(t.split("-v")[0])] for t in tasks]
-            label = f"{name} (paper)" if tasks == TASKS else f"{name} (paper, on v0)"
+            versions = [get_task(t) for t in tasks]
+            values = [PAPER[name][TASKS.index(v.name)] for v in versions]  # the paper ran v0 only
+            label = f"{name} (paper, on v0)" if any(v.version for v in versions) else f"{name} (paper)"
             out.append(f"| {label} | " + " | ".join(f"{v:.2f}" for v in values) + " |")
     return "\n".join(out) + "\n"
 
