@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: c554a5868634fb0b32446f94e863ce1882c32e1b
+commit: be63b727e96efbd962f9689af7308003b44ebc06
 licence: MIT
 data:
 - proxy-tasks
