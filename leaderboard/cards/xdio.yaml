@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: be63b727e96efbd962f9689af7308003b44ebc06
+commit: ce8eae3f07db80b53194abd01feae083f6630332
 licence: MIT
 data:
 - proxy-tasks
