@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 7ccfb17678e58fbd01faac1175fbb84f20f1d6c8
+commit: 6df8075fa994a584ae637e12d50561be757b47b9
 licence: MIT
 data:
 - proxy-tasks

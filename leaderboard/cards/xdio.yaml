@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: ce8eae3f07db80b53194abd01feae083f6630332
+commit: 6df8075fa994a584ae637e12d50561be757b47b9
 licence: MIT
 data:
 - proxy-tasks
