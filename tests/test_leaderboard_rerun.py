@@ -36,15 +36,30 @@ def test_sampling_is_seeded_and_printed():
 
 def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tmp_path):
     """An entry whose V-R2W returns were shifted by 0.5 with every figure made to follow (so it
-    passes validation) is caught by re-running: the rerun gives the shipped returns back, which
-    differ from the entry's by exactly the shift."""
+    passes validation) is caught by re-running: the rerun gives the true returns back, which
+    differ from the entry's by exactly the shift.
+
+    The true returns are this machine's: torch's float kernels differ between CPU kinds (the
+    shipped V-R2W-v0 seed 8 reruns 1.0 apart in one episode's return on an AVX2-only host), so
+    the sampled run's returns are first recomputed here, then shifted."""
+    from xdio_bench.evaluation.bco import BCOConfig
+    from xdio_bench.evaluation.protocol import run
+    from xdio_bench.leaderboard import load_entry
+    from xdio_bench.leaderboard.rerun import sample_runs
+    from xdio_bench.methods import resolve_method
+
     results = json.loads((ROOT / "results" / "moment-matching.json").read_text())
+    ((task, seed),) = sample_runs(load_entry(ROOT, "moment-matching"), 1, seed=0, task="V-R2W")
+    here = run(resolve_method(results["method_spec"]), task, seed,
+               config=BCOConfig(**{k: tuple(v) if isinstance(v, list) else v
+                                   for k, v in results["config"]["bco"][task].items()}))
     tampered = copy.deepcopy(results)
     refs = shipped_references()["tasks"]["xDIO/V-R2W-v0"]["write-C"]
     for r in tampered["runs"]:
         if r["task"] == "xDIO/V-R2W-v0":
             split = r["inference"]["write-C"]
-            split["returns"] = [x + 0.5 for x in split["returns"]]
+            true = here.inference["write-C"]["returns"] if r["seed"] == seed else split["returns"]
+            split["returns"] = [x + 0.5 for x in true]
             split["mean_return"] = float(np.mean(split["returns"]))
             split["score"] = normalised_score(split["mean_return"], refs["random"]["mean_return"],
                                               refs["expert"]["mean_return"])
