@@ -668,8 +668,12 @@ def test_a_detour_recomputes_its_rewards_and_progress_from_states():
     from xdio_bench.rollout import ActorPolicy, evaluate
 
     env = DOMAINS["Ant4"].make("detour-135")
-    (episode,) = evaluate(env, ActorPolicy(get_expert("Ant4"), env), [5])
-    assert episode.success and np.linalg.norm(episode.states[:, :2] - env.unwrapped.via, axis=1).min() < 1.0
+    # The first successful episode of a few: which episodes the expert (97-99 % on this route)
+    # fails depends on the CPU's float kernels (docs/specification.md §6); seed 5 fails on an
+    # AVX2-only host, succeeds on the earlier ones.
+    episodes = evaluate(env, ActorPolicy(get_expert("Ant4"), env), [5, 6, 7])
+    episode = next(e for e in episodes if e.success)
+    assert np.linalg.norm(episode.states[:, :2] - env.unwrapped.via, axis=1).min() < 1.0
     rewards, terminated, truncated = env.unwrapped.rewards_from_states(episode.states, episode.actions)
     np.testing.assert_allclose(rewards, episode.rewards, rtol=0, atol=1e-9)
     assert terminated and not truncated
