@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 6df8075fa994a584ae637e12d50561be757b47b9
+commit: ce7d328d0e3f1ebb9580b68ea26336e61627eb0f
 licence: MIT
 data:
 - proxy-tasks
