@@ -42,17 +42,13 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     The true returns are this machine's: torch's float kernels differ between CPU kinds (the
     shipped V-R2W-v0 seed 8 reruns 1.0 apart in one episode's return on an AVX2-only host), so
     the sampled run's returns are first recomputed here, then shifted."""
-    from xdio_bench.evaluation.bco import BCOConfig
-    from xdio_bench.evaluation.protocol import run
     from xdio_bench.leaderboard import load_entry
-    from xdio_bench.leaderboard.rerun import sample_runs
-    from xdio_bench.methods import resolve_method
+    from xdio_bench.leaderboard.rerun import run_again, sample_runs
 
     results = json.loads((ROOT / "results" / "moment-matching.json").read_text())
-    ((task, seed),) = sample_runs(load_entry(ROOT, "moment-matching"), 1, seed=0, task="V-R2W")
-    here = run(resolve_method(results["method_spec"]), task, seed,
-               config=BCOConfig(**{k: tuple(v) if isinstance(v, list) else v
-                                   for k, v in results["config"]["bco"][task].items()}))
+    shipped = load_entry(ROOT, "moment-matching")
+    ((task, seed),) = sample_runs(shipped, 1, seed=0, task="V-R2W")
+    here = run_again(shipped, task, seed)
     tampered = copy.deepcopy(results)
     refs = shipped_references()["tasks"]["xDIO/V-R2W-v0"]["write-C"]
     for r in tampered["runs"]:

@@ -53,22 +53,27 @@ def sample_runs(entry: Entry, k: int, seed: int = 0, task: str | None = None) ->
     return [runs[i] for i in sorted(picks)]
 
 
-def rerun(entry: Entry, picks: list[tuple[str, int]],
-          on_done: Callable[[RerunOutcome], None] | None = None) -> list[RerunOutcome]:
-    """Re-run each (task, seed) of ``picks`` and compare its returns with the entry's."""
+def run_again(entry: Entry, task: str, seed: int):
+    """One (task, seed) run of ``entry`` computed afresh, with the entry's method, settings and BCO
+    configuration (a ``protocol.RunResult``)."""
     from xdio_bench.evaluation.bco import BCOConfig
     from xdio_bench.evaluation.protocol import run
     from xdio_bench.methods import resolve_method
 
-    method = resolve_method(entry.results["method_spec"])
     settings = entry.settings
+    bco = {k: tuple(v) if isinstance(v, list) else v for k, v in entry.results["config"]["bco"][task].items()}
+    return run(resolve_method(entry.results["method_spec"]), task, seed, num_proxy=settings.get("num_proxy"),
+               num_demos=settings.get("num_demos"), config=BCOConfig(**bco))
+
+
+def rerun(entry: Entry, picks: list[tuple[str, int]],
+          on_done: Callable[[RerunOutcome], None] | None = None) -> list[RerunOutcome]:
+    """Re-run each (task, seed) of ``picks`` and compare its returns with the entry's."""
     recorded = {(r["task"], r["seed"]): r for r in entry.results["runs"]}
     outcomes = []
     for task, seed in picks:
-        bco = {k: tuple(v) if isinstance(v, list) else v for k, v in entry.results["config"]["bco"][task].items()}
         start = time.perf_counter()
-        result = run(method, task, seed, num_proxy=settings.get("num_proxy"), num_demos=settings.get("num_demos"),
-                     config=BCOConfig(**bco))
+        result = run_again(entry, task, seed)
         old = recorded[(task, seed)]
         if result.status != "ok":
             outcome = RerunOutcome(task, seed, float("inf"), old["score"], None, time.perf_counter() - start,
