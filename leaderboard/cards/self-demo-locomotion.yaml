@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: ce7d328d0e3f1ebb9580b68ea26336e61627eb0f
+commit: 715a3c59c2bc282d6fd19a3ebcb0652ce3f167b0
 licence: MIT
 data:
 - proxy-tasks
