@@ -45,8 +45,8 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     from xdio_bench.leaderboard import load_entry
     from xdio_bench.leaderboard.rerun import run_again, sample_runs
 
-    results = json.loads((ROOT / "results" / "moment-matching.json").read_text())
     shipped = load_entry(ROOT, "moment-matching")
+    results = shipped.results
     ((task, seed),) = sample_runs(shipped, 1, seed=0, task="V-R2W")
     here = run_again(shipped, task, seed)
     tampered = copy.deepcopy(results)
