@@ -349,6 +349,7 @@ MALFORMED = {
     "overrides-unknown": {"settings": ("overrides", {"warp_speed": 9})},
     "version": {"provenance": ("package_version", "9.9.9")},
     "references-hash-bad": {"provenance": ("references_sha256", "xyz")},
+    "run-provenance-bad": {"set": ("run_provenance", [{"provenance": {}, "runs": [["xDIO/D-R2R-v0"]]}])},
 }
 
 

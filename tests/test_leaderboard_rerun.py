@@ -61,6 +61,7 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
                                               refs["expert"]["mean_return"])
             r["score"] = split["score"]
     tampered["summary"] = summarise_runs(tampered["runs"])
+    tampered["run_provenance"] = [{"provenance": {"cpu_capability": "AVX512"}, "runs": [[task, seed]]}]
     board = tmp_path / "board"
     (board / "results").mkdir(parents=True)
     (board / "cards").mkdir()
@@ -74,6 +75,7 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     assert "re-running 1 run(s) drawn with --sample-seed 0: V-R2W-v0 seed" in result.output
     assert re.search(r"DIFFERENT max \|Δ return\| 0\.5 \(score recorded", result.output), result.output
     assert "0/1 re-runs reproduce" in result.output
+    assert "of the differing runs' hosts: AVX512" in result.output, result.output
 
 
 def test_the_inverse_model_does_not_depend_on_which_task_ran_first():

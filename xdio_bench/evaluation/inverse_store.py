@@ -74,7 +74,8 @@ def _environment() -> dict[str, str]:
 
     return {"torch": torch.__version__, "numpy": np.__version__, "mujoco": mujoco.__version__,
             "gymnasium": gymnasium.__version__, "python": platform.python_version(),
-            "machine": platform.machine(), "byteorder": sys.byteorder}
+            "machine": platform.machine(), "byteorder": sys.byteorder,
+            "cpu_capability": torch.backends.cpu.get_cpu_capability()}
 
 
 def inverse_key(agent: str, explore_task: str, seed: int, config: Any) -> dict[str, Any]:

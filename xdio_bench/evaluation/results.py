@@ -72,6 +72,9 @@ def provenance() -> dict[str, Any]:
         "torch": torch.__version__,
         "mujoco": mujoco.__version__,
         "gymnasium": gymnasium.__version__,
+        # torch picks its float kernels by the CPU's vector unit: runs agree bit for bit only
+        # between hosts of one capability (docs/specification.md §6)
+        "cpu_capability": torch.backends.cpu.get_cpu_capability(),
         "references_sha256": sha256_file(data_root() / REFERENCES),
     }
 
@@ -155,12 +158,37 @@ def stale(run: dict[str, Any], current_hashes: dict[str, str]) -> bool:
     return any(current_hashes.get(k) != v for k, v in run.get("dataset_hashes", {}).items())
 
 
+def provenance_by_run(results: dict[str, Any], where: Any = "results") -> dict[tuple[str, int], dict[str, Any]]:
+    """(task id, seed) -> the provenance its run was made under, where ``results`` records it
+    (``run_provenance``: written by ``collect``, kept by ``merge``; absent in older files)."""
+    groups = results.get("run_provenance", [])
+    by_run: dict[tuple[str, int], dict[str, Any]] = {}
+    try:
+        for group in groups:
+            for task, seed in group["runs"]:
+                if not isinstance(task, str) or not isinstance(seed, int) or not isinstance(group["provenance"], dict):
+                    raise TypeError
+                by_run[(task, seed)] = group["provenance"]
+    except (TypeError, KeyError, ValueError):
+        raise ResultsError(f"{where}: run_provenance is not a list of {{provenance, runs: [[task, seed], ...]}}") from None
+    return by_run
+
+
+def grouped_provenance(by_run: dict[tuple[str, int], dict[str, Any]]) -> list[dict[str, Any]]:
+    """``run_provenance``'s form of ``by_run``: one group per distinct provenance, its runs sorted."""
+    groups: dict[str, list[list[Any]]] = {}
+    for (task, seed), prov in sorted(by_run.items()):
+        groups.setdefault(json.dumps(prov, sort_keys=True), []).append([task, seed])
+    return [{"provenance": json.loads(p), "runs": runs} for p, runs in groups.items()]
+
+
 def merge_results(paths: list[Path], later_wins: bool = False,
                   current_hashes: dict[str, str] | None = None) -> dict[str, Any]:
     """One results file from several runs of the same method and settings (e.g. tasks or seeds
     evaluated by parallel processes). Runs are keyed by (task, seed); a key held twice must hold
     the same run, unless ``later_wins`` (a rerun part updates an older file). The provenance of
-    each part is kept under ``merged_from``. With ``current_hashes`` (the installed datasets),
+    each part is kept under ``merged_from``, and each kept run's own, where its part records it,
+    under ``run_provenance``. With ``current_hashes`` (the installed datasets),
     runs built from a since-rebuilt file are left out (listed under ``dropped_stale``), and the
     file's ``dataset_hashes`` are those of the runs it keeps."""
     if not paths:
@@ -170,7 +198,9 @@ def merge_results(paths: list[Path], later_wins: bool = False,
     merged = new_results(first["method"], first["method_spec"], {"settings": first["config"].get("settings"),
                                                                  "bco": {}})
     runs: dict[tuple[str, int], dict[str, Any]] = {}
+    run_provenance: dict[tuple[str, int], dict[str, Any]] = {}
     for path, part in zip(paths, parts):
+        part_provenance = provenance_by_run(part, path)
         for key in ("method", "method_spec"):
             if part[key] != first[key]:
                 raise ResultsError(f"{path}: {key} {part[key]!r} differs from {paths[0]}'s {first[key]!r}")
@@ -184,6 +214,9 @@ def merge_results(paths: list[Path], later_wins: bool = False,
             if key in runs and runs[key] != run and not later_wins:
                 raise ResultsError(f"{path}: {run['task']} seed {run['seed']} differs from an earlier part's run")
             runs[key] = run
+            run_provenance.pop(key, None)
+            if key in part_provenance:
+                run_provenance[key] = part_provenance[key]
         merged["dataset_hashes"].update(part["dataset_hashes"])
     if current_hashes is not None:
         dropped = sorted(k for k, r in runs.items() if stale(r, current_hashes))
@@ -193,5 +226,8 @@ def merge_results(paths: list[Path], later_wins: bool = False,
     merged["runs"] = sorted(runs.values(), key=lambda r: (r["task"], r["seed"]))
     merged["summary"] = summarise_runs(merged["runs"])
     merged["merged_from"] = [{"file": str(p), "provenance": part["provenance"]} for p, part in zip(paths, parts)]
+    kept = {k: v for k, v in run_provenance.items() if k in runs}
+    if kept:
+        merged["run_provenance"] = grouped_provenance(kept)
     merged["updated"] = merged["created"]
     return merged

@@ -33,12 +33,12 @@ def build_results(name: str, runs: list[StoredRun]) -> dict[str, Any]:
 
     The file's provenance is this process's (the collector's); each run's own provenance is kept
     under ``run_provenance`` (grouped: which (task, seed) ran under which)."""
-    from xdio_bench.evaluation.results import new_results, summarise_runs
+    from xdio_bench.evaluation.results import grouped_provenance, new_results, summarise_runs
     from xdio_bench.tasks import get_task
 
     first = runs[0]
     results = new_results(first.method_name, first.method, {"settings": first.settings, "bco": {}})
-    by_provenance: dict[str, list[list[Any]]] = {}
+    by_run: dict[tuple[str, int], dict[str, Any]] = {}
     for r in runs:
         if (r.method, r.method_name, r.settings) != (first.method, first.method_name, first.settings):
             raise CollectError(f"entry {name}: {r.path} is of {r.method} {r.settings}, "
@@ -47,12 +47,11 @@ def build_results(name: str, runs: list[StoredRun]) -> dict[str, Any]:
         if results["config"]["bco"].setdefault(task_id, r.bco) != r.bco:
             raise CollectError(f"entry {name}: {r.path} ran another BCO config on {r.task} than "
                                "other runs of it (rerun them, or collect into another folder)")
-        by_provenance.setdefault(json.dumps(r.provenance, sort_keys=True), []).append([task_id, r.seed])
+        by_run[(task_id, r.seed)] = r.provenance
     results["runs"] = sorted((r.run for r in runs), key=lambda run: (run["task"], run["seed"]))
     results["dataset_hashes"] = {k: v for run in results["runs"] for k, v in run.get("dataset_hashes", {}).items()}
     results["summary"] = summarise_runs(results["runs"])
-    results["run_provenance"] = [{"provenance": json.loads(p), "runs": sorted(keys)}
-                                 for p, keys in by_provenance.items()]
+    results["run_provenance"] = grouped_provenance(by_run)
     results["updated"] = results["created"]
     return results
 

@@ -8,6 +8,11 @@ agree bit for bit (measured: max |Δ| = 0 on the shipped moment-matching and ide
 The tolerance is therefore tight, :data:`RETURN_TOLERANCE` relative to the return scale: loose
 enough for last-bit differences of a float reduction order, far below any change of a policy
 (one episode step of a different action moves a return by ~1e-3 or more).
+
+"One platform" includes the CPU's vector unit, by which torch picks its float kernels: a run made
+on an AVX-512 host reruns slightly apart on an AVX2 one (docs/specification.md §6). Each outcome
+carries the capability the run was recorded under, where its file says (``run_provenance``), so
+a difference can be told from a change of host.
 """
 
 from __future__ import annotations
@@ -32,6 +37,7 @@ class RerunOutcome:
     rerun_score: float | None
     seconds: float
     error: str | None = None
+    recorded_cpu: str | None = None  # the recording host's torch CPU capability, if its file says
 
     @property
     def ok(self) -> bool:
@@ -69,7 +75,10 @@ def run_again(entry: Entry, task: str, seed: int):
 def rerun(entry: Entry, picks: list[tuple[str, int]],
           on_done: Callable[[RerunOutcome], None] | None = None) -> list[RerunOutcome]:
     """Re-run each (task, seed) of ``picks`` and compare its returns with the entry's."""
+    from xdio_bench.evaluation.results import provenance_by_run
+
     recorded = {(r["task"], r["seed"]): r for r in entry.results["runs"]}
+    recorded_cpu = {k: p.get("cpu_capability") for k, p in provenance_by_run(entry.results, entry.name).items()}
     outcomes = []
     for task, seed in picks:
         start = time.perf_counter()
@@ -77,12 +86,12 @@ def rerun(entry: Entry, picks: list[tuple[str, int]],
         old = recorded[(task, seed)]
         if result.status != "ok":
             outcome = RerunOutcome(task, seed, float("inf"), old["score"], None, time.perf_counter() - start,
-                                   f"rerun {result.status}: {result.error}")
+                                   f"rerun {result.status}: {result.error}", recorded_cpu.get((task, seed)))
         else:
             diffs = [np.max(np.abs(np.asarray(result.inference[s]["returns"]) - np.asarray(old["inference"][s]["returns"])))
                      for s in old["inference"]]
             outcome = RerunOutcome(task, seed, float(max(diffs)), old["score"], result.score,
-                                   time.perf_counter() - start)
+                                   time.perf_counter() - start, recorded_cpu=recorded_cpu.get((task, seed)))
         outcomes.append(outcome)
         if on_done:
             on_done(outcome)

@@ -113,6 +113,12 @@ class Provenance(_Model):
     references_sha256: str = Field(pattern=SHA256)
 
 
+class RunProvenance(_Model):
+    """Which runs ran under one provenance (``collect`` writes these, ``merge`` keeps them)."""
+    provenance: dict[str, Any]
+    runs: list[tuple[StrictStr, StrictInt]]
+
+
 class ResultsFile(_Model):
     model_config = ConfigDict(extra="allow")
     format: Literal["xdio-bench-results-v1"]
@@ -123,6 +129,7 @@ class ResultsFile(_Model):
     dataset_hashes: dict[str, str]
     runs: list[Run] = Field(min_length=1)
     summary: dict[str, dict[str, Any]] = {}
+    run_provenance: list[RunProvenance] = []
 
 
 class Card(_Model):
