@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 715a3c59c2bc282d6fd19a3ebcb0652ce3f167b0
+commit: 02679559487d4408efcb3882c98d240535b16cae
 licence: MIT
 data:
 - proxy-tasks
