@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cca.py
-commit: c554a5868634fb0b32446f94e863ce1882c32e1b
+commit: 530f3b59f9d2d01a4635e96a1b3c8952174ad246
 licence: MIT
 data:
 - proxy-tasks
