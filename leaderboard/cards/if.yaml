@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/invariant_features.py
-commit: c554a5868634fb0b32446f94e863ce1882c32e1b
+commit: eb70814de0e04919ecb5112334d3bb62c65ff20b
 licence: MIT
 data:
 - proxy-tasks
