@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cyclegan.py
-commit: c554a5868634fb0b32446f94e863ce1882c32e1b
+commit: 7ca6d7d0abd7c5852d44334cdd9152a7ff3a2457
 licence: MIT
 data:
 - proxy-tasks
