@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cyclegan.py
-commit: 7ca6d7d0abd7c5852d44334cdd9152a7ff3a2457
+commit: ac4ab8a47317eecaaf3e0e4a27798eed090ce363
 licence: MIT
 data:
 - proxy-tasks
