@@ -504,9 +504,9 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
     console.print(f"{len(outcomes) - len(bad)}/{len(outcomes)} re-runs reproduce the entry (tolerance "
                   f"{RETURN_TOLERANCE:g} relative; {time.perf_counter() - start:.0f} s)", highlight=False, soft_wrap=True)
     if bad:
-        import torch
+        from xdio_bench.seeding import cpu_capability
 
-        here = torch.backends.cpu.get_cpu_capability()
+        here = cpu_capability()
         there = sorted({o.recorded_cpu or "not recorded" for o in bad})
         console.print(f"  CPU capability of this machine: {here}; of the differing runs' hosts: {', '.join(there)} "
                       "(runs agree bit for bit between hosts of one capability, docs/specification.md §6)",

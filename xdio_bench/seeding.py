@@ -105,3 +105,11 @@ def seed_everything(seed: int) -> np.random.Generator:
     torch.set_num_threads(1)
     torch.use_deterministic_algorithms(True)
     return np.random.default_rng(seed)
+
+
+def cpu_capability() -> str:
+    """The vector unit torch picks its float kernels by (e.g. ``AVX2``): runs agree bit for bit
+    only between hosts of one capability (docs/specification.md §6)."""
+    import torch
+
+    return torch.backends.cpu.get_cpu_capability()

@@ -24,6 +24,7 @@ from xdio_bench._io import atomic_write_json, git_commit, read_json, sha256_file
 from xdio_bench.data.store import REFERENCES, data_root
 from xdio_bench.evaluation.protocol import RunResult
 from xdio_bench.evaluation.stats import summarise
+from xdio_bench.seeding import cpu_capability
 
 FORMAT = "xdio-bench-results-v1"
 
@@ -72,9 +73,7 @@ def provenance() -> dict[str, Any]:
         "torch": torch.__version__,
         "mujoco": mujoco.__version__,
         "gymnasium": gymnasium.__version__,
-        # torch picks its float kernels by the CPU's vector unit: runs agree bit for bit only
-        # between hosts of one capability (docs/specification.md §6)
-        "cpu_capability": torch.backends.cpu.get_cpu_capability(),
+        "cpu_capability": cpu_capability(),
         "references_sha256": sha256_file(data_root() / REFERENCES),
     }
 

@@ -83,15 +83,15 @@ def rerun(entry: Entry, picks: list[tuple[str, int]],
     for task, seed in picks:
         start = time.perf_counter()
         result = run_again(entry, task, seed)
-        old = recorded[(task, seed)]
+        old, cpu = recorded[(task, seed)], recorded_cpu.get((task, seed))
         if result.status != "ok":
             outcome = RerunOutcome(task, seed, float("inf"), old["score"], None, time.perf_counter() - start,
-                                   f"rerun {result.status}: {result.error}", recorded_cpu.get((task, seed)))
+                                   f"rerun {result.status}: {result.error}", cpu)
         else:
             diffs = [np.max(np.abs(np.asarray(result.inference[s]["returns"]) - np.asarray(old["inference"][s]["returns"])))
                      for s in old["inference"]]
             outcome = RerunOutcome(task, seed, float(max(diffs)), old["score"], result.score,
-                                   time.perf_counter() - start, recorded_cpu=recorded_cpu.get((task, seed)))
+                                   time.perf_counter() - start, recorded_cpu=cpu)
         outcomes.append(outcome)
         if on_done:
             on_done(outcome)
