@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cyclegan.py
-commit: ac4ab8a47317eecaaf3e0e4a27798eed090ce363
+commit: e3fbf9126dd2a6251e0e2ac7dac70684335abb86
 licence: MIT
 data:
 - proxy-tasks
