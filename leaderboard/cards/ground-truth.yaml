@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/evaluation/ceilings.py
-commit: 7ccfb17678e58fbd01faac1175fbb84f20f1d6c8
+commit: a7d56be7f4f530e2a630642e93e9e43faa0fc43e
 licence: MIT
 data:
 - privileged-physics
