@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 7ccfb17678e58fbd01faac1175fbb84f20f1d6c8
+commit: 719f994fa5b28e5a51e7702fa03decb13e42b9f9
 licence: MIT
 data:
 - proxy-tasks
