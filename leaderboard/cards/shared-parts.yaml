@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: b0229bf454b7b3ffce2bb59d8435ade41842c281
+commit: d7864ab9cd5f13eb8bf60e62d3e21c3faf929546
 licence: MIT
 data:
 - proxy-tasks
