@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 7ccfb17678e58fbd01faac1175fbb84f20f1d6c8
+commit: 0ece03d48982a2661e5947e9c4e8157fe04fe694
 licence: MIT
 data:
 - proxy-tasks
