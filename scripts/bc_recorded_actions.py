@@ -5,8 +5,6 @@ seeds, all 200 demos of every inference task; so it differs from the board's sel
 in the labels, and says how much of self-demo's shortfall is the inverse model's. About 4
 CPU-minutes a seed: `python scripts/bc_recorded_actions.py 0 1 … 9`; each seed is written (atomically)
 to docs/measurements/bc-recorded-actions-M-A2A-v1/seed-N.json, and a seed already there is skipped."""
-import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -14,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from xdio_bench._io import atomic_write_json
 from xdio_bench.data.store import load_references, load_trajectories
 from xdio_bench.evaluation.bco import Policy, evaluate_policy, fit_regression, task_config
 from xdio_bench.evaluation.scoring import normalised_score
@@ -32,9 +31,10 @@ for seed in map(int, sys.argv[1:]):
         continue
     start = time.time()
     rng = stream(seed, SALT_BEHAVIOURAL_CLONING)  # split j's fit follows split j-1's, as in the protocol
-    inference = {}
+    inference, dataset_hashes = {}, {}
     for split in task.inference_splits:
         demos = load_trajectories(task.agent, task.domain_task(split))
+        dataset_hashes[task.domain_task(split)] = demos.sha256
         states = np.concatenate([s[:-1] for s in demos.states]).astype(np.float64)
         env = task.make(domain="agent", task=split)
         low, high = env.action_space.low, env.action_space.high
@@ -53,11 +53,8 @@ for seed in map(int, sys.argv[1:]):
         }
         env.close()
     doc = {"task": task.env_id, "seed": seed, "labels": "recorded actions", "config": config.to_dict(),
-           "dataset_hashes": {task.domain_task(s): load_trajectories(task.agent, task.domain_task(s)).sha256
-                              for s in task.inference_splits},
+           "dataset_hashes": dataset_hashes,
            "score": float(np.mean([r["score"] for r in inference.values()])), "inference": inference,
            "seconds": time.time() - start}
-    tmp = out.with_suffix(".tmp")
-    tmp.write_text(json.dumps(doc, indent=1))
-    os.replace(tmp, out)
+    atomic_write_json(out, doc, strict=True)
     print(seed, round(doc["score"], 3), flush=True)
