@@ -42,6 +42,25 @@ def test_data_build_check_reproduces_a_domain():
     assert "reproduce" in result.output
 
 
+def test_data_build_check_names_a_differing_file_and_the_hosts(tmp_data_root):
+    """A manifest whose recorded sha256 the regeneration does not give back: one line naming the
+    file, the recorded build host's CPU capability and this one's, exit 2, nothing rewritten."""
+    from xdio_bench.seeding import cpu_capability
+
+    manifest_path = tmp_data_root / "manifest.json"
+    manifest = json.loads(manifest_path.read_text())
+    manifest["files"][file_key("Reacher3", "wall-N")]["sha256"] = "0" * 64
+    manifest["files"][file_key("Reacher3", "wall-N")]["cpu_capability"] = "AVX512"
+    manifest_path.write_text(json.dumps(manifest))
+    before = {p: p.read_bytes() for p in tmp_data_root.rglob("*") if p.is_file()}
+    result = runner.invoke(app, ["data", "build", "Reacher3", "--task", "wall-N", "--check"],
+                           env={"COLUMNS": "400"})
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "differs from the manifest: Reacher3/wall-N.npz" in result.output
+    assert "of the build: AVX512" in result.output and f"of this machine: {cpu_capability()}" in result.output
+    assert {p: p.read_bytes() for p in tmp_data_root.rglob("*") if p.is_file()} == before
+
+
 def test_experts_evaluate_writes_a_table(tmp_path):
     out = tmp_path / "t.json"
     result = runner.invoke(app, ["experts", "evaluate", "Reacher2", "--episodes", "5", "--out", str(out)])

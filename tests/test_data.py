@@ -15,6 +15,7 @@ from xdio_bench.data.store import (
     load_trajectories,
     verify_all,
 )
+from xdio_bench.seeding import cpu_capability
 from xdio_bench.tasks import TASKS, get_domain
 
 
@@ -95,7 +96,10 @@ def test_regenerating_from_the_recorded_seed_reproduces_the_bytes(tmp_data_root)
     (tmp_data_root / key).unlink()
     builder.build_files([("Reacher2ThirdPerson", "corner-SE")])
     assert (tmp_data_root / key).read_bytes() == original
-    assert load_manifest()["files"][key] == recorded
+    rebuilt = load_manifest()["files"][key]
+    # the shipped arm files were built before the manifest recorded the build host's capability
+    assert rebuilt.pop("cpu_capability") == cpu_capability()
+    assert rebuilt == {k: v for k, v in recorded.items() if k != "cpu_capability"}
 
 
 def test_expert_and_agent_domains_come_from_independent_seeds():

@@ -18,7 +18,7 @@ from xdio_bench._io import atomic_write_bytes, atomic_write_json, npz_bytes, rea
 from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key, load_manifest, required_files
 from xdio_bench.experts import get_expert
 from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, run_episode
-from xdio_bench.seeding import REFERENCE_SEED, dataset_seed, reference_seeds
+from xdio_bench.seeding import REFERENCE_SEED, cpu_capability, dataset_seed, reference_seeds
 from xdio_bench.tasks import TASKS, get_domain
 
 N_TRAJECTORIES = 200
@@ -68,6 +68,9 @@ def generate(domain: str, task: str, seed: int, n_trajectories: int = N_TRAJECTO
         "seed": int(seed),
         "expert_id": expert.expert_id,
         "package_version": xdio_bench.__version__,
+        # a PPO expert's episodes differ between vector units (docs/specification.md §6): what
+        # `data build --check` names when a file does not come back
+        "cpu_capability": cpu_capability(),
         "n_trajectories": len(kept),
         "attempts": attempts,
         "length_mean": float(lengths.mean()),
