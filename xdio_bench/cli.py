@@ -129,11 +129,9 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
         if check:
             mismatched = builder.check_files(pairs, progress=advance)
             if mismatched:
-                from xdio_bench.data.store import load_manifest
                 from xdio_bench.seeding import cpu_capability
 
-                files = load_manifest()["files"]
-                built = sorted({files[k].get("cpu_capability", "not recorded") for k in mismatched})
+                built = sorted(set(mismatched.values()))
                 raise UserError(f"regenerated data differs from the manifest: {', '.join(mismatched)} (CPU "
                                 f"capability of the build: {', '.join(built)}; of this machine: {cpu_capability()}; "
                                 "a PPO expert's episodes agree only between hosts of one, docs/specification.md §6)")

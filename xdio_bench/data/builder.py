@@ -122,16 +122,18 @@ def build_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
 
 
 def check_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
-                progress: Progress | None = None) -> list[str]:
+                progress: Progress | None = None) -> dict[str, str]:
     """Regenerate the given (domain, task) files in memory from their recorded seeds; return the
-    keys whose sha256 differs from the manifest's (empty: they reproduce byte for byte)."""
+    keys whose sha256 differs from the manifest's, each with the CPU capability its entry records
+    for the build ("not recorded" for files built before entries held it; empty: they reproduce
+    byte for byte)."""
     manifest = load_manifest(root)
-    mismatched = []
+    mismatched = {}
     for domain, task in pairs:
         recorded = manifest["files"][file_key(domain, task)]
         _, entry = generate(domain, task, recorded["seed"], recorded["n_trajectories"], progress=progress)
         if entry["sha256"] != recorded["sha256"]:
-            mismatched.append(file_key(domain, task))
+            mismatched[file_key(domain, task)] = recorded.get("cpu_capability", "not recorded")
     return mismatched
 
 
