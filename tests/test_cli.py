@@ -59,6 +59,12 @@ def test_data_build_check_names_a_differing_file_and_the_hosts(tmp_data_root):
     assert "differs from the manifest: Reacher3/wall-N.npz" in result.output
     assert "of the build: AVX512" in result.output and f"of this machine: {cpu_capability()}" in result.output
     assert {p: p.read_bytes() for p in tmp_data_root.rglob("*") if p.is_file()} == before
+    # a malformed capability (not a string) is shown as it is, still in one line
+    manifest["files"][file_key("Reacher3", "wall-N")]["cpu_capability"] = ["AVX", 2]
+    manifest_path.write_text(json.dumps(manifest))
+    result = runner.invoke(app, ["data", "build", "Reacher3", "--task", "wall-N", "--check"],
+                           env={"COLUMNS": "400"})
+    assert result.exit_code == 2 and "Traceback" not in result.output and "of the build: ['AVX', 2]" in result.output
 
 
 def test_experts_evaluate_writes_a_table(tmp_path):

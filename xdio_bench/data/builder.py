@@ -133,7 +133,7 @@ def check_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
         recorded = manifest["files"][file_key(domain, task)]
         _, entry = generate(domain, task, recorded["seed"], recorded["n_trajectories"], progress=progress)
         if entry["sha256"] != recorded["sha256"]:
-            mismatched[file_key(domain, task)] = recorded.get("cpu_capability", "not recorded")
+            mismatched[file_key(domain, task)] = str(recorded.get("cpu_capability", "not recorded"))  # shown as is
     return mismatched
 
 
