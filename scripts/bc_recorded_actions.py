@@ -15,7 +15,7 @@ import torch
 from xdio_bench._io import atomic_write_json
 from xdio_bench.data.store import load_references, load_trajectories
 from xdio_bench.evaluation.bco import Policy, evaluate_policy, fit_regression, task_config
-from xdio_bench.evaluation.scoring import normalised_score
+from xdio_bench.evaluation.protocol import inference_record
 from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, stream
 from xdio_bench.tasks import get_task
 
@@ -42,15 +42,7 @@ for seed in map(int, sys.argv[1:]):
         model = fit_regression(states, actions, config.policy_hidden, config.policy_steps,
                                config.learning_rate, config.batch_size, rng)
         episodes = evaluate_policy(env, Policy(model, low, high), config.eval_episodes, seed)
-        returns = [e.episode_return for e in episodes]
-        ref = references[split]
-        inference[split] = {
-            "score": normalised_score(float(np.mean(returns)), ref["random"]["mean_return"],
-                                      ref["expert"]["mean_return"]),
-            "success_rate": float(np.mean([e.success for e in episodes])),
-            "mean_progress": float(np.mean([env.unwrapped.episode_progress(e.states) for e in episodes])),
-            "returns": returns,
-        }
+        inference[split] = inference_record(env, episodes, references[split])  # as a board run records it
         env.close()
     doc = {"task": task.env_id, "seed": seed, "labels": "recorded actions", "config": config.to_dict(),
            "dataset_hashes": dataset_hashes,

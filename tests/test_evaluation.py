@@ -102,6 +102,24 @@ def test_shared_parts_copies_the_torso_and_the_four_common_legs_on_m_a2a():
     assert "hip_5" not in a.names and "hip_5" in e.names  # Ant6's extra legs are dropped
 
 
+def test_a_non_finite_return_fails_the_run_with_the_split_named(monkeypatch):
+    """A map whose imitation returns NaN (here: evaluation's rewards made NaN) is a failed run,
+    not a score: the inference record is checked before it is kept."""
+    import xdio_bench.evaluation.protocol as protocol
+
+    real = protocol.evaluate_policy
+
+    def nan_rewards(*args, **kwargs):
+        episodes = real(*args, **kwargs)
+        return [dataclasses.replace(e, rewards=np.full_like(e.rewards, np.nan)) for e in episodes]
+
+    monkeypatch.setattr(protocol, "evaluate_policy", nan_rewards)
+    result = run(resolve_method("identity"), "D-R2R", 0, config=TINY)
+    assert result.status == "failed" and result.inference == {} and result.score is None
+    assert result.error == ("identity on xDIO/D-R2R-v0: the imitation of the mapped demos gave a "
+                            "non-finite return on inference-0")
+
+
 def test_shared_parts_is_not_applicable_where_no_dimension_names_match():
     result = run(resolve_method("shared-parts"), "M-A2C", 0, config=TINY)
     assert result.status == "not-applicable" and "no dimension named rootx" in result.error

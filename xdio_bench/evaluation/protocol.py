@@ -31,6 +31,7 @@ from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.families import FAMILIES
 from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
 from xdio_bench.pace import pace_ratio, retime
+from xdio_bench.rollout import Episode
 from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
@@ -220,6 +221,25 @@ class RunResult:
     references_sha256: str | None = None  # digest of the task's reference returns it was scored with
 
 
+def inference_record(env, episodes: list[Episode], reference: dict[str, Any]) -> dict[str, Any]:
+    """One inference task's part of a run: every scored episode's return, success and progress
+    (the fraction of the way closed, ``env.episode_progress``), their means, and the score
+    normalised by ``reference`` (the split's random and expert returns). The leaderboard
+    recomputes the means and the score from the lists."""
+    returns = [e.episode_return for e in episodes]
+    progress = [env.unwrapped.episode_progress(e.states) for e in episodes]
+    return {
+        "returns": returns,
+        "successes": [e.success for e in episodes],
+        "mean_return": float(np.mean(returns)),
+        "success_rate": float(np.mean([e.success for e in episodes])),
+        "score": normalised_score(float(np.mean(returns)), reference["random"]["mean_return"],
+                                  reference["expert"]["mean_return"]),
+        "progress": progress,
+        "mean_progress": float(np.mean(progress)),
+    }
+
+
 def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
         num_proxy: int | None = None, num_demos: int | None = None, config: BCOConfig | None = None,
         on_inference_done: Callable[[str], None] | None = None) -> RunResult:
@@ -255,23 +275,12 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
                 if err is not None:
                     errors.append(err)
             episodes = evaluate_policy(env, imitation.policy, config.eval_episodes, seed)
-            progress = [env.unwrapped.episode_progress(e.states) for e in episodes]
+            record = inference_record(env, episodes, references[split])
             env.close()
-            ref = references[split]
-            returns = [e.episode_return for e in episodes]
-            if not all(np.isfinite(returns)):
+            if not all(np.isfinite(record["returns"])):
                 raise MapError(f"{method.name} on {task.env_id}: the imitation of the mapped demos "
                                f"gave a non-finite return on {split}")
-            result.inference[split] = {
-                "returns": returns,
-                "successes": [e.success for e in episodes],
-                "mean_return": float(np.mean(returns)),
-                "success_rate": float(np.mean([e.success for e in episodes])),
-                "score": normalised_score(float(np.mean(returns)), ref["random"]["mean_return"],
-                                          ref["expert"]["mean_return"]),
-                "progress": progress,
-                "mean_progress": float(np.mean(progress)),
-            }
+            result.inference[split] = record
             if on_inference_done:
                 on_inference_done(split)
         result.score = float(np.mean([r["score"] for r in result.inference.values()]))
