@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 import pytest
 
@@ -15,7 +17,7 @@ from xdio_bench.data.store import (
     load_trajectories,
     verify_all,
 )
-from xdio_bench.seeding import cpu_capability
+from xdio_bench.seeding import cpu_capability, dataset_seed
 from xdio_bench.tasks import TASKS, get_domain
 
 
@@ -54,7 +56,7 @@ def test_every_shipped_demonstration_ends_at_its_goal():
     its last state's fingertip (arms) or torso (ants) is within the goal radius of its goal."""
     for domain, task in BUILT:
         trajectories = load_trajectories(domain, task, root=SHIPPED_ROOT)
-        assert len(trajectories.states) == builder.N_TRAJECTORIES
+        assert len(trajectories.states) == builder.trajectories_per_file(task)
         env = get_domain(domain).make(task)
         if not hasattr(env, "task_space_position"):  # the cheetah's track position has no (x, y)
             continue
@@ -100,6 +102,19 @@ def test_regenerating_from_the_recorded_seed_reproduces_the_bytes(tmp_data_root)
     # the shipped arm files were built before the manifest recorded the build host's capability
     assert rebuilt.pop("cpu_capability") == cpu_capability()
     assert rebuilt == {k: v for k, v in recorded.items() if k != "cpu_capability"}
+
+
+def test_a_larger_file_keeps_the_smaller_ones_demos_first():
+    """What lets M-A2A-v1's 400-demo detour files contain the 200 a smaller build would hold:
+    episode seeds are drawn in order from one SeedSequence per file."""
+    seed = dataset_seed("Reacher2", "corner-NE")
+    small = np.load(io.BytesIO(builder.generate("Reacher2", "corner-NE", seed, 3)[0]), allow_pickle=False)
+    large = np.load(io.BytesIO(builder.generate("Reacher2", "corner-NE", seed, 5)[0]), allow_pickle=False)
+    assert np.array_equal(large["lengths"][:3], small["lengths"])
+    n = int(small["lengths"].sum())
+    assert np.array_equal(large["actions"][:n], small["actions"])
+    assert np.array_equal(large["states"][:n + 3], small["states"])
+    assert builder.trajectories_per_file("detour-45") == 400 and builder.trajectories_per_file("corner-NE") == 200
 
 
 def test_expert_and_agent_domains_come_from_independent_seeds():

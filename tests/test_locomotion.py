@@ -510,7 +510,7 @@ def test_expert_meets_the_bar(domain):
 
 @pytest.mark.parametrize("domain", LOCO_DOMAINS)
 def test_datasets_verify_and_match_the_layout(domain):
-    from xdio_bench.data.builder import N_TRAJECTORIES, required_files
+    from xdio_bench.data.builder import required_files, trajectories_per_file
     from xdio_bench.data.store import file_key, load_manifest, load_trajectories
 
     files = [t for d, t in required_files(domain)]
@@ -520,7 +520,7 @@ def test_datasets_verify_and_match_the_layout(domain):
         pytest.skip(f"no datasets for {domain} yet")
     for task in files:
         traj = load_trajectories(domain, task)
-        assert len(traj) == N_TRAJECTORIES
+        assert len(traj) == trajectories_per_file(task)
         for s, a in zip(traj.states, traj.actions):
             assert s.dtype == np.float32 and s.shape == (len(a) + 1, DIMS[domain])
             assert a.shape[1] == ACTS[domain] and 1 <= len(a) <= 400

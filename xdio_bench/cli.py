@@ -121,7 +121,7 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
                             f"{', '.join(t for _, t in pairs)}")
         pairs = [p for p in pairs if p[1] in task]
     with Progress(console=console) as progress:
-        bar = progress.add_task(f"{domain}", total=len(pairs) * builder.N_TRAJECTORIES)
+        bar = progress.add_task(f"{domain}", total=sum(builder.trajectories_per_file(t) for _, t in pairs))
 
         def advance(name: str, done: int, total: int) -> None:
             progress.update(bar, advance=1, description=name)

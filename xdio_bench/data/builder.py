@@ -19,11 +19,21 @@ from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key, loa
 from xdio_bench.experts import get_expert
 from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, run_episode
 from xdio_bench.seeding import REFERENCE_SEED, cpu_capability, dataset_seed, reference_seeds
-from xdio_bench.tasks import TASKS, get_domain
+from xdio_bench.tasks import DETOURS, TASKS, get_domain
 
 N_TRAJECTORIES = 200
+# M-A2A-v1's detour files (both bodies) hold twice as many: with 200 demos a detour, BCO on the
+# Ant4's own demos scores 0.875, 100 give 0.765 and 400 give the self-demo bar (docs/headroom.md)
+TRAJECTORIES_PER_TASK = {task: 400 for task in DETOURS}
 N_REFERENCE_EPISODES = 100
 MAX_ATTEMPT_FACTOR = 3      # give up when fewer than 1 in 3 demonstrations succeed
+
+
+def trajectories_per_file(task: str) -> int:
+    """How many successful demonstrations a file of domain task ``task`` holds (every domain alike).
+    On one host a larger count keeps a smaller one's demos as its first ones: a file's episode
+    seeds are the children of one ``SeedSequence``, drawn in order."""
+    return TRAJECTORIES_PER_TASK.get(task, N_TRAJECTORIES)
 
 Progress = Callable[[str, int, int], None]
 
@@ -112,7 +122,8 @@ def build_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
     root = root or data_root()
     written = {}
     for domain, task in pairs:
-        payload, entry = generate(domain, task, dataset_seed(domain, task), progress=progress)
+        payload, entry = generate(domain, task, dataset_seed(domain, task), trajectories_per_file(task),
+                                  progress=progress)
         key = file_key(domain, task)
         atomic_write_bytes(root / key, payload)
         _update_json(root / MANIFEST, lambda m: m["files"].__setitem__(key, entry),
