@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 02679559487d4408efcb3882c98d240535b16cae
+commit: 999563e11053f6f887e2c331d9c217d1c6b1e38f
 licence: MIT
 data:
 - proxy-tasks
