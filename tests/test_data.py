@@ -105,8 +105,9 @@ def test_regenerating_from_the_recorded_seed_reproduces_the_bytes(tmp_data_root)
 
 
 def test_a_larger_file_keeps_the_smaller_ones_demos_first():
-    """What lets M-A2A-v1's 400-demo detour files contain the 200 a smaller build would hold:
-    episode seeds are drawn in order from one SeedSequence per file."""
+    """On one host a larger build of a file extends a smaller one (episode seeds are drawn in order
+    from one SeedSequence per file): M-A2A-v1's 400-demo detour files hold the 200 a build of 200
+    gives on their host (an AVX2 one; the earlier 200-demo files came from another host)."""
     seed = dataset_seed("Reacher2", "corner-NE")
     small = np.load(io.BytesIO(builder.generate("Reacher2", "corner-NE", seed, 3)[0]), allow_pickle=False)
     large = np.load(io.BytesIO(builder.generate("Reacher2", "corner-NE", seed, 5)[0]), allow_pickle=False)
