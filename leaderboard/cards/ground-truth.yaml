@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/evaluation/ceilings.py
-commit: a7d56be7f4f530e2a630642e93e9e43faa0fc43e
+commit: d2eb4282707e1446a7f4969f9efe80b719c1d2d4
 licence: MIT
 data:
 - privileged-physics
