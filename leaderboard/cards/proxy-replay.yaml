@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 719f994fa5b28e5a51e7702fa03decb13e42b9f9
+commit: 2a48132a917a2c241a28c03610ec13f3bd7c8f44
 licence: MIT
 data:
 - proxy-tasks
