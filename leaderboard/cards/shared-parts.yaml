@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: d7864ab9cd5f13eb8bf60e62d3e21c3faf929546
+commit: c957c168f52c72764b60518cb0566fbc5410fdb5
 licence: MIT
 data:
 - proxy-tasks
