@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 0ece03d48982a2661e5947e9c4e8157fe04fe694
+commit: 9f1afa1eda01b44b4a37414a6f2f5d16d1807c41
 licence: MIT
 data:
 - proxy-tasks
