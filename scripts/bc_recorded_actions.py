@@ -1,10 +1,12 @@
 """A measurement for docs/headroom.md ("v1", M-A2A-v1's self-demo): behavioural cloning on the
 Ant4's own detour demos with the actions recorded with them, instead of BCO's inverse-model
 labels. Same policy settings (the locomotion BCOConfig), the protocol's BC stream and evaluation
-seeds, all 200 demos of every inference task; so it differs from the board's self-demo run only
+seeds, every demo of every inference task; so it differs from the board's self-demo run only
 in the labels, and says how much of self-demo's shortfall is the inverse model's. About 4
 CPU-minutes a seed: `python scripts/bc_recorded_actions.py 0 1 … 9`; each seed is written (atomically)
-to docs/measurements/bc-recorded-actions-M-A2A-v1/seed-N.json, and a seed already there is skipped."""
+to docs/measurements/bc-recorded-actions-M-A2A-v1/seed-N.json, and a seed already there is skipped.
+The seeds recorded there were run on the 200-demo detour files that v1 shipped before its 400-demo
+ones (each seed file names their sha256; `git log -- xdio_bench/data/files/Ant4/detour-45.npz`)."""
 import sys
 import time
 from pathlib import Path
