@@ -57,6 +57,13 @@ def test_out_of_range_m_and_k_are_rejected(kwargs):
         build_problem("D-R2R", seed=0, **kwargs)
 
 
+def test_m_a2a_v1_takes_up_to_its_files_400_demos():
+    with pytest.raises(ValueError, match=r"--num-demos must be in 1\.\.400 for M-A2A-v1, got 401"):
+        build_problem("M-A2A-v1", seed=0, num_demos=401)
+    problem, hidden = build_problem("M-A2A-v1", seed=0)
+    assert problem.num_demos == 400 and {len(d) for d in hidden.agent_inference.values()} == {400}
+
+
 def test_scorer_anchors():
     refs = load_references()["tasks"]["xDIO/V-R2R-v0"]["inference-0"]
     r_random, r_expert = refs["random"]["mean_return"], refs["expert"]["mean_return"]

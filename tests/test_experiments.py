@@ -88,6 +88,8 @@ MALFORMED = {
     "unknown task": ("groups:\n  - methods: [identity]\n    tasks: [V-R2X]\n", "unknown task 'V-R2X'"),
     "unknown BCO setting": ("groups:\n  - methods: [identity]\n    bco: {epochs: 3}\n", "unknown BCO settings"),
     "K out of range": ("groups:\n  - methods: [identity]\n    settings: [{num_demos: 500}]\n", "num_demos"),
+    "K beyond the task's files": ("groups:\n  - methods: [identity]\n    tasks: [V-R2R]\n    settings: [{num_demos: 300}]\n",
+                                  "num_demos 300: V-R2R's files hold 200 demos a task"),
     "includes itself": ("include: [self.yaml]\ngroups: []\n", "includes itself"),
 }
 
@@ -291,7 +293,7 @@ def test_report_command_writes_results_md_and_the_figures(tmp_path):
 
 BAD_ARGS = {
     "neither suite nor method": (["sweep", "--task", "V-R2R"], "give --suite NAME"),
-    "K out of range": (["sweep", "--method", "cca", "--task", "M-R2R", "--num-demos", "500"], "--num-demos:"),
+    "K out of range": (["sweep", "--method", "cca", "--task", "M-R2R", "--num-demos", "500"], "num_demos 500: M-R2R's files hold 200"),
     "K with a suite": (["sweep", "--suite", "smoke", "--num-demos", "5"], "come from the suite"),
     "seed start alone with a suite": (["sweep", "--suite", "smoke", "--seed-start", "3"], "needs --seeds"),
     "unknown method": (["sweep", "--suite", "smoke", "--method", "no_such_pkg:M"], "cannot import module"),
@@ -348,6 +350,15 @@ def test_an_entry_off_the_protocols_budgets_never_takes_the_methods_own_file_nam
     tiny, other = entry_suffix({"overrides": {"policy_steps": 500}}), entry_suffix({"overrides": {"policy_steps": 600}})
     assert tiny.startswith("-bco") and other.startswith("-bco") and tiny != other
     assert entry_suffix({"num_demos": 5, "overrides": {"policy_steps": 500}}) == "-k5" + tiny
+
+
+def test_a_sweeps_k_is_bounded_by_each_tasks_own_files():
+    """M-A2A-v1's detour files hold 400 demos, every other file 200: K = 400 is a unit there and
+    nowhere else, and an ad-hoc grid says which task refused it."""
+    units = grid(["identity"], ["M-A2A-v1"], [0], Setting(num_demos=400))
+    assert [(u.task, u.settings["num_demos"], u.entry) for u in units] == [("M-A2A-v1", 400, "identity-k400")]
+    with pytest.raises(ValueError, match="num_demos 400: M-A2C-v1's files hold 200 demos a task"):
+        grid(["identity"], ["M-A2A-v1", "M-A2C-v1"], [0], Setting(num_demos=400))
 
 
 def _free_port() -> int:

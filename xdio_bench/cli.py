@@ -259,7 +259,7 @@ def eval_method(
     task: Optional[list[str]] = typer.Option(None, "--task", help="task (repeatable); default: all"),
     seeds: int = typer.Option(5, help="number of seeds (0..N-1)"),
     seed_start: int = typer.Option(0, help="first seed"),
-    num_demos: Optional[int] = typer.Option(None, help="inference demos K (1..200; default all)"),
+    num_demos: Optional[int] = typer.Option(None, help="inference demos K (default all: 200 a task, 400 on M-A2A-v1)"),
     num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M (1..4; default all)"),
     alpha: int = typer.Option(0, help="BCO(alpha) post-demonstration iterations (0: plain BCO)"),
     out: Optional[Path] = typer.Option(None, help="results file (default results/<method slug>.json)"),

@@ -50,7 +50,7 @@ def build_problem(task: str | CrossDomainTask, *, seed: int, num_proxy: int | No
     n_proxy_total = len(task.proxy)
     num_proxy = n_proxy_total if num_proxy is None else int(num_proxy)
     if not 1 <= num_proxy <= n_proxy_total:
-        raise ValueError(f"--num-proxy must be in 1..{n_proxy_total} for {task.name}, got {num_proxy}")
+        raise ValueError(f"--num-proxy must be in 1..{n_proxy_total} for {task.key}, got {num_proxy}")
     rng = stream(seed, SALT_PROXY_SELECTION)
     proxy_splits = [f"proxy-{j}" for j in select(rng, n_proxy_total, num_proxy)]
 
@@ -67,7 +67,7 @@ def build_problem(task: str | CrossDomainTask, *, seed: int, num_proxy: int | No
         total = min(len(expert), len(agent))
         k = total if num_demos is None else int(num_demos)
         if not 1 <= k <= total:
-            raise ValueError(f"--num-demos must be in 1..{total} for {task.name}, got {k}")
+            raise ValueError(f"--num-demos must be in 1..{total} for {task.key}, got {k}")
         # Expert and agent demos are drawn independently: nothing pairs them.
         expert_inference[split] = [expert[i] for i in select(rng, len(expert), k)]
         agent_inference[split] = [agent[i] for i in select(rng, len(agent), k)]

@@ -31,7 +31,7 @@ class Setting(BaseModel):
     """One protocol setting: inference demos K, proxy tasks M, BCO(α) rounds."""
 
     model_config = ConfigDict(extra="forbid")
-    num_demos: Optional[int] = Field(None, ge=1, le=200)
+    num_demos: Optional[int] = Field(None, ge=1)  # at most the task's demos a file: checked in make_unit
     num_proxy: Optional[int] = Field(None, ge=1, le=4)
     alpha_iterations: int = Field(0, ge=0)
 
@@ -156,9 +156,14 @@ class Unit:
 
 
 def make_unit(method: str, task: str, seed: int, settings: dict[str, Any], entry: str | None = None) -> Unit:
+    from xdio_bench.data.builder import trajectories_per_file
     from xdio_bench.tasks import get_task
 
-    task = get_task(task).key  # an unknown task: ValueError naming it
+    known = get_task(task)  # an unknown task: ValueError naming it
+    k, most = settings.get("num_demos"), min(trajectories_per_file(known.domain_task(s)) for s in known.inference_splits)
+    if k is not None and k > most:
+        raise ValueError(f"num_demos {k}: {known.key}'s files hold {most} demos a task")
+    task = known.key
     template = entry or "{method}{suffix}"
     name = template.format(method=method_slug(method), suffix=entry_suffix(settings))
     return Unit(method, task, seed, json.dumps(settings, sort_keys=True), name)
