@@ -357,7 +357,14 @@ def diagnose(
     state noise, a single demo), so you see how exact a map must be here (docs/tolerance.md)."""
     from xdio_bench._io import atomic_write_json
     from xdio_bench.evaluation.bco import task_config
-    from xdio_bench.evaluation.diagnose import DISTORTIONS, check_distortion, profile_rows, tolerance_profile
+    from xdio_bench.data.store import installed_hashes
+    from xdio_bench.evaluation.diagnose import (
+        DISTORTIONS,
+        check_distortion,
+        profile_dataset_keys,
+        profile_rows,
+        tolerance_profile,
+    )
     from xdio_bench.evaluation.results import provenance
     from xdio_bench.tasks import get_task
 
@@ -379,6 +386,10 @@ def diagnose(
         same = (held.get("task"), held.get("seed"), held.get("config")) == (the_task.env_id, seed, as_stored)
         if not same or (split and held.get("splits") != list(split)):
             raise UserError(f"{target}: holds a profile of another setting; pass another --out")
+        installed = installed_hashes()
+        if held.get("dataset_hashes") != {k: installed.get(k) for k in sorted(profile_dataset_keys(the_task, seed))}:
+            raise UserError(f"{target}: was made on other datasets than this data root's (or before profiles "
+                            "recorded theirs); pass another --out")
         done, split = held["distortions"], held["splits"]
     profile = tolerance_profile(the_task, seed=seed, distortions=[n for n in names if n not in done], splits=split,
                                 config=config,

@@ -29,7 +29,7 @@ import numpy as np
 
 from xdio_bench.envs.base import StateStructure
 from xdio_bench.evaluation.bco import BCOConfig, bco, evaluate_policy, task_config
-from xdio_bench.evaluation.problem import build_problem
+from xdio_bench.evaluation.problem import build_problem, dataset_keys
 from xdio_bench.evaluation.protocol import inverse_model_for
 from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.pace import retime
@@ -109,13 +109,20 @@ def own_proxy_demos(task: CrossDomainTask, problem, split: str, rotated: bool, e
     return [env.rotate_states(d, end - start) for d in demos]
 
 
+def profile_dataset_keys(task: CrossDomainTask, seed: int) -> set[str]:
+    """The files a profile's numbers come from: the agent's inference and proxy files (its
+    ``dataset_hashes``). The expert's files are loaded with the problem but never used."""
+    return {k for k in dataset_keys(task, seed, None) if k.startswith(f"{task.agent}/")}
+
+
 def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
                       distortions: Sequence[str] = DISTORTIONS, splits: Sequence[str] | None = None,
                       config: BCOConfig | None = None, on_done=None) -> dict[str, Any]:
     """Score self-demo under each distortion on ``splits`` (default: every inference task).
 
     Returns ``{"task", "seed", "splits", "config", "distortions": {name: {split: {"returns",
-    "successes", "progress"}}}}``: the episodes only; :func:`profile_rows` scores them. Each
+    "successes", "progress"}}}, "dataset_hashes"}``: the episodes only, and the sha256 of the
+    files they come from (:func:`profile_dataset_keys`); :func:`profile_rows` scores them. Each
     distortion's BC fits draw from a fresh generator with the protocol's seeding, so a distortion
     is scored the same alone or among others, and ``as-is`` reproduces self-demo's own run on
     these splits when ``splits`` starts at the first inference task.
@@ -134,7 +141,8 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
     inverse = inverse_model_for(task, seed, config)
     structure = problem.agent_structure
     profile: dict[str, Any] = {"task": task.env_id, "seed": seed, "splits": splits,
-                               "config": config.to_dict(), "distortions": {}}
+                               "config": config.to_dict(), "distortions": {},
+                               "dataset_hashes": {k: hidden.dataset_hashes[k] for k in sorted(profile_dataset_keys(task, seed))}}
     for name in distortions:
         rng = stream(seed, SALT_BEHAVIOURAL_CLONING)  # BC's own stream, as in the protocol
         noise = stream(seed, SALT_TOLERANCE_NOISE)

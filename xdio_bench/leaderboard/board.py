@@ -188,6 +188,8 @@ def untested_tasks(board: Board) -> dict[str, str]:
 
 
 TOLERANCE_DIR = "tolerance"
+UNRECORDED_PROFILE = ("° made before profiles recorded the datasets they read: the scores recompute from "
+                      "the returns, but which files gave them is not checked.")
 
 
 def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
@@ -208,17 +210,28 @@ def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
             continue
         found[path.stem] = {"task": profile["task"], "splits": profile["splits"],
                             "alpha": profile["config"]["alpha_iterations"],
+                            "datasets_recorded": profile["dataset_hashes"] is not None,
                             "rows": {r["distortion"]: r for r in profile_rows(profile)}}
     return found, invalid
 
 
 def _checked_profile(profile: Any, path: Path) -> dict[str, Any]:
-    """A parsed profile as a dict, after the checks past its shape (one-line ValueError)."""
-    from xdio_bench.evaluation.diagnose import check_distortion
+    """A parsed profile as a dict, after the checks past its shape (one-line ValueError): a
+    profile that records its datasets must have read the files the package ships."""
+    from xdio_bench.data.store import shipped_hashes
+    from xdio_bench.evaluation.diagnose import check_distortion, profile_dataset_keys
 
     task = tasks_by_id().get(profile.task)
     if task is None:
         raise ValueError(f"{path}: task {profile.task!r} is not a task of this benchmark")
+    if profile.dataset_hashes is not None:
+        missing = sorted(profile_dataset_keys(task, profile.seed) - set(profile.dataset_hashes))
+        if missing:
+            raise ValueError(f"{path}: dataset_hashes lacks {missing[0]}, a file the profile reads")
+        shipped = shipped_hashes()
+        for key, digest in sorted(profile.dataset_hashes.items()):
+            if shipped.get(key) != digest:
+                raise ValueError(f"{path}: was made on a {key} that is not the one this benchmark ships (rerun it)")
     for name, rows in profile.distortions.items():
         check_distortion(name)
         for split, row in rows.items():
@@ -246,7 +259,9 @@ def _tolerance_lines(root: Path) -> list[str]:
         cells = [f"{p['rows'][d]['score']:.2f} ({p['rows'][d]['success_rate']:.0%})" if d in p["rows"] else ""
                  for d in DISTORTIONS]
         splits = "all" if len(p["splits"]) > 1 else p["splits"][0]
-        lines.append(f"| {name} | {splits} | " + " | ".join(cells) + " |")
+        lines.append(f"| {name}{'' if p['datasets_recorded'] else ' °'} | {splits} | " + " | ".join(cells) + " |")
+    if not all(p["datasets_recorded"] for p in found.values()):
+        lines += ["", UNRECORDED_PROFILE]
     lines += [f"* invalid profile `{n}`: {why}" for n, why in invalid.items()]
     return lines
 

@@ -234,3 +234,5 @@ class Profile(_Model):
     splits: list[StrictStr] = Field(min_length=1)
     config: dict[str, Any]
     distortions: dict[str, dict[str, ProfileSplit]]
+    # the agent's files its episodes come from; absent in profiles made before they recorded it
+    dataset_hashes: Optional[dict[StrictStr, StrictStr]] = None

@@ -22,6 +22,7 @@ from xdio_bench._io import atomic_write_bytes
 from xdio_bench.evaluation.diagnose import DISTORTIONS
 from xdio_bench.leaderboard.board import (
     HEADROOM_MARGIN,
+    UNRECORDED_PROFILE,
     Board,
     headroom,
     table_rows,
@@ -299,7 +300,7 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     index = env.get_template("index.html.j2").render(
         tasks=tasks, untested=untested, table=table, figures=figures, invalid=board.invalid,
         min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, headroom=headroom(board), margin=HEADROOM_MARGIN,
-        profiles=profiles, bad_profiles=bad_profiles, distortions=DISTORTIONS)
+        profiles=profiles, bad_profiles=bad_profiles, distortions=DISTORTIONS, unrecorded_profile=UNRECORDED_PROFILE)
     atomic_write_bytes(out / "index.html", index.encode())
 
     page = env.get_template("entry.html.j2")
