@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 6df8075fa994a584ae637e12d50561be757b47b9
+commit: b8420aaf834f296d2b040e3280a8fccc1f962e27
 licence: MIT
 data:
 - proxy-tasks
