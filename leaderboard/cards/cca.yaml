@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cca.py
-commit: 530f3b59f9d2d01a4635e96a1b3c8952174ad246
+commit: cc1eb33c61b364eb2cbae07323de1d64e7f58146
 licence: MIT
 data:
 - proxy-tasks
