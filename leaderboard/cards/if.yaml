@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/invariant_features.py
-commit: eb70814de0e04919ecb5112334d3bb62c65ff20b
+commit: 9bd8ea4a8e5ca6482d2bed979c8d9da9dec2405c
 licence: MIT
 data:
 - proxy-tasks
