@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cyclegan.py
-commit: e3fbf9126dd2a6251e0e2ac7dac70684335abb86
+commit: dfefe98df58c63746621d6a578e5232fce54e0b9
 licence: MIT
 data:
 - proxy-tasks
