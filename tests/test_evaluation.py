@@ -30,7 +30,7 @@ def test_problem_exposes_only_what_the_spec_allows():
     problem, hidden = build_problem("V-R2R", seed=0)
     fields = {f.name for f in dataclasses.fields(AlignmentProblem)}
     assert fields == {"task", "expert_structure", "agent_structure", "expert_proxy", "agent_proxy",
-                      "expert_inference", "num_proxy", "num_demos", "family"}
+                      "expert_inference", "num_proxy", "num_demos", "family", "protocol"}
     assert set(problem.expert_proxy) == set(problem.agent_proxy) == {f"proxy-{j}" for j in range(4)}
     assert set(problem.expert_inference) == {f"inference-{j}" for j in range(4)}
     for trajectories in problem.expert_proxy.values():
@@ -128,7 +128,7 @@ def test_a_non_finite_return_fails_the_run_with_the_split_named(monkeypatch):
 
 
 def test_shared_parts_is_not_applicable_where_no_dimension_names_match():
-    result = run(resolve_method("shared-parts"), "M-A2C", 0, config=TINY)
+    result = run(resolve_method("shared-parts"), "M-A2C", 0, config=TINY, protocol="named")
     assert result.status == "not-applicable" and "no dimension named rootx" in result.error
 
 
@@ -160,7 +160,7 @@ def test_bad_maps_fail_the_run_with_one_line_naming_method_and_task(kind, messag
 
 
 def test_identity_is_not_applicable_where_bodies_differ():
-    result = run(resolve_method("identity"), "M-R2R", 0, config=TINY)
+    result = run(resolve_method("identity"), "M-R2R", 0, config=TINY, protocol="named")
     assert result.status == "not-applicable" and "xDIO/M-R2R-v0 has 6 -> 4" in result.error
 
 

@@ -19,6 +19,7 @@ from xdio_bench.evaluation.config import load_overrides
 from xdio_bench.cli_base import (
     BOARD_HELP,
     METHOD_HELP,
+    PROTOCOL_HELP,
     UserError,
     app,
     board_folder,
@@ -262,21 +263,23 @@ def eval_method(
     num_demos: Optional[int] = typer.Option(None, help="inference demos K (default all: 200 a task, 400 on M-A2A-v1)"),
     num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M (1..4; default all)"),
     alpha: int = typer.Option(0, help="BCO(alpha) post-demonstration iterations (0: plain BCO)"),
-    out: Optional[Path] = typer.Option(None, help="results file (default results/<method slug>.json)"),
+    protocol: str = typer.Option("anonymous", help=PROTOCOL_HELP),
+    out: Optional[Path] = typer.Option(None, help="results file (default results/<method name>.json; "
+                                       "-named.json in the named protocol)"),
     resume: bool = typer.Option(True, help="skip runs already finished in --out (--no-resume reruns "
                                            "them; the file's runs of other tasks and seeds are kept)"),
     config: Optional[Path] = typer.Option(None, help="YAML file of BCO hyperparameter overrides "
                                                     "(fields of xdio_bench.evaluation.bco.BCOConfig)"),
 ) -> None:
     """Score a correspondence method on tasks x seeds (docs/specification.md §6) and write a results file."""
-    failed = _evaluate(method, task, seeds, seed_start, num_demos, num_proxy, alpha, out, resume, config)
+    failed = _evaluate(method, task, seeds, seed_start, num_demos, num_proxy, alpha, out, resume, config, protocol)
     if failed:
         raise typer.Exit(1)
 
 
 def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: int,
               num_demos: Optional[int], num_proxy: Optional[int], alpha: int, out: Optional[Path],
-              resume: bool, config: Optional[Path]) -> int:
+              resume: bool, config: Optional[Path], protocol: str = "anonymous") -> int:
     """``eval``'s work with a progress bar; return the number of failed runs."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -284,7 +287,7 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
 
     plan = plan_evaluation(method, task, seeds=seeds, seed_start=seed_start, num_demos=num_demos,
                            num_proxy=num_proxy, alpha=alpha, out=out, resume=resume,
-                           overrides=load_overrides(config) if config else None)
+                           overrides=load_overrides(config) if config else None, protocol=protocol)
     for note in plan.notes:
         err_console.print(note)
     name = plan.method.name

@@ -46,6 +46,8 @@ def user_errors(fn: F) -> F:
 
 METHOD_HELP = ("reference name (self-demo, identity, moment-matching, shared-parts, random, xdio, cca, if, cyclegan), "
                "package.module:Class, or an entry point of group xdio_bench.methods")
+PROTOCOL_HELP = ("what the method is handed: anonymous (the ranked protocol: body dimensions in a seeded "
+                 "order under neutral labels, no task id) or named (names, documented order, task id)")
 
 
 def board_folder(board: Optional[Path]) -> Path:

@@ -11,7 +11,7 @@ import typer
 from pydantic import ValidationError
 from rich.table import Table
 
-from xdio_bench.cli_base import METHOD_HELP, UserError, app, board_folder, console, err_console, print_summary, user_errors
+from xdio_bench.cli_base import METHOD_HELP, PROTOCOL_HELP, UserError, app, board_folder, console, err_console, print_summary, user_errors
 from xdio_bench.evaluation.config import load_overrides
 
 
@@ -54,6 +54,7 @@ def sweep(
     num_demos: Optional[int] = typer.Option(None, help="inference demos K (not with --suite)"),
     num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M (not with --suite)"),
     alpha: int = typer.Option(0, help="BCO(alpha) iterations (not with --suite)"),
+    protocol: str = typer.Option("anonymous", help=PROTOCOL_HELP),
     config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides (laid over the suite's)"),
     store: Optional[Path] = typer.Option(None, help="the run store (default OUT_DIR/store); any number "
                                          "of sweeps may share one"),
@@ -92,7 +93,8 @@ def sweep(
         tasks = task or [t.key for t in available_tasks()]
         seed_list = seed_list or list(range(seed_start, seed_start + 10))
     try:
-        setting = S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha)
+        setting = S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha,
+                            protocol=protocol)
     except ValidationError as e:
         raise UserError("; ".join(f"--{str(err['loc'][0]).replace('_', '-')}: {err['msg']}"
                                   for err in e.errors())) from None

@@ -48,9 +48,14 @@ class AlignmentProblem:
     Trajectories are full states (body dims then goal dims), float32, one array per trajectory;
     expert and agent trajectories are unpaired and unaligned. There are no actions, no agent
     inference data (that is the hidden oracle) and no environment handle.
+
+    In the ``anonymous`` protocol (the ranked one) each domain's body dimensions come in a
+    seeded random order under neutral labels (``body-0`` …), the inference splits are named
+    ``inference-0`` …, and ``task`` is None: a method learns which input is which or not at
+    all. The ``named`` protocol hands the documented names, order and task id.
     """
 
-    task: str                                    # e.g. "xDIO/V-R2R-v0"
+    task: str | None                             # e.g. "xDIO/V-R2R-v0"; None when anonymous
     expert_structure: StateStructure
     agent_structure: StateStructure
     expert_proxy: dict[str, list[np.ndarray]]    # proxy split -> expert trajectories
@@ -59,6 +64,7 @@ class AlignmentProblem:
     num_proxy: int
     num_demos: int
     family: str                                  # the agent domain's family ("reacher", "locomotion")
+    protocol: str = "named"                      # "anonymous" or "named" (what the fields above hold)
 
     @property
     def proxy_splits(self) -> tuple[str, ...]:
@@ -73,6 +79,14 @@ class AlignmentProblem:
 
 class MethodError(ValueError):
     """A method name that cannot be resolved, or a method that cannot run on a task."""
+
+
+def require_names(problem: AlignmentProblem, name: str) -> str:
+    """``problem.task`` for a learning-free map that reads state names and the task's documented
+    meaning; MethodError (the run is not-applicable) in the anonymous protocol, which has none."""
+    if problem.protocol != "named" or problem.task is None:
+        raise MethodError(f"{name} reads state names and the task id: it runs in the named protocol only")
+    return problem.task
 
 
 # Reference entries: no-learning references live in this package, the paper's method and learned

@@ -17,7 +17,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from xdio_bench.envs.base import StateStructure
-from xdio_bench.methods import AlignmentProblem, MethodError, StateMap
+from xdio_bench.methods import AlignmentProblem, MethodError, StateMap, require_names
 from xdio_bench.pace import retime
 from xdio_bench.seeding import SALT_RANDOM_MAP, stream
 
@@ -25,7 +25,7 @@ from xdio_bench.seeding import SALT_RANDOM_MAP, stream
 def _require_matching_body(problem: AlignmentProblem, name: str) -> None:
     e, a = problem.expert_structure.body_dim, problem.agent_structure.body_dim
     if e != a:
-        raise MethodError(f"{name} needs matching body dimensions; {problem.task} has {e} -> {a}")
+        raise MethodError(f"{name} needs matching body dimensions; {problem.task or 'the task'} has {e} -> {a}")
 
 
 def proxy_moments(trajectories: dict[str, list[np.ndarray]], body: slice) -> tuple[np.ndarray, np.ndarray]:
@@ -85,6 +85,7 @@ class SharedParts:
     name = "shared-parts"
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
+        require_names(problem, self.name)
         e, a = problem.expert_structure, problem.agent_structure
         expert_names = list(e.names[e.body])
         missing = [n for n in a.names[a.body] if n not in expert_names]
@@ -173,7 +174,7 @@ class ProxyReplay:
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
         from xdio_bench.tasks import get_task
 
-        task = get_task(problem.task)
+        task = get_task(require_names(problem, self.name))
         if task.domain("agent").family != "locomotion":
             raise MethodError(f"{self.name}: {problem.task} is not a legged task (nothing to replay)")
         env = task.domain("agent").make().unwrapped

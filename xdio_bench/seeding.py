@@ -40,6 +40,7 @@ EXPERT_TRAINING_STRIDE = 1_000      # PPO training env `rank` of training seed s
 
 # -- salts of the per-run streams ------------------------------------------------------------------
 SALT_PROXY_SELECTION = 0x5EED     # which proxy tasks (M) and inference demos (K) a run sees
+SALT_ANONYMOUS_ORDER = 0xA7       # the anonymous protocol's order of each domain's body dims
 SALT_INVERSE_MODEL = 0x1D         # the inverse dynamics model's weights and minibatches
 SALT_BEHAVIOURAL_CLONING = 0xBC0  # behavioural cloning's weights and minibatches
 SALT_BCO_ALPHA_NOISE = 0xA1FA     # BCO(α)'s action noise (with the round: [seed, round, salt])

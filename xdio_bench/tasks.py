@@ -19,6 +19,8 @@ from typing import Any, Literal, Mapping
 
 import gymnasium
 
+from xdio_bench.sealing import check_unsealed
+
 NAMESPACE = "xDIO"
 
 
@@ -229,6 +231,7 @@ TASKS: dict[str, CrossDomainTask] = {
 
 def get_task(name: str) -> CrossDomainTask:
     """Look a cross-domain task up by key (``V-R2R``, ``M-A2A-v1``) or id (``xDIO/V-R2R-v0``)."""
+    check_unsealed(f"the task table ({name!r})", task_lookup=True)
     for task in TASKS.values():
         if name in (task.key, task.env_id, task.env_id.split("/")[1]):
             return task

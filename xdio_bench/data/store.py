@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from xdio_bench._io import read_json, sha256_file, sha256_json
+from xdio_bench.sealing import check_unsealed
 
 DATA_ENV_VAR = "XDIO_BENCH_DATA"
 SHIPPED_ROOT = Path(__file__).parent / "files"
@@ -85,6 +86,7 @@ def verify_references(root: Path | None = None, manifest: dict[str, Any] | None 
 
 def load_references(root: Path | None = None) -> dict[str, Any]:
     """The reference returns, verified against the manifest's pin."""
+    check_unsealed("the reference returns")
     path = verify_references(root)
     try:
         return read_json(path)
@@ -156,6 +158,7 @@ class Trajectories:
 
 def load_trajectories(domain: str, task: str, root: Path | None = None) -> Trajectories:
     """Load and verify the fixed demonstrations of ``task`` in ``domain``."""
+    check_unsealed(f"the dataset {file_key(domain, task)}")
     root = root or data_root()
     manifest = load_manifest(root)
     path = verify_file(domain, task, root, manifest)

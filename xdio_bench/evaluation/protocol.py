@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import time
 import traceback
 import warnings
@@ -14,6 +15,7 @@ import numpy as np
 
 from xdio_bench.data.store import load_references, reference_digest
 from xdio_bench.evaluation import inverse_store
+from xdio_bench.evaluation.anonymity import DEFAULT_PROTOCOL, PROTOCOL_VERSION, check_protocol, handed_problem
 from xdio_bench.evaluation.bco import (
     MLP,
     BCOConfig,
@@ -32,6 +34,7 @@ from xdio_bench.families import FAMILIES
 from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
 from xdio_bench.pace import pace_ratio, retime
 from xdio_bench.rollout import Episode
+from xdio_bench.sealing import SealedError, sealed
 from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
@@ -162,10 +165,35 @@ def stored_inverse_model(path: Path, stored_key: dict[str, Any], env: Any, confi
                         explore_again=exploration)
 
 
-def fit_map(method: CorrespondenceMethod, problem: AlignmentProblem, seed: int) -> StateMap | None:
-    """Seed everything and fit ``method``'s state map (None for an oracle: it has no map)."""
+def fit_map(method: CorrespondenceMethod, problem: AlignmentProblem, seed: int,
+            protocol: str = DEFAULT_PROTOCOL) -> StateMap | None:
+    """Seed everything and fit ``method``'s state map on what ``protocol`` hands it (None for an
+    oracle: it has no map). The map returned acts on the documented layout (an anonymous one is
+    relabelled back); while the method fits and while its map runs, the package's dataset
+    loaders (and, anonymous, the task lookup) are sealed (:mod:`xdio_bench.sealing`)."""
     seed_everything(seed)
-    return None if getattr(method, "oracle", False) else method.fit(problem, seed=seed)
+    if getattr(method, "oracle", False):
+        return None
+    privileged = bool(getattr(method, "privileged", False))
+    handed, relabelling = handed_problem(problem, protocol, seed, privileged)
+    if privileged:
+        return method.fit(handed, seed=seed)
+    seal = functools.partial(sealed, str(method.name), tasks=handed.protocol == "anonymous")
+    with seal():
+        fitted = method.fit(handed, seed=seed)
+    restored = fitted if relabelling is None else relabelling.restore(fitted)
+
+    def sealed_map(body_states: np.ndarray) -> np.ndarray:
+        with seal():
+            return restored(body_states)
+
+    return sealed_map
+
+
+def handed_protocol(method: CorrespondenceMethod, protocol: str) -> str:
+    """The protocol a run of ``method`` records: what its fit was handed."""
+    privileged = getattr(method, "privileged", False) or getattr(method, "oracle", False)
+    return "named" if privileged else check_protocol(protocol)
 
 
 @dataclass
@@ -219,6 +247,8 @@ class RunResult:
     dataset_hashes: dict[str, str] = field(default_factory=dict)
     hidden_data: bool = False  # the benchmark handed the method's run the agent's hidden demos
     references_sha256: str | None = None  # digest of the task's reference returns it was scored with
+    protocol: str | None = None  # what the method was handed: "anonymous" or "named" (None: before v2)
+    protocol_version: int | None = None  # evaluation.anonymity.PROTOCOL_VERSION (None: version 1)
 
 
 def inference_record(env, episodes: list[Episode], reference: dict[str, Any]) -> dict[str, Any]:
@@ -242,8 +272,10 @@ def inference_record(env, episodes: list[Episode], reference: dict[str, Any]) ->
 
 def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
         num_proxy: int | None = None, num_demos: int | None = None, config: BCOConfig | None = None,
-        on_inference_done: Callable[[str], None] | None = None) -> RunResult:
-    """Fit ``method`` on ``task`` with ``seed`` and score the imitation of every inference task.
+        on_inference_done: Callable[[str], None] | None = None,
+        protocol: str = DEFAULT_PROTOCOL) -> RunResult:
+    """Fit ``method`` on ``task`` with ``seed`` (on what ``protocol`` hands it) and score the
+    imitation of every inference task.
 
     A failing map (exception, wrong shape, NaN) ends this run with ``status="failed"`` and its
     one-line reason; the caller goes on with the next run.
@@ -251,7 +283,8 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     task = get_task(task) if isinstance(task, str) else task
     config = config or task_config(task)
     start = time.perf_counter()
-    result = RunResult(method.name, task.env_id, seed)
+    result = RunResult(method.name, task.env_id, seed, protocol=handed_protocol(method, protocol),
+                       protocol_version=PROTOCOL_VERSION)
     problem, hidden = build_problem(task, seed=seed, num_proxy=num_proxy, num_demos=num_demos)
     result.dataset_hashes = hidden.dataset_hashes
     references = load_references()["tasks"][task.env_id]
@@ -260,7 +293,7 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     result.hidden_data = oracle
     try:
         fit_start = time.perf_counter()
-        state_map = fit_map(method, problem, seed)
+        state_map = fit_map(method, problem, seed, protocol)
         result.fit_seconds = time.perf_counter() - fit_start
         inverse = inverse_model_for(task, seed, config)
         errors = []
@@ -289,6 +322,8 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
         result.map_error = float(np.mean(errors)) if errors else None
     except MapError as e:
         result.status, result.error = "failed", str(e)
+    except SealedError as e:
+        result.status, result.error = "failed", f"on {task.env_id}: {e}"
     except MethodError as e:
         # e.g. identity where body dimensions differ: the entry does not apply to this task.
         result.status, result.error = "not-applicable", str(e)

@@ -13,6 +13,7 @@ from typing import Any, Callable
 
 from xdio_bench.data.store import available_tasks, installed_hashes
 from xdio_bench.evaluation import results as results_io
+from xdio_bench.evaluation.anonymity import DEFAULT_PROTOCOL, check_protocol
 from xdio_bench.evaluation.bco import BCOConfig, task_config
 from xdio_bench.evaluation.protocol import RunResult, run
 from xdio_bench.methods import CorrespondenceMethod, resolve_method
@@ -30,6 +31,7 @@ class EvaluationPlan:
     results: dict[str, Any]                   # the results file's content, updated as runs finish
     todo: list[tuple[CrossDomainTask, int]]   # (task, seed) still to run, in order
     notes: list[str] = field(default_factory=list)  # what resuming decided, for the user
+    protocol: str = DEFAULT_PROTOCOL          # what the method is handed (evaluation.anonymity)
 
     @property
     def units(self) -> int:
@@ -44,7 +46,7 @@ class EvaluationPlan:
 def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int = 5, seed_start: int = 0,
                     num_demos: int | None = None, num_proxy: int | None = None, alpha: int = 0,
                     out: Path | None = None, resume: bool = True,
-                    overrides: dict[str, Any] | None = None) -> EvaluationPlan:
+                    overrides: dict[str, Any] | None = None, protocol: str = DEFAULT_PROTOCOL) -> EvaluationPlan:
     """What ``eval`` will run: ``method`` (a name :func:`resolve_method` takes) on ``tasks``
     (default: every task whose data is present) x seeds ``seed_start ..``, into ``out`` (default
     ``results/<method slug>.json``). An ``out`` holding another method or settings is refused."""
@@ -56,8 +58,9 @@ def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int =
     configs = {t.key: task_config(t, **{"alpha_iterations": alpha, **overrides})
                for t in chosen}
     settings = results_io.normalise({"num_demos": num_demos, "num_proxy": num_proxy,
-                                     "alpha_iterations": alpha, "overrides": overrides})
-    out = out or Path("results") / f"{results_io.safe_name(entry.name)}.json"
+                                     "alpha_iterations": alpha, "overrides": overrides,
+                                     "protocol": check_protocol(protocol)})
+    out = out or Path("results") / f"{results_io.safe_name(entry.name)}{'-named' if protocol == 'named' else ''}.json"
 
     if out.exists():
         results = results_io.load_results(out)
@@ -85,7 +88,7 @@ def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int =
                          f"{kept} run(s) of other tasks or seeds")
         done = set()
     todo = [(t, s) for t in chosen for s in seed_range if (t.env_id, s) not in done]
-    return EvaluationPlan(entry, chosen, configs, num_demos, num_proxy, out, results, todo, notes)
+    return EvaluationPlan(entry, chosen, configs, num_demos, num_proxy, out, results, todo, notes, protocol)
 
 
 def run_evaluation(plan: EvaluationPlan, *,
@@ -98,7 +101,7 @@ def run_evaluation(plan: EvaluationPlan, *,
         if on_run_start:
             on_run_start(t, s)
         result = run(plan.method, t, s, num_proxy=plan.num_proxy, num_demos=plan.num_demos,
-                     config=plan.configs[t.key], on_inference_done=on_inference_done)
+                     config=plan.configs[t.key], on_inference_done=on_inference_done, protocol=plan.protocol)
         if on_run_done:
             on_run_done(t, result)
         results_io.add_run(plan.results, result, plan.out)

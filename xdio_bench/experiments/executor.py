@@ -73,6 +73,7 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
     file's per-run dict, the method's name, the BCO config and this process's provenance."""
     for k, v in THREAD_VARS.items():
         os.environ.setdefault(k, v)
+    from xdio_bench.evaluation.anonymity import settings_protocol
     from xdio_bench.evaluation.protocol import run, use_inverse_store
     from xdio_bench.methods import resolve_method
     from xdio_bench.tasks import get_task
@@ -84,7 +85,7 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
     settings = payload["settings"]
     config = bco_config(task, settings)
     result = run(method, task, payload["seed"], num_proxy=settings.get("num_proxy"),
-                 num_demos=settings.get("num_demos"), config=config)
+                 num_demos=settings.get("num_demos"), config=config, protocol=settings_protocol(settings))
     return {"run": asdict(result), "method_name": method.name, "bco": config.to_dict(),
             "provenance": provenance}
 

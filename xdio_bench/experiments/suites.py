@@ -34,6 +34,7 @@ class Setting(BaseModel):
     num_demos: Optional[int] = Field(None, ge=1)  # at most the task's demos a file: checked in make_unit
     num_proxy: Optional[int] = Field(None, ge=1, le=4)
     alpha_iterations: int = Field(0, ge=0)
+    protocol: Literal["anonymous", "named"] = "anonymous"  # what the method is handed
 
 
 class Group(BaseModel):
@@ -103,7 +104,8 @@ def settings_dict(setting: Setting, overrides: dict[str, Any]) -> dict[str, Any]
     """The ``config.settings`` of a results file (what ``eval`` writes), in JSON form."""
     return {"num_demos": setting.num_demos, "num_proxy": setting.num_proxy,
             "alpha_iterations": setting.alpha_iterations,
-            "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in sorted(overrides.items())}}
+            "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in sorted(overrides.items())},
+            "protocol": setting.protocol}
 
 
 def settings_hash(settings: dict[str, Any]) -> str:
@@ -114,13 +116,15 @@ def settings_hash(settings: dict[str, Any]) -> str:
 def entry_suffix(settings: dict[str, Any]) -> str:
     """-k<K>, -m<M>, -alpha<N>: the file-name suffix ``sweep`` has always used; BCO overrides add
     -bco<hash>, so that an entry off the protocol's budgets never shares a file name with the
-    method's own (``eval``'s ``results/<method>.json``)."""
+    method's own (``eval``'s ``results/<method>.json``); the named protocol adds -named."""
     pairs = (("k", settings.get("num_demos")), ("m", settings.get("num_proxy")),
              ("alpha", settings.get("alpha_iterations") or None))
     suffix = "".join(f"-{k}{v}" for k, v in pairs if v is not None)
     if settings.get("overrides"):
         digest = sha256_json(settings["overrides"])[:8]
         suffix += f"-bco{digest}"
+    if settings.get("protocol", "named") == "named":  # files before the field ran the named problem
+        suffix += "-named"
     return suffix
 
 
@@ -289,9 +293,13 @@ def plan(suite: str | Path | None, methods: list[str] | None, tasks: list[str] |
             raise SuiteError("an ad-hoc sweep needs methods, tasks and seeds")
         units = grid(methods, tasks, seeds, setting, overrides)
         return Plan(units, units, any_task=True)
-    if setting != Setting():
+    if setting.model_copy(update={"protocol": Setting().protocol}) != Setting():
         raise SuiteError("K, M and alpha come from the suite; write a suite file to vary them")
     chosen = load_suite(suite)
+    if setting.protocol != Setting().protocol:  # --protocol named: the suite's grid in the named track
+        chosen = chosen.model_copy(update={"groups": [
+            g.model_copy(update={"settings": [st.model_copy(update={"protocol": setting.protocol})
+                                              for st in g.settings]}) for g in chosen.groups]})
     units = expand(chosen, methods=methods, tasks=tasks, seeds=seeds, overrides=overrides)
     touched = {u.entry for u in units}
     entries = [u for u in expand(chosen, methods=methods, overrides=overrides) if u.entry in touched]

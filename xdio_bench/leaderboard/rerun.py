@@ -62,6 +62,7 @@ def sample_runs(entry: Entry, k: int, seed: int = 0, task: str | None = None) ->
 def run_again(entry: Entry, task: str, seed: int):
     """One (task, seed) run of ``entry`` computed afresh, with the entry's method, settings and BCO
     configuration (a ``protocol.RunResult``)."""
+    from xdio_bench.evaluation.anonymity import settings_protocol
     from xdio_bench.evaluation.bco import BCOConfig
     from xdio_bench.evaluation.protocol import run
     from xdio_bench.methods import resolve_method
@@ -69,7 +70,8 @@ def run_again(entry: Entry, task: str, seed: int):
     settings = entry.settings
     bco = {k: tuple(v) if isinstance(v, list) else v for k, v in entry.results["config"]["bco"][task].items()}
     return run(resolve_method(entry.results["method_spec"]), task, seed, num_proxy=settings.get("num_proxy"),
-               num_demos=settings.get("num_demos"), config=BCOConfig(**bco))
+               num_demos=settings.get("num_demos"), config=BCOConfig(**bco),
+               protocol=settings_protocol(settings))
 
 
 def rerun(entry: Entry, picks: list[tuple[str, int]],

@@ -1,0 +1,99 @@
+"""The two protocols a method can be run in (docs/specification.md §5), and the relabelling that
+turns a named problem into an anonymous one and the method's map back.
+
+* ``anonymous`` (the ranked protocol, the paper's setting): each domain's body dimensions are
+  handed in an order drawn from the run seed's own stream (``SALT_ANONYMOUS_ORDER``; the expert's
+  permutation first, then the agent's, independently), under neutral labels ``body-0`` … and
+  ``goal-0``, ``goal-1``; the inference splits are ``inference-0`` …; there is no task id and no
+  invariant-dimension hint. Kept: the family, the dimensions, the splits' data, which columns
+  are body and which goal (the goal is in the shared world frame and passes through unmapped).
+* ``named``: the problem as built (names, documented order, task id): a track of its own.
+
+The method's map acts on anonymous columns; :meth:`Relabelling.restore` composes it with the
+two permutations, so BCO, the map checks and the results file see the documented layout.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from xdio_bench.envs.base import StateStructure
+from xdio_bench.methods import AlignmentProblem, StateMap
+from xdio_bench.seeding import SALT_ANONYMOUS_ORDER, stream
+
+PROTOCOLS = ("anonymous", "named")
+DEFAULT_PROTOCOL = "anonymous"
+# 1: the named problem was the only one (every run before the field); 2: runs record their
+# protocol, and the anonymous one is the default and the ranked one.
+PROTOCOL_VERSION = 2
+
+
+def settings_protocol(settings: dict | None) -> str:
+    """The protocol of a results file's or unit's ``settings``: files written before the field
+    existed ran the named problem (the only one there was)."""
+    return check_protocol((settings or {}).get("protocol", "named"))
+
+
+def check_protocol(protocol: str) -> str:
+    if protocol not in PROTOCOLS:
+        raise ValueError(f"--protocol must be one of {', '.join(PROTOCOLS)}, got {protocol!r}")
+    return protocol
+
+
+@dataclass(frozen=True)
+class Relabelling:
+    """The body orders of one anonymous problem: anonymous column j of a domain is its
+    documented column ``order[j]``."""
+
+    expert_order: np.ndarray
+    agent_order: np.ndarray
+
+    def restore(self, state_map: StateMap) -> StateMap:
+        """The map in documented coordinates: documented expert body -> documented agent body."""
+        expert_order, agent_back = self.expert_order, np.argsort(self.agent_order)
+
+        def documented(body_states: np.ndarray) -> np.ndarray:
+            mapped = state_map(np.ascontiguousarray(np.asarray(body_states)[:, expert_order]))
+            mapped = np.asarray(mapped)
+            if mapped.ndim != 2 or mapped.shape[1] != len(agent_back):
+                return mapped  # the protocol's shape check names the culprit
+            return mapped[:, agent_back]
+
+        return documented
+
+
+def _neutral(structure: StateStructure) -> StateStructure:
+    names = tuple(f"body-{i}" for i in range(structure.body_dim)) + tuple(f"goal-{i}" for i in range(structure.n_goal))
+    return StateStructure(names, n_goal=structure.n_goal)
+
+
+def _relabel(trajectories: list[np.ndarray], structure: StateStructure, order: np.ndarray) -> list[np.ndarray]:
+    return [np.ascontiguousarray(np.concatenate([t[:, structure.body][:, order], t[:, structure.goal]], axis=1))
+            for t in trajectories]
+
+
+def anonymise(problem: AlignmentProblem, seed: int) -> tuple[AlignmentProblem, Relabelling]:
+    """The anonymous problem of a named one for run ``seed``, and how to map back."""
+    rng = stream(seed, SALT_ANONYMOUS_ORDER)
+    e, a = problem.expert_structure, problem.agent_structure
+    relabelling = Relabelling(rng.permutation(e.body_dim), rng.permutation(a.body_dim))
+    inference = {f"inference-{i}": _relabel(demos, e, relabelling.expert_order)
+                 for i, demos in enumerate(problem.expert_inference.values())}
+    anonymous = replace(
+        problem, task=None, protocol="anonymous",
+        expert_structure=_neutral(e), agent_structure=_neutral(a),
+        expert_proxy={s: _relabel(ts, e, relabelling.expert_order) for s, ts in problem.expert_proxy.items()},
+        agent_proxy={s: _relabel(ts, a, relabelling.agent_order) for s, ts in problem.agent_proxy.items()},
+        expert_inference=inference)
+    return anonymous, relabelling
+
+
+def handed_problem(problem: AlignmentProblem, protocol: str, seed: int,
+                   privileged: bool) -> tuple[AlignmentProblem, Relabelling | None]:
+    """What a method is handed in ``protocol``: privileged entries (the ceilings, the oracle)
+    read the task's physics or hidden data by definition, so they always get the named one."""
+    if check_protocol(protocol) == "named" or privileged:
+        return problem, None
+    return anonymise(problem, seed)
