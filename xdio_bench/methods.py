@@ -97,6 +97,8 @@ REFERENCE_METHODS: dict[str, str] = {
     "random": "xdio_bench.references:RandomLinear",
     "shared-parts": "xdio_bench.references:SharedParts",
     "proxy-replay": "xdio_bench.references:ProxyReplay",
+    "joint-reading": "xdio_bench.references:JointReading",
+    "keypoint-geometry": "xdio_bench.references:KeypointGeometry",
     "self-demo": "xdio_bench.references:SelfDemo",
     "ground-truth": "xdio_bench.evaluation.ceilings:GroundTruthMap",
     "xdio": "xdio_baselines.xdio:XDIO",

@@ -147,12 +147,15 @@ def replay_map(problem: AlignmentProblem,
 
 
 def start_bearing(state: np.ndarray, structure: StateStructure) -> float | None:
-    """The bearing (rad) of the torso from the goal in a full ``state``; None for a body whose
-    state has no torso position in the plane (an arm, the cheetah's track coordinate)."""
+    """The bearing (rad) that the arena's symmetry turns a trajectory by: of the torso from the
+    goal in a full ``state`` (a legged body), of the goal from the base (an arm, named by its
+    ``theta1``); None for a body with neither (the cheetah's track coordinate)."""
     names = list(structure.names)
+    goal = state[structure.goal]
+    if "theta1" in names:
+        return math.atan2(goal[1], goal[0])
     if "torso_x" not in names or "torso_y" not in names:
         return None
-    goal = state[structure.goal]
     return math.atan2(state[names.index("torso_y")] - goal[1], state[names.index("torso_x")] - goal[0])
 
 
@@ -162,9 +165,12 @@ class ProxyReplay:
     arena's rotational symmetry from its start's bearing to the expert demo's, and stretched to
     the expert demo's length (a state map keeps the expert's time course).
 
-    It learns nothing and reads no hidden data: it uses the expert demos only to tell where each
-    starts, and the agent env only for the symmetry (``env.rotate_states``). Where the inference
-    tasks are rigid images of proxy tasks it solves them (the v0 legs: docs/headroom.md); a task
+    On the arms the turn is about the base, from the proxy demo's goal bearing to the expert
+    demo's (its first goal on the letter). It learns nothing and reads no hidden data: it uses
+    the expert demos only to tell where each starts or aims, and the agent env only for the
+    symmetry (``env.rotate_states``); it needs the task id, so it runs in the named protocol.
+    Where the inference tasks are rigid images of proxy tasks it solves them (the v0 legs, the
+    arms' corners: docs/headroom.md); a task
     that tests correspondence must leave it far below its ceiling. It looks each expert state up
     in the demos it was built from (:func:`lookup_map`), so it maps those demos, not states in
     general: it is a reference, not a method to learn from."""
@@ -175,8 +181,6 @@ class ProxyReplay:
         from xdio_bench.tasks import get_task
 
         task = get_task(require_names(problem, self.name))
-        if task.domain("agent").family != "locomotion":
-            raise MethodError(f"{self.name}: {problem.task} is not a legged task (nothing to replay)")
         env = task.domain("agent").make().unwrapped
         e, a = problem.expert_structure, problem.agent_structure
         pooled = [np.asarray(d, dtype=np.float64) for split in problem.agent_proxy for d in problem.agent_proxy[split]]
@@ -191,3 +195,125 @@ class ProxyReplay:
         state_map = replay_map(problem, turned_proxy_demo)
         env.close()
         return state_map
+
+
+def _matched(values: np.ndarray, expert_values: np.ndarray, agent_values: np.ndarray) -> np.ndarray:
+    """``values`` moment-matched per column: standardised by the expert's proxy statistics of
+    the same quantity, de-standardised by the agent's."""
+    mean_e, std_e = expert_values.mean(0), np.maximum(expert_values.std(0), 1e-8)
+    mean_a, std_a = agent_values.mean(0), np.maximum(agent_values.std(0), 1e-8)
+    return (values - mean_e) / std_e * std_a + mean_a
+
+
+def _proxy_bodies(trajectories: dict[str, list[np.ndarray]], body: slice) -> np.ndarray:
+    return np.concatenate([t[:, body] for ts in trajectories.values() for t in ts]).astype(np.float64)
+
+
+class JointReading:
+    """An N-link arm's joints read as a 2-link arm's by their names: the agent's shoulder is the
+    expert's (``theta1``), its elbow the sum of the expert's distal joints (``theta2`` …), rates
+    likewise, then each dimension moment-matched to the agent's proxy statistics. Learning-free;
+    it reads the names and their documented meaning, so it runs in the named protocol (M-R2R)."""
+
+    name = "joint-reading"
+
+    def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
+        require_names(problem, self.name)
+        e, a = problem.expert_structure, problem.agent_structure
+        expert, agent = list(e.names[e.body]), list(a.names[a.body])
+        if agent != ["theta1", "theta2", "dtheta1", "dtheta2"] or not expert or not all(
+                n.startswith(("theta", "dtheta")) for n in expert):
+            raise MethodError(f"{self.name}: {problem.task} is not an arm of joint angles seen by a 2-link arm")
+        n = len(expert) // 2
+
+        def read(body_states: np.ndarray) -> np.ndarray:
+            q = np.asarray(body_states, dtype=np.float64)
+            return np.stack([q[:, 0], q[:, 1:n].sum(1), q[:, n], q[:, n + 1:].sum(1)], axis=1)
+
+        expert_read = read(_proxy_bodies(problem.expert_proxy, e.body))
+        agent_states = _proxy_bodies(problem.agent_proxy, a.body)
+        return lambda body_states: _matched(read(body_states), expert_read, agent_states)
+
+
+class KeypointGeometry:
+    """A camera's image keypoints read as a planar 2-link arm, by their names and documented
+    meaning (``u_elbow`` …: the elbow's and fingertip's image coordinates, the camera aimed at
+    the arm's base, docs/camera_viewpoint.md); no pairs, no training.
+
+    1. Foreshortening: the elbow moves on a circle about the base, which the camera shows, to
+       first order, as an ellipse centred on the image origin. The centred ellipse fitted to the
+       expert's proxy elbow points (least squares, closed form) is whitened back to a circle, and
+       every keypoint and image velocity goes through that same linear map.
+    2. The joint angles are then the image angles: θ1 of the elbow about the origin, θ2 of the
+       forearm relative to it; their rates follow from the whitened velocities.
+    3. Orientation: a mirrored view turns the elbow the other way; the sign whose elbow side
+       matches the agent's own proxy demos is kept. Each dimension is then moment-matched to the
+       agent's proxy statistics (the rotation between the image's and the arena's axes is a
+       constant offset of θ1).
+
+    Exact up to perspective where the camera looks straight down; it runs in the named protocol."""
+
+    name = "keypoint-geometry"
+    KEYPOINTS = ("u_elbow", "v_elbow", "u_tip", "v_tip", "du_elbow", "dv_elbow", "du_tip", "dv_tip")
+
+    def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
+        require_names(problem, self.name)
+        e, a = problem.expert_structure, problem.agent_structure
+        names = list(e.names[e.body])
+        if not all(k in names for k in self.KEYPOINTS) or list(a.names[a.body])[:2] != ["theta1", "theta2"]:
+            raise MethodError(f"{self.name}: {problem.task}'s expert is not a camera's keypoints of a 2-link arm")
+        columns = np.array([names.index(k) for k in self.KEYPOINTS])
+        whiten = _circle_whitening(_proxy_bodies(problem.expert_proxy, e.body)[:, columns[:2]])
+        agent_states = _proxy_bodies(problem.agent_proxy, a.body)
+
+        def angles(body_states: np.ndarray, mirror: float) -> np.ndarray:
+            k = np.asarray(body_states, dtype=np.float64)[:, columns].reshape(-1, 4, 2) @ whiten.T
+            k[:, :, 1] *= mirror
+            elbow, tip, d_elbow, d_tip = k[:, 0], k[:, 1], k[:, 2], k[:, 3]
+            fore, d_fore = tip - elbow, d_tip - d_elbow
+            theta1 = np.arctan2(elbow[:, 1], elbow[:, 0])
+            theta2 = np.angle(np.exp(1j * (np.arctan2(fore[:, 1], fore[:, 0]) - theta1)))
+            rate1 = _angular_rate(elbow, d_elbow)
+            return np.stack([theta1, theta2, rate1, _angular_rate(fore, d_fore) - rate1], axis=1)
+
+        proxy_states = _proxy_bodies(problem.expert_proxy, e.body)
+        agent_side = np.mean(agent_states[:, 1] > 0) >= 0.5
+        expert_side = np.mean(angles(proxy_states, 1.0)[:, 1] > 0) >= 0.5
+        mirror = 1.0 if expert_side == agent_side else -1.0
+        expert_read = angles(proxy_states, mirror)
+        offset = _circular_mean(agent_states[:, 0]) - _circular_mean(expert_read[:, 0])
+
+        def read(body_states: np.ndarray) -> np.ndarray:
+            q = angles(body_states, mirror)
+            # θ1 turned by the constant offset into the window of the agent's own base angle
+            q[:, 0] = _wrap_near(q[:, 0] + offset, _circular_mean(agent_states[:, 0]))
+            return q
+
+        return lambda body_states: _matched(read(body_states), read(proxy_states), agent_states)
+
+
+def _circle_whitening(points: np.ndarray) -> np.ndarray:
+    """The 2x2 linear map that turns the centred ellipse x^T M x = 1 best fitting ``points``
+    (least squares in M's three entries) into the unit circle: M^(1/2)."""
+    x, y = points[:, 0], points[:, 1]
+    design = np.stack([x * x, 2 * x * y, y * y], axis=1)
+    (p, q, r), *_ = np.linalg.lstsq(design, np.ones(len(points)), rcond=None)
+    values, vectors = np.linalg.eigh(np.array([[p, q], [q, r]]))
+    if np.any(values <= 0):
+        raise MethodError("keypoint-geometry: the elbow's image points fit no ellipse about the image origin")
+    return vectors @ np.diag(np.sqrt(values)) @ vectors.T
+
+
+def _angular_rate(vector: np.ndarray, velocity: np.ndarray) -> np.ndarray:
+    """d/dt of the angle of ``vector``: (x ẏ − y ẋ) / |x|²."""
+    return (vector[:, 0] * velocity[:, 1] - vector[:, 1] * velocity[:, 0]) / np.maximum(
+        (vector ** 2).sum(1), 1e-12)
+
+
+def _circular_mean(angles: np.ndarray) -> float:
+    return float(np.angle(np.exp(1j * angles).mean()))
+
+
+def _wrap_near(angles: np.ndarray, centre: float) -> np.ndarray:
+    """``angles`` moved by multiples of 2π into [centre − π, centre + π)."""
+    return (angles - centre + np.pi) % (2 * np.pi) - np.pi + centre
