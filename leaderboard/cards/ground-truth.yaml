@@ -17,3 +17,4 @@ description: 'Ceiling: the best state map known for each task, privileged (shown
   agent''s proxy demos; velocities through the damped Jacobian). The v0 legs (M-A2A, M-A2C): an MLP
   fitted on hidden time-aligned pairs of every inference task; the v1 legs: each expert demo''s
   states looked up in a rank-paired hidden agent demo of the same task (docs/headroom.md).'
+protocol: named

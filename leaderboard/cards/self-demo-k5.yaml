@@ -12,3 +12,4 @@ data:
 - hidden-agent-demos
 description: 'Upper bound: BCO on the agent domain''s own hidden demos of the inference tasks (an oracle).
   Setting: K5.'
+protocol: named

@@ -11,3 +11,4 @@ data:
 - proxy-tasks
 - hidden-agent-demos
 description: 'Upper bound: BCO on the agent domain''s own hidden demos of the inference tasks (an oracle).'
+protocol: named

@@ -18,8 +18,21 @@ from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, tasks_by_id, valid
 from xdio_bench.tasks import TASKS
 
 RESULTS_DIR, CARDS_DIR = "results", "cards"
-# The references that learn nothing (xdio_bench/references.py), with ``random``, the floor.
-NO_LEARNING_REFERENCES = ("identity", "moment-matching", "shared-parts", "proxy-replay")
+RANKED_PROTOCOL = "anonymous"
+# Per protocol, the entries that learn nothing (xdio_bench/references.py), ``random`` (the
+# floor) among them: in the anonymous protocol what a method can build there without names
+# (identity and moment-matching act on the shuffled columns there); in the named one also the
+# maps that read state names, the documented meaning of each dimension and the task id.
+LEARNING_FREE = {
+    "anonymous": ("identity", "moment-matching", "random"),
+    "named": ("identity", "moment-matching", "shared-parts", "proxy-replay", "joint-reading",
+              "keypoint-geometry", "random"),
+}
+NO_LEARNING_REFERENCES = tuple(m for m in LEARNING_FREE["named"] if m != "random")
+# The paper's four methods: a task where every one of them is within SATURATION of its ceiling
+# is marked saturated in that track (it no longer separates them).
+PAPER_METHODS = ("xdio", "cca", "if", "cyclegan")
+SATURATION = 0.05
 # The one rule of what the board ranks (leaderboard/SCHEMA.md):
 # a task tests correspondence learning where the best state map (the ceiling) beats every map
 # that learns nothing by at least this much. A task that does not is shown, never ranked.
@@ -36,13 +49,23 @@ class Board:
     entries: dict[str, Entry] = field(default_factory=dict)
     invalid: dict[str, str] = field(default_factory=dict)
     root: Path | None = None  # the folder it was collected from (its tolerance profiles)
-    # headroom(self), computed once: every cell of a rendered board asks for its task's verdict
-    _headroom: dict[str, dict[str, Any]] | None = field(default=None, init=False, repr=False, compare=False)
+    # headroom(self, protocol), computed once per protocol: every cell asks for its task's verdict
+    _headroom: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict, init=False, repr=False,
+                                                             compare=False)
 
     @property
     def main(self) -> dict[str, Entry]:
-        """Default-setting entries that are not oracles: the ranked table."""
-        return {n: e for n, e in self.entries.items() if e.default_setting and not e.oracle}
+        """Default-setting entries of the anonymous protocol that are not oracles: the ranked table."""
+        return self.track(RANKED_PROTOCOL)
+
+    @property
+    def named(self) -> dict[str, Entry]:
+        """Default-setting entries of the named protocol: the named track, ranked apart."""
+        return self.track("named")
+
+    def track(self, protocol: str) -> dict[str, Entry]:
+        return {n: e for n, e in self.entries.items()
+                if e.default_setting and not e.oracle and e.protocol == protocol}
 
     @property
     def oracles(self) -> dict[str, Entry]:
@@ -52,15 +75,18 @@ class Board:
     def other(self) -> dict[str, Entry]:
         return {n: e for n, e in self.entries.items() if not e.default_setting and not e.oracle}
 
-    def verdicts(self) -> dict[str, bool | None]:
-        """Per task with a headroom row: does it test correspondence (None: no ceiling yet)."""
-        return {task: row["tests_correspondence"] for task, row in headroom(self).items()}
+    def verdicts(self, protocol: str = RANKED_PROTOCOL) -> dict[str, bool | None]:
+        """Per task with a headroom row: does it test correspondence in ``protocol``'s track
+        (None: no ceiling yet)."""
+        return {task: row["tests_correspondence"] for task, row in headroom(self, protocol).items()}
 
     def rank_status(self, entry: Entry, task: str) -> str | None:
-        """None if the (entry, task) cell is ranked, else why it is shown but not ranked: the
-        entry's own reasons (oracle, seeds, failures), or the task's headroom verdict."""
+        """None if the (entry, task) cell is ranked in its track, else why it is shown but not
+        ranked: the entry's own reasons (oracle, seeds, failures), or the task's headroom verdict
+        in the entry's track."""
         scored = "mean" in entry.summary.get(task, {})
-        if scored and not entry.oracle and headroom(self).get(task, {}).get("tests_correspondence") is False:
+        verdict = headroom(self, entry.protocol).get(task, {}).get("tests_correspondence")
+        if scored and not entry.oracle and verdict is False:
             return NOT_TESTING.format(margin=HEADROOM_MARGIN)  # the task's reason comes first
         return entry.rank_status(task)
 
@@ -140,28 +166,30 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
 
 # --- the Markdown table ---------------------------------------------------------------------
 
-def headroom(board: Board) -> dict[str, dict[str, Any]]:
-    """Per task: the floor (``random``), the best learning-free reference that applies (the
-    no-learning references, ``random`` and the random policy, whose score is 0), the ceiling (``ground-truth``, the best state map,
-    where the task has one; else self-demo, an upper bound on it), and whether the ceiling
-    clears the best learning-free map by HEADROOM_MARGIN. Recomputed means, default settings;
-    computed once per board."""
-    if board._headroom is None:
-        board._headroom = _headroom_rows(board)
-    return board._headroom
+def headroom(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, dict[str, Any]]:
+    """Per task, in ``protocol``'s track: the floor (``random``), the best learning-free entry
+    of that track (LEARNING_FREE, and the random policy, whose score is 0), the ceiling
+    (``ground-truth``, the best state map, where the task has one; else self-demo, an upper
+    bound on it), whether the ceiling clears the best learning-free map by HEADROOM_MARGIN, and
+    whether every paper method present is within SATURATION of the ceiling. Recomputed means,
+    default settings; computed once per board and protocol."""
+    if protocol not in board._headroom:
+        board._headroom[protocol] = _headroom_rows(board, protocol)
+    return board._headroom[protocol]
 
 
-def _headroom_rows(board: Board) -> dict[str, dict[str, Any]]:
-    def means(method: str, pool: dict[str, Entry]) -> dict[str, float]:
+def _headroom_rows(board: Board, protocol: str) -> dict[str, dict[str, Any]]:
+    def means(method: str, in_track: bool = True) -> dict[str, float]:
         out: dict[str, float] = {}
-        for e in pool.values():
-            if e.method == method and e.default_setting:
+        for e in board.entries.values():
+            if e.method == method and e.default_setting and (e.protocol == protocol or not in_track):
                 out.update({t: row["mean"] for t, row in e.summary.items() if "mean" in row})
         return out
 
-    everyone = board.entries
-    free = {m: means(m, everyone) for m in (*NO_LEARNING_REFERENCES, "random")}
-    floor, ceiling, self_demo = free["random"], means(CEILING_REFERENCE, everyone), means("self-demo", everyone)
+    free = {m: means(m) for m in LEARNING_FREE[protocol]}
+    # the ceilings and the oracle are privileged: the same entries bound both tracks
+    floor, ceiling, self_demo = free["random"], means(CEILING_REFERENCE, False), means("self-demo", False)
+    paper = {m: means(m) for m in PAPER_METHODS}
     rows = {}
     for task in task_ids():
         # The score's own zero is the uniform-random policy: learning-free, and on every task.
@@ -170,21 +198,23 @@ def _headroom_rows(board: Board) -> dict[str, dict[str, Any]]:
         if top is None:
             continue
         best = max(scored, key=scored.get)
+        methods = [v[task] for v in paper.values() if task in v]
         rows[task] = {"floor": floor.get(task), "best_no_learning": best, "best_no_learning_score": scored[best],
                       "ceiling": top, "ceiling_from": CEILING_REFERENCE if task in ceiling else "self-demo",
                       "self_demo": self_demo.get(task), "headroom": top - scored[best],
                       # without a ceiling, self-demo only bounds it: the verdict stays open
-                      "tests_correspondence": (top - scored[best] >= HEADROOM_MARGIN) if task in ceiling else None}
+                      "tests_correspondence": (top - scored[best] >= HEADROOM_MARGIN) if task in ceiling else None,
+                      "saturated": bool(methods) and task in ceiling and all(top - m <= SATURATION for m in methods)}
     return rows
 
 
-def untested_tasks(board: Board) -> dict[str, str]:
-    """Tasks the headroom rule says do not test correspondence (marked †, never ranked), with
-    the reason in words."""
+def untested_tasks(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, str]:
+    """Tasks the headroom rule says do not test correspondence in ``protocol``'s track (marked
+    †, never ranked there), with the reason in words."""
     return {task: (f"ceiling {r['ceiling']:.2f} ({r['ceiling_from']}) − `{r['best_no_learning']}` "
                    f"{r['best_no_learning_score']:.2f} (learns nothing) = {round(r['headroom'], 2) + 0.0:.2f} "
                    f"< {HEADROOM_MARGIN}")
-            for task, r in headroom(board).items() if r["tests_correspondence"] is False}
+            for task, r in headroom(board, protocol).items() if r["tests_correspondence"] is False}
 
 
 TOLERANCE_DIR = "tolerance"
@@ -293,48 +323,71 @@ def _table(entries: dict[str, Entry], untested: dict[str, str], label: bool) -> 
     return lines
 
 
+TRACK_TITLES = {
+    "anonymous": ("Anonymous protocol (ranked): each method is handed both domains' body dimensions in a seeded "
+                  "order under neutral labels, without the task id (docs/specification.md §5)."),
+    "named": ("Named protocol (a track of its own, ranked apart): methods are handed the state names, the "
+              "documented order and the task id, so maps that read them count as learning-free here."),
+}
+
+
+def _headroom_lines(board: Board, protocol: str) -> list[str]:
+    room = headroom(board, protocol)
+    if not room:
+        return []
+
+    def num(x: float | None) -> str:
+        return "—" if x is None else f"{x:.2f}"
+
+    verdict = {True: "yes", False: "no", None: "no ceiling yet"}
+    lines = ["", f"Headroom in the {protocol} track (mean scores), the rule of what it ranks: a task tests "
+             f"correspondence learning there where its ceiling beats that track's best learning-free map "
+             f"({', '.join(f'`{m}`' for m in LEARNING_FREE[protocol])}, the random policy) by ≥ {HEADROOM_MARGIN}; "
+             f"saturated: every paper method within {SATURATION} of the ceiling. Ceiling: `{CEILING_REFERENCE}` "
+             "(the best state map known, privileged: the exact map on the arms, a regression on hidden "
+             "time-aligned pairs on the v0 legs, a lookup into hidden agent demos on the v1 legs); "
+             "without one, self-demo only bounds it and the verdict stays open.", "",
+             "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
+             "|---|---|---|---|---|---|---|"]
+    for task, r in room.items():
+        tested = verdict[r["tests_correspondence"]] + (", saturated" if r["saturated"] else "")
+        lines.append(f"| {task.split('/')[1]} | {num(r['floor'])} | `{r['best_no_learning']}` "
+                     f"{r['best_no_learning_score']:.2f} | {r['ceiling']:.2f} ({r['ceiling_from']}) | "
+                     f"{num(r['self_demo'])} | {round(r['headroom'], 2) + 0.0:.2f} | {tested} |")
+    return lines
+
+
+def _track_lines(board: Board, protocol: str) -> list[str]:
+    untested = untested_tasks(board, protocol)
+    entries = board.track(protocol)
+    lines = ["", f"## {protocol.capitalize()} track", "", TRACK_TITLES[protocol], ""]
+    lines += _table(entries, untested, label=False) if entries else ["(no entries yet)"]
+    for task, why in untested.items():
+        lines.append(f"† {task.split('/')[1]}: not ranked in the {protocol} track — it does not test "
+                     f"correspondence learning there: {why}.")
+    return lines + _headroom_lines(board, protocol)
+
+
 def render_markdown(board: Board) -> str:
-    """leaderboard/README.md: the ranked table, the oracles, the other settings, invalid entries."""
-    untested = untested_tasks(board)
+    """leaderboard/README.md: the ranked (anonymous) track, the named track, the oracles, the
+    other settings, invalid entries."""
     lines = ["# Leaderboard", "",
              "Generated by `xdio-bench leaderboard --out leaderboard/README.md` from the entries in "
              "`results/` and `cards/`; every figure is recomputed from the per-episode returns "
-             "(`leaderboard/SCHEMA.md`). The web version: `xdio-bench leaderboard --html DIR`.", ""]
-    lines += _table(board.main, untested, label=False)
-    lines += ["",
-              "Cells: IQM of the normalised score over (seed, inference task) with its 95 % stratified "
-              "bootstrap interval (success rate, number of seeds), and the map's ground-truth error where "
-              "one exists (fingertip for the arms, torso for the ants). Track: `zero-shot` methods use "
-              "the proxy tasks only, `adapted` ones also the expert's inference-task states (method card).",
-              f"‡ shown, not ranked: a ranked cell needs seeds 0..N-1 with N ≥ {MIN_SEEDS} and no failed run "
-              "(M-A2A's entries have 8 seeds so far)."]
-    for task, why in untested.items():
-        lines.append(f"† {task.split('/')[1]}: shown, not ranked — it does not test correspondence "
-                     f"learning: {why}.")
-    room = headroom(board)
-    if room:
-        def num(x: float | None) -> str:
-            return "—" if x is None else f"{x:.2f}"
-
-        lines += ["", f"Headroom (mean scores), the board's one rule of what it ranks: a task tests "
-                  f"correspondence learning where its ceiling beats the best learning-free map by ≥ "
-                  f"{HEADROOM_MARGIN}. Ceiling: `{CEILING_REFERENCE}` (the best state map known, privileged: "
-                  "the exact map on the arms, a regression on hidden time-aligned pairs on the v0 legs, a lookup into "
-                  "hidden agent demos on the v1 legs); "
-                  "without one, self-demo only bounds it and the verdict stays open.", "",
-                  "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
-                  "|---|---|---|---|---|---|---|"]
-        for task, r in room.items():
-            lines.append(f"| {task.split('/')[1]} | {num(r['floor'])} | `{r['best_no_learning']}` "
-                         f"{r['best_no_learning_score']:.2f} | {r['ceiling']:.2f} ({r['ceiling_from']}) | "
-                         f"{num(r['self_demo'])} | {round(r['headroom'], 2) + 0.0:.2f} | "
-                         f"{ {True: 'yes', False: 'no', None: 'no ceiling yet'}[r['tests_correspondence']]} |")
+             "(`leaderboard/SCHEMA.md`). The web version: `xdio-bench leaderboard --html DIR`.", "",
+             "Cells: IQM of the normalised score over (seed, inference task) with its 95 % stratified "
+             "bootstrap interval (success rate, number of seeds), and the map's ground-truth error where "
+             "one exists (fingertip for the arms, torso for the ants). Track column: `zero-shot` methods use "
+             "the proxy tasks only, `adapted` ones also the expert's inference-task states (method card). "
+             f"‡ shown, not ranked: a ranked cell needs seeds 0..N-1 with N ≥ {MIN_SEEDS} and no failed run."]
+    lines += _track_lines(board, RANKED_PROTOCOL)
+    lines += _track_lines(board, "named")
     lines += _tolerance_lines(board.root) if board.root is not None else []
     if board.oracles:
         lines += ["", "Oracles and ceilings (handed the agent's hidden demos, or reading both domains' physics; never ranked):", ""]
         lines += _table(board.oracles, {}, label=True)
     if board.other:
-        lines += ["", "Other settings (the figures' variations of K and M; not ranked with the table above):", ""]
+        lines += ["", "Other settings (the figures' variations of K and M; not ranked with the tables above):", ""]
         lines += _table(board.other, {}, label=True)
     if board.invalid:
         lines += ["", "Invalid entries (not shown):", ""]
@@ -351,7 +404,7 @@ def table_rows(board: Board) -> list[dict[str, Any]]:
             if not row or "mean" not in row:
                 continue
             why = board.rank_status(e, task)
-            rows.append({"entry": name, "method": e.method, "track": e.track,
+            rows.append({"entry": name, "method": e.method, "track": e.track, "protocol": e.protocol,
                          "setting": e.variation or "default", "task": task,
                          "iqm": row["iqm"], "iqm_ci_low": row["iqm_ci_low"], "iqm_ci_high": row["iqm_ci_high"],
                          "mean": row["mean"], "std": row["std"], "success_rate": row["success_rate"],

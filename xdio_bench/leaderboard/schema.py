@@ -84,6 +84,9 @@ class Run(_Model):
     dataset_hashes: dict[str, str] = {}
     hidden_data: Optional[StrictBool] = None  # recorded by the benchmark since the leaderboard v2
     references_sha256: Optional[str] = Field(default=None, pattern=SHA256)  # ditto
+    # what the method was handed, and the protocol's version (absent before version 2: named)
+    protocol: Optional[Literal["anonymous", "named"]] = None
+    protocol_version: Optional[StrictInt] = Field(default=None, ge=2)
 
     @field_validator("dataset_hashes")
     @classmethod
@@ -99,6 +102,7 @@ class Settings(_Model):
     num_proxy: Optional[StrictInt] = Field(default=None, ge=1)
     alpha_iterations: StrictInt = Field(default=0, ge=0)
     overrides: dict[str, Any] = {}
+    protocol: Optional[Literal["anonymous", "named"]] = None  # absent before version 2: named
 
 
 class Config(_Model):
@@ -144,6 +148,8 @@ class Card(_Model):
     commit: StrictStr = Field(pattern=r"^[0-9a-f]{7,40}$")
     licence: StrictStr = Field(min_length=1, max_length=60)
     data: list[Literal["proxy-tasks", "expert-inference-states", "hidden-agent-demos", "privileged-physics"]] = Field(min_length=1)
+    # the protocol the entry's runs were handed (docs/specification.md §5): checked against them
+    protocol: Literal["anonymous", "named"]
     description: StrictStr = Field(default="", max_length=2000)
 
     @field_validator("name")

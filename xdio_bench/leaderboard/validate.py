@@ -21,6 +21,7 @@ import numpy as np
 
 import xdio_bench
 from xdio_bench.data.store import reference_digest, shipped_hashes, shipped_references, shipped_references_sha256
+from xdio_bench.evaluation.anonymity import settings_protocol
 from xdio_bench.evaluation.bco import BCOConfig, task_config
 from xdio_bench.evaluation.problem import dataset_keys
 from xdio_bench.evaluation.results import normalise, summarise_runs
@@ -64,6 +65,12 @@ class Entry:
     @property
     def settings(self) -> dict[str, Any]:
         return self.results["config"]["settings"]
+
+    @property
+    def protocol(self) -> str:
+        """What the entry's methods were handed: ``anonymous`` (the ranked protocol) or ``named``
+        (a track of its own; the ceilings and the oracle, privileged, always)."""
+        return "named" if self.oracle else settings_protocol(self.settings)
 
     @property
     def default_setting(self) -> bool:
@@ -162,6 +169,7 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
             raise EntryError(f"{where}: dataset_hashes.{key} is not the dataset this benchmark ships")
     known = tasks_by_id()
     settings = raw["config"]["settings"]
+    privileged = method_is_oracle(model.method_spec, model.method, where)
     seen: set[tuple[str, int]] = set()
     for i, run in enumerate(model.runs):
         at = f"{where}: runs.{i} ({run.task} seed {run.seed})"
@@ -192,6 +200,11 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
         if run.references_sha256 is not None and run.references_sha256 != reference_digest(references[run.task]):
             raise EntryError(f"{at}: was scored with other reference returns (sha256 {run.references_sha256[:12]}…) "
                              "than the ones this benchmark ships (an override data root?)")
+        handed = run.protocol or "named"  # runs before the field were handed the named problem
+        if handed != settings_protocol(settings) and not (handed == "named" and privileged):
+            raise EntryError(f"{at}: protocol {handed!r} is not the settings' {settings_protocol(settings)!r}")
+        if run.protocol is not None and run.protocol_version is None:
+            raise EntryError(f"{at}: protocol {run.protocol!r} without its protocol_version")
         if run.status != "ok":
             if not run.error:
                 raise EntryError(f"{at}: status {run.status} without an error")
@@ -237,7 +250,7 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
             raise EntryError(f"{at}: success_rate {run.success_rate!r} is not the mean of its splits'")
         if run.progress is not None and not _close(run.progress, float(np.mean([r.mean_progress for r in run.inference.values()]))):
             raise EntryError(f"{at}: progress {run.progress!r} is not the mean of its splits'")
-    oracle = method_is_oracle(model.method_spec, model.method, where)
+    oracle = privileged
     if any(r.hidden_data for r in model.runs):
         oracle = True
     recomputed = summarise_runs(raw["runs"])
@@ -287,4 +300,7 @@ def validate(path: Path, card_path: Path | None = None, name: str | None = None)
         entry.card = card
         if card.track == "oracle":
             entry.oracle = True  # the card says it reads hidden data: never ranked either way
+        if card.protocol != entry.protocol:
+            raise EntryError(f"{card_path}: protocol: {card.protocol!r}, but the entry's runs were handed the "
+                             f"{entry.protocol} problem")
     return entry

@@ -1,5 +1,5 @@
-# Method card of the leaderboard entry xdio-k5 (leaderboard/SCHEMA.md)
-name: xdio-k5
+# Method card of the leaderboard entry xdio-k20 (leaderboard/SCHEMA.md)
+name: xdio-k20-named
 method: xdio
 version: 0.1.0
 authors:
@@ -12,4 +12,5 @@ data:
 - proxy-tasks
 - expert-inference-states
 description: 'The paper''s xDIO (Raychaudhuri et al., ICML 2021), reimplemented: adversarial latent alignment
-  with mutual information, temporal position preservation and inference-task adaptation. Setting: K5.'
+  with mutual information, temporal position preservation and inference-task adaptation. Setting: K20.'
+protocol: named

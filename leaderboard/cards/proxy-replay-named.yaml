@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry proxy-replay (leaderboard/SCHEMA.md)
-name: proxy-replay
+name: proxy-replay-named
 method: proxy-replay
 version: 0.1.0
 authors:
@@ -14,3 +14,4 @@ description: 'No-learning reference of the legged tasks: hand BCO the agent''s o
   turned by the arena''s rotational symmetry onto each expert demo''s start and stretched to its
   length. It solves a task whose inference behaviours are rigid images of proxy ones (the v0 legs)
   and must stay far below the ceiling where a task tests correspondence (docs/headroom.md).'
+protocol: named

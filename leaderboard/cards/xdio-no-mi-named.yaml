@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry xdio-no-mi (leaderboard/SCHEMA.md)
-name: xdio-no-mi
+name: xdio-no-mi-named
 method: xdio-no-mi
 version: 0.1.0
 authors:
@@ -12,3 +12,4 @@ data:
 - proxy-tasks
 - expert-inference-states
 description: xDIO without the mutual-information term (Table 2's ablation).
+protocol: named

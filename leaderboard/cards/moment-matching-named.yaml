@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry moment-matching (leaderboard/SCHEMA.md)
-name: moment-matching
+name: moment-matching-named
 method: moment-matching
 version: 0.1.0
 authors:
@@ -11,3 +11,4 @@ data:
 - proxy-tasks
 description: 'No-learning reference: per-dimension standardisation with the expert''s proxy moments, de-standardised
   with the agent''s.'
+protocol: named

@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry cyclegan (leaderboard/SCHEMA.md)
-name: cyclegan
+name: cyclegan-named
 method: cyclegan
 version: 0.1.0
 authors:
@@ -11,3 +11,4 @@ data:
 - proxy-tasks
 description: 'CycleGAN-style cycle-consistent map baseline: xDIO''s code without MI, temporal position
   or adaptation.'
+protocol: named

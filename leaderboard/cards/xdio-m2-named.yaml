@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry xdio-m2 (leaderboard/SCHEMA.md)
-name: xdio-m2
+name: xdio-m2-named
 method: xdio
 version: 0.1.0
 authors:
@@ -13,3 +13,4 @@ data:
 - expert-inference-states
 description: 'The paper''s xDIO (Raychaudhuri et al., ICML 2021), reimplemented: adversarial latent alignment
   with mutual information, temporal position preservation and inference-task adaptation. Setting: M2.'
+protocol: named

@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry xdio-no-temporal (leaderboard/SCHEMA.md)
-name: xdio-no-temporal
+name: xdio-no-temporal-named
 method: xdio-no-temporal
 version: 0.1.0
 authors:
@@ -12,3 +12,4 @@ data:
 - proxy-tasks
 - expert-inference-states
 description: xDIO without temporal position preservation (Table 2's ablation).
+protocol: named

@@ -1,15 +1,16 @@
-# Method card of the leaderboard entry xdio-m1 (leaderboard/SCHEMA.md)
-name: xdio-m1
+# Method card of the leaderboard entry xdio (leaderboard/SCHEMA.md)
+name: xdio-named
 method: xdio
 version: 0.1.0
 authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 4143818a0abf370d2151b43295a2ebde2150dc6e
+commit: b8420aaf834f296d2b040e3280a8fccc1f962e27
 licence: MIT
 data:
 - proxy-tasks
 - expert-inference-states
 description: 'The paper''s xDIO (Raychaudhuri et al., ICML 2021), reimplemented: adversarial latent alignment
-  with mutual information, temporal position preservation and inference-task adaptation. Setting: M1.'
+  with mutual information, temporal position preservation and inference-task adaptation.'
+protocol: named

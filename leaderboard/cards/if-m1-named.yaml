@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry if-m1 (leaderboard/SCHEMA.md)
-name: if-m1
+name: if-m1-named
 method: if
 version: 0.1.0
 authors:
@@ -10,3 +10,4 @@ licence: MIT
 data:
 - proxy-tasks
 description: 'Invariant feature space baseline (Gupta et al., 2017), reimplemented. Setting: M1.'
+protocol: named

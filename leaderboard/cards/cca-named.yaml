@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry cca (leaderboard/SCHEMA.md)
-name: cca
+name: cca-named
 method: cca
 version: 0.1.0
 authors:
@@ -10,3 +10,4 @@ licence: MIT
 data:
 - proxy-tasks
 description: Canonical correlation analysis baseline (paper's CCA), reimplemented.
+protocol: named

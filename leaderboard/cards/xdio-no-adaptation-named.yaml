@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry xdio-no-adaptation (leaderboard/SCHEMA.md)
-name: xdio-no-adaptation
+name: xdio-no-adaptation-named
 method: xdio-no-adaptation
 version: 0.1.0
 authors:
@@ -11,3 +11,4 @@ licence: MIT
 data:
 - proxy-tasks
 description: xDIO without inference-task adaptation (Table 2's ablation).
+protocol: named

@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry random (leaderboard/SCHEMA.md)
-name: random
+name: random-named
 method: random
 version: 0.1.0
 authors:
@@ -10,3 +10,4 @@ licence: MIT
 data:
 - proxy-tasks
 description: 'Chance reference: a seeded random linear map between standardised body states.'
+protocol: named

@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry shared-parts (leaderboard/SCHEMA.md)
-name: shared-parts
+name: shared-parts-named
 method: shared-parts
 version: 0.1.0
 authors:
@@ -11,3 +11,4 @@ data:
 - proxy-tasks
 description: 'No-learning diagnostic: copy each agent body dimension from the expert dimension of the
   same name.'
+protocol: named

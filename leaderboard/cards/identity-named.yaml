@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry identity (leaderboard/SCHEMA.md)
-name: identity
+name: identity-named
 method: identity
 version: 0.1.0
 authors:
@@ -10,3 +10,4 @@ licence: MIT
 data:
 - proxy-tasks
 description: 'No-learning reference: psi(s) = s.'
+protocol: named

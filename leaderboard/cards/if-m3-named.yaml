@@ -1,5 +1,5 @@
 # Method card of the leaderboard entry if-m3 (leaderboard/SCHEMA.md)
-name: if-m3
+name: if-m3-named
 method: if
 version: 0.1.0
 authors:
@@ -10,3 +10,4 @@ licence: MIT
 data:
 - proxy-tasks
 description: 'Invariant feature space baseline (Gupta et al., 2017), reimplemented. Setting: M3.'
+protocol: named
