@@ -108,11 +108,12 @@ def _tiny_results(tmp_path):
     return out
 
 
-def write_card(folder, name: str, method: str, data: str = "proxy-tasks") -> str:
+def write_card(folder, name: str, method: str, data: str = "proxy-tasks", protocol: str = "anonymous") -> str:
     """A valid method card for entry ``name`` (leaderboard/SCHEMA.md)."""
     path = folder / f"{name}.card.yaml"
     path.write_text(f"name: {name}\nmethod: {method}\nversion: '1.0'\nauthors: [Tester]\n"
-                    f"code_url: https://example.org/code\ncommit: '0123abc'\nlicence: MIT\ndata: [{data}]\n")
+                    f"code_url: https://example.org/code\ncommit: '0123abc'\nlicence: MIT\ndata: [{data}]\n"
+                    f"protocol: {protocol}\n")
     return str(path)
 
 
@@ -210,7 +211,8 @@ def _entry(name, method, means, oracle=False, **settings):
     """A validated-looking entry with the given per-task means (one seed, one split)."""
     from xdio_bench.leaderboard import Entry
 
-    config = {"settings": {"num_demos": None, "num_proxy": None, "alpha_iterations": 0, "overrides": {}, **settings}}
+    config = {"settings": {"num_demos": None, "num_proxy": None, "alpha_iterations": 0, "overrides": {},
+                           "protocol": "anonymous", **settings}}
     summary = {task: {"mean": m, "std": 0.0, "iqm": m, "iqm_ci_low": m, "iqm_ci_high": m, "success_rate": 1.0,
                       "n_seeds": 1, "n_failed": 0, "map_error": None} for task, m in means.items()}
     return Entry(name, {"method": method, "config": config, "runs": []}, None, oracle, summary,
@@ -275,7 +277,7 @@ def test_the_board_is_the_repositorys_whatever_the_working_directory(tmp_path, m
 
     monkeypatch.chdir(tmp_path)
     result = runner.invoke(app, ["leaderboard"], env={"COLUMNS": "400"})
-    assert result.exit_code == 0 and "| moment-matching |" in result.output
+    assert result.exit_code == 0 and "| moment-matching-named |" in result.output
     monkeypatch.setattr(paths, "repo_root", lambda: None)
     result = runner.invoke(app, ["leaderboard"], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and "no leaderboard/ folder beside the installed xdio_bench" in result.output

@@ -125,15 +125,15 @@ def test_collect_rebuilds_an_entry_from_its_imported_runs_and_leaves_out_stale_o
     from xdio_bench.leaderboard import validate
 
     store, out = tmp_path / "store", tmp_path / "out"
-    result = runner.invoke(app, ["store-import", str(BOARD / "cca-k5.json"), "--store", str(store)])
+    result = runner.invoke(app, ["store-import", str(BOARD / "cca-k5-named.json"), "--store", str(store)])
     assert result.exit_code == 0 and "10 run(s) stored" in result.output, result.output
     assert "0 run(s) stored, 10 already there" in runner.invoke(
-        app, ["store-import", str(BOARD / "cca-k5.json"), "--store", str(store)]).output
+        app, ["store-import", str(BOARD / "cca-k5-named.json"), "--store", str(store)]).output
     result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures"], env={"COLUMNS": "400"})
     assert result.exit_code == 0, result.output
     assert "not in the store yet:" in result.output and "cca-k20 (10 runs)" in result.output
-    assert sorted(p.name for p in out.glob("*.json")) == ["cca-k5.json"]
-    built, shipped = validate(out / "cca-k5.json").results, json.loads((BOARD / "cca-k5.json").read_text())
+    assert sorted(p.name for p in out.glob("*.json")) == ["cca-k5-named.json"]
+    built, shipped = validate(out / "cca-k5-named.json").results, json.loads((BOARD / "cca-k5-named.json").read_text())
     for key in ("method", "method_spec", "config", "summary", "dataset_hashes"):
         assert built[key] == shipped[key], key
     assert built["runs"] == sorted(shipped["runs"], key=lambda r: (r["task"], r["seed"]))
@@ -144,7 +144,7 @@ def test_collect_rebuilds_an_entry_from_its_imported_runs_and_leaves_out_stale_o
     seed3.write_text(json.dumps(record))
     result = runner.invoke(app, ["collect", str(store), "--out", str(out)], env={"COLUMNS": "400"})
     assert result.exit_code == 0 and "left out 1 stale run(s)" in result.output and "M-R2R seed 3" in result.output
-    assert [r["seed"] for r in validate(out / "cca-k5.json").results["runs"]] == [0, 1, 2, 4, 5, 6, 7, 8, 9]
+    assert [r["seed"] for r in validate(out / "cca-k5-named.json").results["runs"]] == [0, 1, 2, 4, 5, 6, 7, 8, 9]
 
 
 def test_sweep_stores_each_run_once_and_a_rerun_runs_nothing(tmp_path):
@@ -311,7 +311,7 @@ def test_bad_sweep_arguments_are_one_red_line_and_exit_2(tmp_path, case):
 
 def test_an_unreadable_stored_run_is_named_in_one_line(tmp_path):
     store = tmp_path / "store"
-    import_results([BOARD / "cca-k5.json"], RunStore(store))
+    import_results([BOARD / "cca-k5-named.json"], RunStore(store))
     victim = next(store.glob("runs/cca/M-R2R/*/seed-4.json"))
     victim.write_text('{"format": "xdio-bench-run-v1", "key": ')  # a half-copied file
     result = runner.invoke(app, ["collect", str(store), "--out", str(tmp_path / "o")], env={"COLUMNS": "400"})
@@ -325,9 +325,9 @@ def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path,
     """A results file of the same name but another configuration (an `eval` into results/ beside
     a sweep's entry), or holding runs the store lacks, is refused in one line and left as it was."""
     store, out = tmp_path / "store", tmp_path / "out"
-    assert runner.invoke(app, ["store-import", str(BOARD / "cca-k5.json"), "--store", str(store)]).exit_code == 0
+    assert runner.invoke(app, ["store-import", str(BOARD / "cca-k5-named.json"), "--store", str(store)]).exit_code == 0
     out.mkdir()
-    there = json.loads((BOARD / "cca-k5.json").read_text())
+    there = json.loads((BOARD / "cca-k5-named.json").read_text())
     if clash == "other-configuration":
         there["config"]["settings"]["num_demos"] = None  # `eval cca` at the protocol's K
         expected = "holds results of another method or configuration"
@@ -337,10 +337,10 @@ def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path,
         there["runs"].append(extra)
         expected = "holds 1 run(s) the store lacks (xDIO/M-R2R-v0 seed 99"
     before = json.dumps(there)
-    (out / "cca-k5.json").write_text(before)
+    (out / "cca-k5-named.json").write_text(before)
     result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures"], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and expected in result.output, result.output
-    assert (out / "cca-k5.json").read_text() == before
+    assert (out / "cca-k5-named.json").read_text() == before
 
 
 def test_an_entry_off_the_protocols_budgets_never_takes_the_methods_own_file_name():

@@ -25,13 +25,13 @@ V = "xDIO/V-R2R-v0"
 
 @pytest.fixture(scope="module")
 def base() -> dict:
-    return json.loads((SHIPPED / "moment-matching.json").read_text())
+    return json.loads((SHIPPED / "moment-matching-named.json").read_text())
 
 
 def card(folder: Path, name: str = "mine", method: str = "moment-matching", **fields) -> Path:
     body = {"name": name, "method": method, "version": "1.0", "authors": ["Tester"],
             "code_url": "https://example.org/code", "commit": "0123abc", "licence": "MIT",
-            "data": ["proxy-tasks"], **fields}
+            "data": ["proxy-tasks"], "protocol": "named", **fields}
     path = folder / f"card-{abs(hash(json.dumps(body, sort_keys=True)))}.yaml"
     path.write_text(json.dumps(body))  # JSON is YAML
     return path

@@ -24,7 +24,7 @@ def test_sampling_is_seeded_and_printed():
     from xdio_bench.leaderboard import load_entry
     from xdio_bench.leaderboard.rerun import sample_runs
 
-    entry = load_entry(ROOT, "moment-matching")
+    entry = load_entry(ROOT, "moment-matching-named")
     assert sample_runs(entry, 3, seed=7) == sample_runs(entry, 3, seed=7)
     assert sample_runs(entry, 3, seed=7) != sample_runs(entry, 3, seed=8)
     assert all(t == "xDIO/V-R2W-v0" for t, _ in sample_runs(entry, 4, task="V-R2W"))
@@ -45,7 +45,7 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     from xdio_bench.leaderboard import load_entry
     from xdio_bench.leaderboard.rerun import run_again, sample_runs
 
-    shipped = load_entry(ROOT, "moment-matching")
+    shipped = load_entry(ROOT, "moment-matching-named")
     results = shipped.results
     ((task, seed),) = sample_runs(shipped, 1, seed=0, task="V-R2W")
     here = run_again(shipped, task, seed)
@@ -65,11 +65,11 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     board = tmp_path / "board"
     (board / "results").mkdir(parents=True)
     (board / "cards").mkdir()
-    (board / "results" / "moment-matching.json").write_text(json.dumps(tampered))
-    shutil.copy(ROOT / "cards" / "moment-matching.yaml", board / "cards")
-    result = runner.invoke(app, ["verify", "moment-matching", "--board", str(board)], env={"COLUMNS": "300"})
+    (board / "results" / "moment-matching-named.json").write_text(json.dumps(tampered))
+    shutil.copy(ROOT / "cards" / "moment-matching-named.yaml", board / "cards")
+    result = runner.invoke(app, ["verify", "moment-matching-named", "--board", str(board)], env={"COLUMNS": "300"})
     assert result.exit_code == 0 and f"valid ({len(tampered['runs'])} runs" in result.output  # validation alone cannot tell
-    result = runner.invoke(app, ["verify", "moment-matching", "--board", str(board), "--rerun", "1",
+    result = runner.invoke(app, ["verify", "moment-matching-named", "--board", str(board), "--rerun", "1",
                                  "--task", "V-R2W"], env={"COLUMNS": "300"})
     assert result.exit_code == 1, result.output
     assert "re-running 1 run(s) drawn with --sample-seed 0: V-R2W-v0 seed" in result.output

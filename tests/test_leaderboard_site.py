@@ -29,9 +29,9 @@ def site(tmp_path_factory):
 
     tmp = tmp_path_factory.mktemp("site")
     media = tmp / "media"
-    (media / "xdio").mkdir(parents=True)
-    plt.imsave(media / "xdio" / "render.png", [[0.0, 1.0], [1.0, 0.0]])
-    (media / "xdio" / "notes.txt").write_text("not a render")
+    (media / "xdio-named").mkdir(parents=True)
+    plt.imsave(media / "xdio-named" / "render.png", [[0.0, 1.0], [1.0, 0.0]])
+    (media / "xdio-named" / "notes.txt").write_text("not a render")
     board = collect(ROOT / "leaderboard")
     index = write_site(board, tmp / "site", media)
     return board, index
@@ -42,15 +42,23 @@ def test_the_site_has_every_page_figure_and_download(site):
     out = index.parent
     assert index.exists() and (out / "board.js").exists() and (out / "board.css").exists()
     assert {p.stem for p in (out / "entries").glob("*.html")} == set(board.entries)
-    for name in ("profile", "improvement", "score-vs-K", "score-vs-M", "task-M-R2R-v0"):
+    for name in ("score-vs-K", "score-vs-M", "task-M-R2R-v0"):
         assert (out / "figures" / f"{name}.svg").stat().st_size > 1000, name
+    # each track's aggregate figures, where the track has entries on its comparable tasks
+    from xdio_bench.leaderboard.site import comparable
+
+    drawn = [suffix for protocol, suffix in (("anonymous", ""), ("named", "-named")) if comparable(board, protocol)[1]]
+    assert drawn
+    for suffix in drawn:
+        for name in ("profile", "improvement"):
+            assert (out / "figures" / f"{name}{suffix}.svg").stat().st_size > 1000, name + suffix
     rows = list(csv.DictReader((out / "leaderboard.csv").open()))
     assert rows == [{k: str(v) if v is not None else "" for k, v in r.items()} for r in json.loads((out / "leaderboard.json").read_text())]
-    xdio = {r["task"]: r for r in rows if r["entry"] == "xdio"}
+    xdio = {r["task"]: r for r in rows if r["entry"] == "xdio-named"}
     # M-A2A fails the headroom rule: the task's reason comes before the entry's own (8 seeds)
     assert xdio["xDIO/M-A2A-v0"]["ranked"] == "False"
     assert xdio["xDIO/M-A2A-v0"]["not_ranked_because"] == "the task does not test correspondence (headroom < 0.3)"
-    assert (out / "media" / "xdio" / "render.png").exists() and not (out / "media" / "xdio" / "notes.txt").exists()
+    assert (out / "media" / "xdio-named" / "render.png").exists() and not (out / "media" / "xdio-named" / "notes.txt").exists()
     html = index.read_text()
     assert "http://" not in html.replace('href="http', "") and "<script src=\"board.js\">" in html
 
@@ -97,17 +105,17 @@ def test_the_board_in_a_headless_browser(site, tmp_path):
             names = _column(page, 0)
             assert names == sorted(names)
             # filters: oracles off, other settings on
-            assert "self-demo-k200" in names and "xdio-k5" not in names
+            assert "self-demo-k200" in names and "xdio-k5-named" not in names
             page.uncheck("input[value=oracle]")
             page.check("input[value=other]")
             names = _column(page, 0)
-            assert "self-demo-k200" not in names and "xdio-k5" in names
+            assert "self-demo-k200" not in names and "xdio-k5-named" in names
             page.screenshot(path=str(tmp_path / "main.png"))
             page.check("input[value=oracle]")
-            page.click("a[href='entries/xdio.html']")
+            page.click("a[href='entries/xdio-named.html']")
             page.wait_for_load_state()
-            assert page.inner_text("#entry-name") == "xdio"
-            assert page.locator("img[src='../media/xdio/render.png']").count() == 1
+            assert page.inner_text("#entry-name") == "xdio-named"
+            assert page.locator("img[src='../media/xdio-named/render.png']").count() == 1
             assert "no: the task does not test correspondence (headroom < 0.3)" in page.inner_text("table.summary")
             page.screenshot(path=str(tmp_path / "entry.png"))
             assert not errors, errors

@@ -21,7 +21,10 @@ import numpy as np
 from xdio_bench._io import atomic_write_bytes
 from xdio_bench.evaluation.diagnose import DISTORTIONS
 from xdio_bench.leaderboard.board import (
+    RANKED_PROTOCOL,
     HEADROOM_MARGIN,
+    LEARNING_FREE,
+    SATURATION,
     UNRECORDED_PROFILE,
     Board,
     headroom,
@@ -91,16 +94,16 @@ def task_figure(board: Board, task: str) -> bytes | None:
     return _svg(fig)
 
 
-def comparable(board: Board) -> tuple[list[str], dict[str, Entry]]:
-    """The tasks the headroom rule says test correspondence learning, less those that fewer than
-    half as many ranked-table entries have runs on as the best-covered one (a new task version
-    that only the references have been run on would leave those alone to compare), and the
-    entries with runs on every one of them: what the aggregate figures compare."""
-    verdicts = board.verdicts()
-    covered = {t: sum(t in e.per_seed for e in board.main.values()) for t in task_ids() if verdicts.get(t)}
+def comparable(board: Board, protocol: str = RANKED_PROTOCOL) -> tuple[list[str], dict[str, Entry]]:
+    """The tasks the headroom rule says test correspondence learning in ``protocol``'s track,
+    less those that fewer than half as many of its entries have runs on as the best-covered one
+    (a new task version that only the references have been run on would leave those alone to
+    compare), and the entries with runs on every one of them: what the aggregate figures compare."""
+    verdicts, track = board.verdicts(protocol), board.track(protocol)
+    covered = {t: sum(t in e.per_seed for e in track.values()) for t in task_ids() if verdicts.get(t)}
     most = max(covered.values(), default=0)
     tasks = [t for t, n in covered.items() if n and 2 * n >= most]
-    entries = {n: e for n, e in board.main.items() if tasks and all(t in e.per_seed for t in tasks)}
+    entries = {n: e for n, e in track.items() if tasks and all(t in e.per_seed for t in tasks)}
     return tasks, entries
 
 
@@ -236,10 +239,11 @@ def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) 
 def ranks_of(board: Board) -> dict[tuple[str, str], int]:
     """(entry, task) -> rank by IQM among the ranked cells of that task (1 is best)."""
     ranks = {}
-    for task in task_ids():
-        cells = sorted(((e.summary[task]["iqm"], n) for n, e in board.main.items()
-                        if board.rank_status(e, task) is None), reverse=True)
-        ranks.update({(n, task): i + 1 for i, (_, n) in enumerate(cells)})
+    for track in (board.main, board.named):  # each track ranks its own cells
+        for task in task_ids():
+            cells = sorted(((e.summary[task]["iqm"], n) for n, e in track.items()
+                            if board.rank_status(e, task) is None), reverse=True)
+            ranks.update({(n, task): i + 1 for i, (_, n) in enumerate(cells)})
     return ranks
 
 
@@ -264,13 +268,18 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
             atomic_write_bytes(out / path, svg)
             figures.append({"src": path, "caption": f"{short(task)}: IQM and 95 % CI per entry (protocol setting; "
                                                     "hollow: shown, not ranked; grey: oracle)"})
-    agg_tasks, agg_entries = comparable(board)
+    aggregates = []
+    for protocol, suffix in ((RANKED_PROTOCOL, ""), ("named", "-named")):
+        agg_tasks, agg_entries = comparable(board, protocol)
+        aggregates += [
+            (f"profile{suffix}", profile_figure(agg_tasks, agg_entries),
+             f"{protocol.capitalize()} track: performance profiles over the tasks that test correspondence "
+             "learning there and have entries: " + ", ".join(short(t) for t in agg_tasks)),
+            (f"improvement{suffix}", improvement_figure(agg_tasks, agg_entries),
+             f"{protocol.capitalize()} track: probability of improvement P(row > column) over the same tasks")]
+    agg_tasks, _ = comparable(board)
     for name, svg, caption in (
-            ("profile", profile_figure(agg_tasks, agg_entries),
-             "Performance profiles over the tasks that test correspondence learning and have entries: "
-             + ", ".join(short(t) for t in agg_tasks)),
-            ("improvement", improvement_figure(agg_tasks, agg_entries),
-             "Probability of improvement P(row > column) over the same tasks"),
+            *aggregates,
             ("score-vs-K", sweep_figure(board, "num_demos", 200, "inference demos K"),
              "Score against the number of inference demos K"),
             ("score-vs-M", sweep_figure(board, "num_proxy", 4, "proxy tasks M"),
@@ -289,7 +298,8 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     for asset in ("board.js", "board.css"):
         atomic_write_bytes(out / asset, (HERE / "static" / asset).read_bytes())
 
-    groups = [("main", "Protocol setting", board.main), ("oracle", "Oracles and ceilings (hidden data or privileged physics; never ranked)", board.oracles),
+    groups = [("main", "Anonymous protocol (ranked)", board.main), ("named", "Named protocol (ranked apart)", board.named),
+              ("oracle", "Oracles and ceilings (hidden data or privileged physics; never ranked)", board.oracles),
               ("other", "Other settings (not ranked)", board.other)]
     table = []
     for group, _, entries in groups:
@@ -299,7 +309,9 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     profiles, bad_profiles = tolerance(board.root) if board.root is not None else ({}, {})
     index = env.get_template("index.html.j2").render(
         tasks=tasks, untested=untested, table=table, figures=figures, invalid=board.invalid,
-        min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, headroom=headroom(board), margin=HEADROOM_MARGIN,
+        min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, margin=HEADROOM_MARGIN, saturation=SATURATION,
+        headrooms={p: headroom(board, p) for p in LEARNING_FREE}, learning_free=LEARNING_FREE,
+        untested_by={p: untested_tasks(board, p) for p in LEARNING_FREE},
         profiles=profiles, bad_profiles=bad_profiles, distortions=DISTORTIONS, unrecorded_profile=UNRECORDED_PROFILE)
     atomic_write_bytes(out / "index.html", index.encode())
 
