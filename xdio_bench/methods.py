@@ -99,6 +99,7 @@ REFERENCE_METHODS: dict[str, str] = {
     "proxy-replay": "xdio_bench.references:ProxyReplay",
     "joint-reading": "xdio_bench.references:JointReading",
     "keypoint-geometry": "xdio_bench.references:KeypointGeometry",
+    "keypoint-angles": "xdio_bench.references:KeypointAngles",
     "self-demo": "xdio_bench.references:SelfDemo",
     "ground-truth": "xdio_bench.evaluation.ceilings:GroundTruthMap",
     "xdio": "xdio_baselines.xdio:XDIO",

@@ -254,6 +254,7 @@ class KeypointGeometry:
     Exact up to perspective where the camera looks straight down; it runs in the named protocol."""
 
     name = "keypoint-geometry"
+    whiten = True
     KEYPOINTS = ("u_elbow", "v_elbow", "u_tip", "v_tip", "du_elbow", "dv_elbow", "du_tip", "dv_tip")
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
@@ -263,7 +264,8 @@ class KeypointGeometry:
         if not all(k in names for k in self.KEYPOINTS) or list(a.names[a.body])[:2] != ["theta1", "theta2"]:
             raise MethodError(f"{self.name}: {problem.task}'s expert is not a camera's keypoints of a 2-link arm")
         columns = np.array([names.index(k) for k in self.KEYPOINTS])
-        whiten = _circle_whitening(_proxy_bodies(problem.expert_proxy, e.body)[:, columns[:2]])
+        whiten = _circle_whitening(_proxy_bodies(problem.expert_proxy, e.body)[:, columns[:2]]) \
+            if self.whiten else np.eye(2)
         agent_states = _proxy_bodies(problem.agent_proxy, a.body)
 
         def angles(body_states: np.ndarray, mirror: float) -> np.ndarray:
@@ -280,16 +282,27 @@ class KeypointGeometry:
         agent_side = np.mean(agent_states[:, 1] > 0) >= 0.5
         expert_side = np.mean(angles(proxy_states, 1.0)[:, 1] > 0) >= 0.5
         mirror = 1.0 if expert_side == agent_side else -1.0
-        expert_read = angles(proxy_states, mirror)
-        offset = _circular_mean(agent_states[:, 0]) - _circular_mean(expert_read[:, 0])
+        # θ1 is cut where the arm never goes (the widest gap of its proxy angles): a reach that
+        # crosses ±π in the image then stays continuous, and a linear moment match aligns it
+        expert_cut = _widest_gap_cut(angles(proxy_states, mirror)[:, 0])
 
         def read(body_states: np.ndarray) -> np.ndarray:
             q = angles(body_states, mirror)
-            # θ1 turned by the constant offset into the window of the agent's own base angle
-            q[:, 0] = _wrap_near(q[:, 0] + offset, _circular_mean(agent_states[:, 0]))
+            q[:, 0] = _cut_at(q[:, 0], expert_cut)
             return q
 
+        agent_states = agent_states.copy()
+        agent_states[:, 0] = _cut_at(agent_states[:, 0], _widest_gap_cut(agent_states[:, 0]))
+
         return lambda body_states: _matched(read(body_states), read(proxy_states), agent_states)
+
+
+class KeypointAngles(KeypointGeometry):
+    """:class:`KeypointGeometry` without step 1: the image angles as they are. On the letter
+    (VC-R2W) it traces more of it than the whitened map, on the corners less (docs/headroom.md)."""
+
+    name = "keypoint-angles"
+    whiten = False
 
 
 def _circle_whitening(points: np.ndarray) -> np.ndarray:
@@ -310,10 +323,14 @@ def _angular_rate(vector: np.ndarray, velocity: np.ndarray) -> np.ndarray:
         (vector ** 2).sum(1), 1e-12)
 
 
-def _circular_mean(angles: np.ndarray) -> float:
-    return float(np.angle(np.exp(1j * angles).mean()))
+def _widest_gap_cut(angles: np.ndarray) -> float:
+    """The middle of the widest arc of the circle that ``angles`` (rad) never visit."""
+    a = np.sort(np.mod(angles, 2 * np.pi))
+    gaps = np.diff(np.concatenate([a, [a[0] + 2 * np.pi]]))
+    i = int(np.argmax(gaps))
+    return float(a[i] + gaps[i] / 2)
 
 
-def _wrap_near(angles: np.ndarray, centre: float) -> np.ndarray:
-    """``angles`` moved by multiples of 2π into [centre − π, centre + π)."""
-    return (angles - centre + np.pi) % (2 * np.pi) - np.pi + centre
+def _cut_at(angles: np.ndarray, cut: float) -> np.ndarray:
+    """``angles`` moved by multiples of 2π into [cut − 2π, cut)."""
+    return np.mod(angles - cut, 2 * np.pi) + cut - 2 * np.pi

@@ -46,6 +46,16 @@ def load_board(board: Path, validate: bool = True) -> Entries:
     return {name: {**e.results, "summary": e.summary} for name, e in sorted(checked.entries.items())}
 
 
+def named_track(entries: Entries) -> Entries:
+    """The entries of the named protocol (the paper's setting as the earlier sessions ran it:
+    what docs/results.md reproduces the paper with), keyed without their ``-named`` suffix; the
+    privileged ceilings and the oracle, named by definition, keep their names."""
+    from xdio_bench.evaluation.anonymity import settings_protocol
+
+    return {name.removesuffix("-named"): e for name, e in entries.items()
+            if settings_protocol(e["config"]["settings"]) == "named"}
+
+
 def leaderboard_table(board: Path) -> str:
     """leaderboard/README.md as the board renders it (``board``: ``leaderboard/results``)."""
     from xdio_bench.leaderboard import collect, render_markdown
@@ -163,6 +173,7 @@ def results_tables(entries: Entries) -> str:
 
 def results_doc(entries: Entries, docs: Path) -> str:
     """docs/results.md: the intro, a blank line, the tables, the analysis."""
+    entries = named_track(entries)
     docs = Path(docs)
     return (docs / "results_intro.md").read_text() + "\n" + results_tables(entries) + \
         (docs / "results_analysis.md").read_text()
@@ -213,6 +224,7 @@ def plot(entries: Entries, letter: str, full_value: int, xlabel: str, path: Path
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    entries = named_track(entries)
     data = curves(entries, letter, full_value)
     if not data:
         return None

@@ -26,7 +26,7 @@ RANKED_PROTOCOL = "anonymous"
 LEARNING_FREE = {
     "anonymous": ("identity", "moment-matching", "random"),
     "named": ("identity", "moment-matching", "shared-parts", "proxy-replay", "joint-reading",
-              "keypoint-geometry", "random"),
+              "keypoint-geometry", "keypoint-angles", "random"),
 }
 NO_LEARNING_REFERENCES = tuple(m for m in LEARNING_FREE["named"] if m != "random")
 # The paper's four methods: a task where every one of them is within SATURATION of its ceiling
