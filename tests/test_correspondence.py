@@ -342,16 +342,20 @@ def test_the_shipped_board_says_which_tasks_test_correspondence():
 
     from xdio_bench.leaderboard.board import collect, headroom
 
-    room = headroom(collect(Path(__file__).parent.parent / "leaderboard"))
+    room = headroom(collect(Path(__file__).parent.parent / "leaderboard"), "named")
     verdict = {task.split("/")[1].removesuffix("-v0"): row["tests_correspondence"] for task, row in room.items()}
-    assert verdict == {"D-R2R": False, "V-R2R": False, "V-R2W": False, "VC-R2R": True, "VC-R2W": True,
-                       "M-R2R": True, "M-A2A": False, "M-A2C": False, "M-A2A-v1": True, "M-A2C-v1": True}
+    # named track: the maps that read names close VC-R2R's and M-R2R's headroom (issue 30)
+    assert verdict == {"D-R2R": False, "V-R2R": False, "V-R2W": False, "VC-R2R": False, "VC-R2W": True,
+                       "M-R2R": False, "M-A2A": False, "M-A2C": False, "M-A2A-v1": True, "M-A2C-v1": True}
     assert all(room[t]["ceiling_from"] == "ground-truth" for t in room)
-    assert room["xDIO/VC-R2R-v0"]["best_no_learning"] == "random policy"  # identity, moment-matching: n/a
+    assert room["xDIO/M-R2R-v0"]["best_no_learning"] == "joint-reading"
+    # anonymous track: the relabelling tasks are let back in (identity, moment-matching shuffled)
+    anonymous = headroom(collect(Path(__file__).parent.parent / "leaderboard"), "anonymous")
+    assert all(anonymous[f"xDIO/{t}-v0"]["tests_correspondence"] for t in ("D-R2R", "V-R2R", "V-R2W"))
     assert room["xDIO/M-A2A-v0"]["ceiling"] < 0.3 and room["xDIO/M-A2C-v0"]["ceiling"] < 0.3
     assert room["xDIO/M-A2A-v1"]["ceiling"] >= 0.8 and room["xDIO/M-A2C-v1"]["ceiling"] >= 0.8
     assert room["xDIO/M-A2C-v1"]["best_no_learning"] == "proxy-replay"  # the cheetah's forward runs
-    assert sum(row["tests_correspondence"] for row in room.values()) == 5
+    assert sum(row["tests_correspondence"] for row in room.values()) == 3  # VC-R2W and the v1 legs
 
 
 @pytest.mark.slow

@@ -204,7 +204,9 @@ def _headroom_rows(board: Board, protocol: str) -> dict[str, dict[str, Any]]:
                       "self_demo": self_demo.get(task), "headroom": top - scored[best],
                       # without a ceiling, self-demo only bounds it: the verdict stays open
                       "tests_correspondence": (top - scored[best] >= HEADROOM_MARGIN) if task in ceiling else None,
-                      "saturated": bool(methods) and task in ceiling and all(top - m <= SATURATION for m in methods)}
+                      # only where the track ranks the task: near a ceiling that is itself near 0 is no feat
+                      "saturated": bool(methods) and task in ceiling and top - scored[best] >= HEADROOM_MARGIN
+                      and all(top - m <= SATURATION for m in methods)}
     return rows
 
 

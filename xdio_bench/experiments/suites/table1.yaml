@@ -12,11 +12,26 @@ groups:
     methods: [xdio, cca, if, cyclegan]
     tasks: [V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R, M-R2R, M-A2A, M-A2C, M-A2A-v1, M-A2C-v1]
     seeds: 10
-  - description: copy the dimensions both bodies name alike (only the two ants share names)
+  - description: "copy the dimensions both bodies name alike (only the two ants share names); named track"
     methods: [shared-parts]
     tasks: [M-A2A, M-A2A-v1]
     seeds: 10
+    settings: [{protocol: named}]
+  - description: the named track's learning-free maps that read state names and the task id (docs/headroom.md)
+    methods: [keypoint-geometry, keypoint-angles]
+    tasks: [VC-R2R, VC-R2W]
+    seeds: 10
+    settings: [{protocol: named}]
+  - methods: [joint-reading]
+    tasks: [M-R2R]
+    seeds: 10
+    settings: [{protocol: named}]
   - description: the learning-free references of the v1 legged tasks (docs/headroom.md)
-    methods: [random, proxy-replay]
+    methods: [random]
     tasks: [M-A2A-v1, M-A2C-v1]
     seeds: 10
+  - description: "proxy-replay reads the task id (the arena's symmetry): named track"
+    methods: [proxy-replay]
+    tasks: [M-A2A-v1, M-A2C-v1]
+    seeds: 10
+    settings: [{protocol: named}]

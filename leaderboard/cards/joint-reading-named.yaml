@@ -1,0 +1,14 @@
+# Method card of the leaderboard entry joint-reading-named (leaderboard/SCHEMA.md)
+name: joint-reading-named
+method: joint-reading
+version: 0.1.0
+authors:
+- xdio_bench maintainers
+code_url: repo:xdio_bench/references.py
+commit: 6a2ef18095867af34bc4d77cfaf1cf7297fed595
+licence: MIT
+data:
+- proxy-tasks
+description: 'Learning-free, named track: an N-link arm''s joints read by name onto a 2-link arm''s (shoulder =
+  theta1, elbow = the sum of the distal joints, rates likewise), moment-matched to the agent''s proxy statistics.'
+protocol: named

@@ -1,0 +1,14 @@
+# Method card of the leaderboard entry moment-matching (leaderboard/SCHEMA.md)
+name: moment-matching
+method: moment-matching
+version: 0.1.0
+authors:
+- xdio_bench maintainers
+code_url: repo:xdio_bench/references.py
+commit: 62543f77e22b8c962ac4c14c5052400b5b36905c
+licence: MIT
+data:
+- proxy-tasks
+description: 'No-learning reference: per-dimension standardisation with the expert''s proxy moments, de-standardised
+  with the agent''s.'
+protocol: anonymous
