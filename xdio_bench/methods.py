@@ -81,6 +81,13 @@ class MethodError(ValueError):
     """A method name that cannot be resolved, or a method that cannot run on a task."""
 
 
+def reads_hidden_data(method: object) -> bool:
+    """An oracle (``oracle``: handed the agent's hidden demos) or a privileged ceiling
+    (``privileged``: reads both domains' physics or hidden data): never ranked, and always
+    handed the named problem."""
+    return bool(getattr(method, "oracle", False) or getattr(method, "privileged", False))
+
+
 def require_names(problem: AlignmentProblem, name: str) -> str:
     """``problem.task`` for a learning-free map that reads state names and the task's documented
     meaning; MethodError (the run is not-applicable) in the anonymous protocol, which has none."""

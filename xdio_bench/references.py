@@ -28,10 +28,19 @@ def _require_matching_body(problem: AlignmentProblem, name: str) -> None:
         raise MethodError(f"{name} needs matching body dimensions; {problem.task or 'the task'} has {e} -> {a}")
 
 
+def proxy_states(trajectories: dict[str, list[np.ndarray]], body: slice) -> np.ndarray:
+    """The body states of all proxy trajectories, stacked (float64)."""
+    return np.concatenate([t[:, body] for ts in trajectories.values() for t in ts]).astype(np.float64)
+
+
+def moments(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-column mean and std (floored at 1e-8: a constant column standardises to 0)."""
+    return values.mean(0), np.maximum(values.std(0), 1e-8)
+
+
 def proxy_moments(trajectories: dict[str, list[np.ndarray]], body: slice) -> tuple[np.ndarray, np.ndarray]:
     """Per-dimension mean and std of the body states of all proxy trajectories."""
-    states = np.concatenate([t[:, body] for ts in trajectories.values() for t in ts]).astype(np.float64)
-    return states.mean(0), np.maximum(states.std(0), 1e-8)
+    return moments(proxy_states(trajectories, body))
 
 
 class Identity:
@@ -197,18 +206,6 @@ class ProxyReplay:
         return state_map
 
 
-def _matched(values: np.ndarray, expert_values: np.ndarray, agent_values: np.ndarray) -> np.ndarray:
-    """``values`` moment-matched per column: standardised by the expert's proxy statistics of
-    the same quantity, de-standardised by the agent's."""
-    mean_e, std_e = expert_values.mean(0), np.maximum(expert_values.std(0), 1e-8)
-    mean_a, std_a = agent_values.mean(0), np.maximum(agent_values.std(0), 1e-8)
-    return (values - mean_e) / std_e * std_a + mean_a
-
-
-def _proxy_bodies(trajectories: dict[str, list[np.ndarray]], body: slice) -> np.ndarray:
-    return np.concatenate([t[:, body] for ts in trajectories.values() for t in ts]).astype(np.float64)
-
-
 class JointReading:
     """An N-link arm's joints read as a 2-link arm's by their names: the agent's shoulder is the
     expert's (``theta1``), its elbow the sum of the expert's distal joints (``theta2`` …), rates
@@ -230,9 +227,9 @@ class JointReading:
             q = np.asarray(body_states, dtype=np.float64)
             return np.stack([q[:, 0], q[:, 1:n].sum(1), q[:, n], q[:, n + 1:].sum(1)], axis=1)
 
-        expert_read = read(_proxy_bodies(problem.expert_proxy, e.body))
-        agent_states = _proxy_bodies(problem.agent_proxy, a.body)
-        return lambda body_states: _matched(read(body_states), expert_read, agent_states)
+        matched = AffineMap(*moments(read(proxy_states(problem.expert_proxy, e.body))),
+                            *proxy_moments(problem.agent_proxy, a.body))
+        return lambda body_states: matched(read(body_states))
 
 
 class KeypointGeometry:
@@ -264,9 +261,9 @@ class KeypointGeometry:
         if not all(k in names for k in self.KEYPOINTS) or list(a.names[a.body])[:2] != ["theta1", "theta2"]:
             raise MethodError(f"{self.name}: {problem.task}'s expert is not a camera's keypoints of a 2-link arm")
         columns = np.array([names.index(k) for k in self.KEYPOINTS])
-        whiten = _circle_whitening(_proxy_bodies(problem.expert_proxy, e.body)[:, columns[:2]]) \
-            if self.whiten else np.eye(2)
-        agent_states = _proxy_bodies(problem.agent_proxy, a.body)
+        expert_states = proxy_states(problem.expert_proxy, e.body)
+        whiten = _circle_whitening(expert_states[:, columns[:2]]) if self.whiten else np.eye(2)
+        agent_states = proxy_states(problem.agent_proxy, a.body)
 
         def angles(body_states: np.ndarray, mirror: float) -> np.ndarray:
             k = np.asarray(body_states, dtype=np.float64)[:, columns].reshape(-1, 4, 2) @ whiten.T
@@ -278,23 +275,21 @@ class KeypointGeometry:
             rate1 = _angular_rate(elbow, d_elbow)
             return np.stack([theta1, theta2, rate1, _angular_rate(fore, d_fore) - rate1], axis=1)
 
-        proxy_states = _proxy_bodies(problem.expert_proxy, e.body)
         agent_side = np.mean(agent_states[:, 1] > 0) >= 0.5
-        expert_side = np.mean(angles(proxy_states, 1.0)[:, 1] > 0) >= 0.5
+        expert_side = np.mean(angles(expert_states, 1.0)[:, 1] > 0) >= 0.5
         mirror = 1.0 if expert_side == agent_side else -1.0
         # θ1 is cut where the arm never goes (the widest gap of its proxy angles): a reach that
         # crosses ±π in the image then stays continuous, and a linear moment match aligns it
-        expert_cut = _widest_gap_cut(angles(proxy_states, mirror)[:, 0])
+        expert_cut = _widest_gap_cut(angles(expert_states, mirror)[:, 0])
 
         def read(body_states: np.ndarray) -> np.ndarray:
             q = angles(body_states, mirror)
             q[:, 0] = _cut_at(q[:, 0], expert_cut)
             return q
 
-        agent_states = agent_states.copy()
         agent_states[:, 0] = _cut_at(agent_states[:, 0], _widest_gap_cut(agent_states[:, 0]))
-
-        return lambda body_states: _matched(read(body_states), read(proxy_states), agent_states)
+        matched = AffineMap(*moments(read(expert_states)), *moments(agent_states))
+        return lambda body_states: matched(read(body_states))
 
 
 class KeypointAngles(KeypointGeometry):

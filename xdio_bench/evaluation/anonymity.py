@@ -36,6 +36,11 @@ def settings_protocol(settings: dict | None) -> str:
     return check_protocol((settings or {}).get("protocol", "named"))
 
 
+def file_suffix(protocol: str) -> str:
+    """What a results file's or entry's name adds for ``protocol``: ``-named`` for the named one."""
+    return "-named" if check_protocol(protocol) == "named" else ""
+
+
 def check_protocol(protocol: str) -> str:
     if protocol not in PROTOCOLS:
         raise ValueError(f"--protocol must be one of {', '.join(PROTOCOLS)}, got {protocol!r}")

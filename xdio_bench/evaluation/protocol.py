@@ -31,7 +31,7 @@ from xdio_bench.evaluation.bco import (
 from xdio_bench.evaluation.problem import HiddenData, build_problem
 from xdio_bench.evaluation.scoring import normalised_score
 from xdio_bench.families import FAMILIES
-from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap
+from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodError, StateMap, reads_hidden_data
 from xdio_bench.pace import pace_ratio, retime
 from xdio_bench.rollout import Episode
 from xdio_bench.sealing import SealedError, sealed
@@ -174,9 +174,8 @@ def fit_map(method: CorrespondenceMethod, problem: AlignmentProblem, seed: int,
     seed_everything(seed)
     if getattr(method, "oracle", False):
         return None
-    privileged = bool(getattr(method, "privileged", False))
-    handed, relabelling = handed_problem(problem, protocol, seed, privileged)
-    if privileged:
+    handed, relabelling = handed_problem(problem, protocol, seed, reads_hidden_data(method))
+    if reads_hidden_data(method):
         return method.fit(handed, seed=seed)
     seal = functools.partial(sealed, str(method.name), tasks=handed.protocol == "anonymous")
     with seal():
@@ -192,8 +191,7 @@ def fit_map(method: CorrespondenceMethod, problem: AlignmentProblem, seed: int,
 
 def handed_protocol(method: CorrespondenceMethod, protocol: str) -> str:
     """The protocol a run of ``method`` records: what its fit was handed."""
-    privileged = getattr(method, "privileged", False) or getattr(method, "oracle", False)
-    return "named" if privileged else check_protocol(protocol)
+    return "named" if reads_hidden_data(method) else check_protocol(protocol)
 
 
 @dataclass

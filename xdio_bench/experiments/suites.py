@@ -19,6 +19,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from xdio_bench._io import sha256_bytes, sha256_json
+from xdio_bench.evaluation.anonymity import file_suffix, settings_protocol
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 
@@ -123,9 +124,7 @@ def entry_suffix(settings: dict[str, Any]) -> str:
     if settings.get("overrides"):
         digest = sha256_json(settings["overrides"])[:8]
         suffix += f"-bco{digest}"
-    if settings.get("protocol", "named") == "named":  # files before the field ran the named problem
-        suffix += "-named"
-    return suffix
+    return suffix + file_suffix(settings_protocol(settings))
 
 
 def method_slug(spec: str) -> str:

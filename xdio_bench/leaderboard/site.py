@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from xdio_bench._io import atomic_write_bytes
+from xdio_bench.evaluation.anonymity import file_suffix
 from xdio_bench.evaluation.diagnose import DISTORTIONS
 from xdio_bench.leaderboard.board import (
     RANKED_PROTOCOL,
@@ -268,16 +269,17 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
             atomic_write_bytes(out / path, svg)
             figures.append({"src": path, "caption": f"{short(task)}: IQM and 95 % CI per entry (protocol setting; "
                                                     "hollow: shown, not ranked; grey: oracle)"})
-    aggregates = []
-    for protocol, suffix in ((RANKED_PROTOCOL, ""), ("named", "-named")):
-        agg_tasks, agg_entries = comparable(board, protocol)
+    aggregates, compared = [], {}
+    for protocol in (RANKED_PROTOCOL, "named"):
+        agg_tasks, agg_entries = compared[protocol] = comparable(board, protocol)
+        suffix = file_suffix(protocol)
         aggregates += [
             (f"profile{suffix}", profile_figure(agg_tasks, agg_entries),
              f"{protocol.capitalize()} track: performance profiles over the tasks that test correspondence "
              "learning there and have entries: " + ", ".join(short(t) for t in agg_tasks)),
             (f"improvement{suffix}", improvement_figure(agg_tasks, agg_entries),
              f"{protocol.capitalize()} track: probability of improvement P(row > column) over the same tasks")]
-    agg_tasks, _ = comparable(board)
+    agg_tasks = compared[RANKED_PROTOCOL][0]
     for name, svg, caption in (
             *aggregates,
             ("score-vs-K", sweep_figure(board, "num_demos", 200, "inference demos K"),

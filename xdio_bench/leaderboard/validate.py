@@ -132,7 +132,7 @@ def method_is_oracle(method_spec: str, method: str, where: str) -> bool:
     ``privileged`` one (reads the domains' physics: a ceiling); its name must be ``method``."""
     import sys
 
-    from xdio_bench.methods import resolve_method
+    from xdio_bench.methods import reads_hidden_data, resolve_method
 
     top = method_spec.partition(":")[0].split(".")[0]
     if ":" in method_spec and top in sys.stdlib_module_names:
@@ -148,7 +148,7 @@ def method_is_oracle(method_spec: str, method: str, where: str) -> bool:
     if resolved.name != method:
         raise EntryError(f"{where}: method_spec {method_spec!r} resolves to method {resolved.name!r}, "
                          f"the file says {method!r}")
-    return bool(getattr(resolved, "oracle", False) or getattr(resolved, "privileged", False))
+    return reads_hidden_data(resolved)
 
 
 def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
