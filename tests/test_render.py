@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -88,7 +89,7 @@ def test_fingertip_is_drawn_where_forward_kinematics_puts_it(gl, domain):
 
 
 def test_render_a_short_run(gl, tmp_path):
-    """V-R2W with moment-matching at a tiny BCO budget: the files appear under --out only, the
+    """V-R2W with the named moment-matching entry at a tiny BCO budget: the files appear under --out only, the
     video has three non-blank panels, and the policy's panel is not a copy of the demo's."""
     import imageio.v2 as imageio
 
@@ -96,12 +97,12 @@ def test_render_a_short_run(gl, tmp_path):
     config.parent.mkdir()
     config.write_text("exploration_steps: 2000\ninverse_steps: 150\npolicy_steps: 150\n")
     out = tmp_path / "out"
-    result = runner.invoke(app, ["render", "moment-matching", "--task", "V-R2W", "--seed", "0", "--out", str(out),
+    result = runner.invoke(app, ["render", "moment-matching-named", "--task", "V-R2W", "--seed", "0", "--out", str(out),
                                  "--size", "96", "--fps", "10", "--config", str(config)],
                            env={"COLUMNS": "300"})
     assert result.exit_code == 0, result.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cfg", "out"]
-    folder = out / "moment-matching"
+    folder = out / "moment-matching-named"
     stem = "V-R2W-seed0-write-C"
     assert sorted(p.name for p in folder.iterdir()) == sorted(
         f"{stem}{suffix}" for suffix in (".mp4", ".gif", ".json", "-paths.png"))
@@ -124,7 +125,8 @@ def test_render_a_short_run(gl, tmp_path):
 
 def test_render_user_errors_are_one_line(tmp_path):
     for args, culprit in ((["--task", "V-R2R", "--split", "inference-9"], "inference-9"),
-                          (["--task", "V-R9"], "V-R9"), (["--task", "V-R2R", "--size", "33"], "--size")):
+                          (["--task", "V-R9"], "V-R9"), (["--task", "V-R2R", "--size", "33"], "--size"),
+                          (["--task", "V-R2R", "--protocol", "peeking"], "--protocol must be one of")):
         result = runner.invoke(app, ["render", "moment-matching", "--out", str(tmp_path / "o"), *args],
                                env={"COLUMNS": "300"})
         assert result.exit_code == 2 and culprit in result.output and "Traceback" not in result.output
@@ -137,8 +139,14 @@ def test_render_user_errors_are_one_line(tmp_path):
 def test_leaderboard_entry_resolves_with_its_settings():
     from xdio_bench.render import bco_config, resolve_source, slug
 
-    source = resolve_source("xdio-k5")
-    assert source.method.name == "xdio" and source.entry == "xdio-k5" and source.num_demos == 5
+    source = resolve_source("xdio-k5-named")
+    assert source.method.name == "xdio" and source.entry == "xdio-k5-named" and source.num_demos == 5
+    assert source.protocol == "named"  # an entry is filmed in its runs' protocol
+    assert resolve_source("cca").protocol == "anonymous" and resolve_source("cca", protocol="anonymous").entry == "cca"
+    method = resolve_source("if", board=Path("/nonexistent"), protocol="named")
+    assert method.protocol == "named" and method.entry == "if-named"
+    with pytest.raises(ValueError, match="the entry 'xdio-k5-named' was run in the named protocol"):
+        resolve_source("xdio-k5-named", protocol="anonymous")
     assert bco_config(source, get_task("M-R2R")).policy_steps == 4000
     assert slug("my_pkg.mod:Class v2") == "my_pkg.mod-Class-v2"
 
@@ -148,7 +156,7 @@ def test_render_reproduces_the_leaderboards_episode(gl, tmp_path):
     """With the entry's own BCO budget the filmed policy episode is the one the entry recorded."""
     from xdio_bench.render import render, resolve_source
 
-    (r,) = render(resolve_source("moment-matching"), "V-R2R", 0, tmp_path, size=64)
+    (r,) = render(resolve_source("moment-matching-named"), "V-R2R", 0, tmp_path, size=64)
     assert r.recorded_return is not None
     assert r.policy_return == pytest.approx(r.recorded_return, abs=1e-9)
 

@@ -328,6 +328,8 @@ def render_run(
     config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides (a quick look at a smaller "
                                                     "budget; the policy is then not the one eval scored)"),
     board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
+    protocol: Optional[str] = typer.Option(None, help="with a method: " + PROTOCOL_HELP + " (default anonymous); "
+                                           "an entry is filmed in the protocol its runs were made in"),
 ) -> None:
     """Film one run: the expert's demo, the demo mapped into the agent's body, and the BCO policy
     trained on it, side by side (MP4 and GIF), and their task-space paths (PNG)."""
@@ -336,7 +338,7 @@ def render_run(
     from xdio_bench.render import bco_config, render, resolve_source
     from xdio_bench.tasks import get_task
 
-    source = resolve_source(method, board_folder(board) / "results")
+    source = resolve_source(method, board_folder(board) / "results", protocol)
     bco = replace(bco_config(source, get_task(task)), **load_overrides(config)) if config else None
     for r in render(source, task, seed, out, splits=split, size=size, fps=fps, episode=episode, config=bco,
                     progress=lambda message: err_console.print(message, highlight=False)):

@@ -37,6 +37,7 @@ import numpy as np
 
 from xdio_bench._io import atomic_write_json, read_json
 from xdio_bench.envs.locomotion import LocomotionEnv
+from xdio_bench.evaluation.anonymity import DEFAULT_PROTOCOL, check_protocol, file_suffix, settings_protocol
 from xdio_bench.evaluation.bco import BCOConfig, task_config
 from xdio_bench.families import get_family
 from xdio_bench.methods import CorrespondenceMethod, MethodError, resolve_method
@@ -63,6 +64,7 @@ class RenderSource:
     alpha_iterations: int = 0
     overrides: dict[str, Any] = field(default_factory=dict)
     results: dict[str, Any] | None = None         # the leaderboard entry, if one was named
+    protocol: str = DEFAULT_PROTOCOL              # what the method is handed (an entry's: its settings')
 
 
 def slug(name: str) -> str:
@@ -71,21 +73,26 @@ def slug(name: str) -> str:
     return cleaned or "method"
 
 
-def resolve_source(name: str, board: Path = LEADERBOARD) -> RenderSource:
-    """``name`` as a leaderboard entry (``board/<name>.json``: its ``method_spec`` and settings),
-    a reference name, ``package.module:Class`` or an entry point."""
+def resolve_source(name: str, board: Path = LEADERBOARD, protocol: str | None = None) -> RenderSource:
+    """``name`` as a leaderboard entry (``board/<name>.json``: its ``method_spec``, settings and
+    protocol), a reference name, ``package.module:Class`` or an entry point (in ``protocol``,
+    default the anonymous one, as ``eval``)."""
     entry_file = board / f"{name}.json"
     if "/" not in name and ":" not in name and entry_file.is_file():
         results = read_json(entry_file)
         if not isinstance(results, dict) or "method_spec" not in results:
             raise RenderError(f"{entry_file}: not a results file (no method_spec)")
         settings = results.get("config", {}).get("settings", {})
+        recorded = settings_protocol(settings)
+        if protocol is not None and check_protocol(protocol) != recorded:
+            raise RenderError(f"--protocol {protocol}: the entry {name!r} was run in the {recorded} protocol")
         return RenderSource(resolve_method(results["method_spec"]), slug(name), name,
                             settings.get("num_demos"), settings.get("num_proxy"),
                             int(settings.get("alpha_iterations") or 0), dict(settings.get("overrides") or {}),
-                            results)
+                            results, recorded)
     method = resolve_method(name)
-    return RenderSource(method, slug(method.name), name)
+    protocol = check_protocol(protocol or DEFAULT_PROTOCOL)
+    return RenderSource(method, slug(method.name) + file_suffix(protocol), name, protocol=protocol)
 
 
 def bco_config(source: RenderSource, task: CrossDomainTask) -> BCOConfig:
@@ -305,7 +312,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
         raise RenderError(f"--episode must be in 0..{problem.num_demos - 1}, got {episode}")
     say(f"fitting {source.method.name} on {task.name} seed {seed}")
     try:
-        state_map = fit_map(source.method, problem, seed)
+        state_map = fit_map(source.method, problem, seed, source.protocol)
     except MethodError as e:
         raise RenderError(str(e)) from None
     say("training BCO (the inverse model, then each inference task's policy in order)")
