@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import pytest
 from typer.testing import CliRunner
 
 from xdio_bench.cli import app
@@ -282,3 +283,18 @@ def test_the_board_is_the_repositorys_whatever_the_working_directory(tmp_path, m
     result = runner.invoke(app, ["leaderboard"], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and "no leaderboard/ folder beside the installed xdio_bench" in result.output
     assert "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("args, culprit", [
+    (["eval", "identity", "--task", "V-R2R", "--protocol", "peeking"], "--protocol must be one of anonymous, named"),
+    (["sweep", "--method", "identity", "--task", "V-R2R", "--protocol", "peeking"], "--protocol"),
+    (["collect", "STORE", "--out", "OUT", "--suite", "smoke", "--protocol", "peeking"], "--protocol must be one of"),
+    (["collect", "STORE", "--out", "OUT", "--protocol", "named"], "--protocol needs --suite"),
+])
+def test_a_bad_protocol_is_one_line_and_writes_nothing(tmp_path, monkeypatch, args, culprit):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "STORE").mkdir()
+    result = runner.invoke(app, args, env={"COLUMNS": "300"})
+    assert result.exit_code == 2 and culprit in result.output, result.output
+    assert "Traceback" not in result.output and len(result.output.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["STORE"]

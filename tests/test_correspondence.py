@@ -445,8 +445,16 @@ def test_proxy_replay_turns_the_agents_proxy_demos_onto_each_expert_start():
         assert start_bearing(out[0], problem.agent_structure) == pytest.approx(
             start_bearing(demo[0], problem.expert_structure), abs=1e-6)
         assert np.linalg.norm(out[-1, :2]) < 0.5  # a proxy walk to the centre, turned
-    with pytest.raises(Exception, match="not a legged task"):
-        ProxyReplay().fit(build_problem("V-R2R", seed=0)[0], seed=0)
+    # on the arms: the agent's wall reaches turned about the base onto each corner goal, so the
+    # replayed fingertip ends at the corner (a wall reach left unturned ends 45° off it)
+    from xdio_bench.tasks import get_task
+
+    arm, _ = build_problem("V-R2R", seed=0, num_demos=3)
+    reacher = get_task("V-R2R").domain("agent").make()
+    for split, corners in arm.expert_inference.items():
+        for demo, out in zip(corners, apply_map(ProxyReplay().fit(arm, seed=0), arm, corners, "proxy-replay")):
+            tip = reacher.task_space_position(out[-1:, arm.agent_structure.body])[0]
+            assert len(out) == len(demo) and np.linalg.norm(tip - out[-1, arm.agent_structure.goal]) < 0.03, split
 
 
 def test_a_paced_run_scores_and_measures_its_map_state_for_state():

@@ -38,20 +38,37 @@ def _stored(store: Path) -> dict[str, bytes]:
     return {str(p.relative_to(store)): p.read_bytes() for p in sorted(store.glob("runs/*/*/*/seed-*.json"))}
 
 
+def _declares(units, path: Path, every_task: bool = True) -> None:
+    shipped = json.loads(path.read_text())
+    mine = [u for u in units if u.entry == path.stem]
+    assert {(u.method, json.dumps(u.settings, sort_keys=True)) for u in mine} == \
+        {(shipped["method_spec"], json.dumps(shipped["config"]["settings"], sort_keys=True))}, path.stem
+    held = {(r["task"].split("/")[1].removesuffix("-v0"), r["seed"]) for r in shipped["runs"]}
+    declared = {(u.task, u.seed) for u in mine}
+    assert held <= declared, path.stem
+    if every_task:
+        assert {t for t, _ in held} == {t for t, _ in declared}, path.stem
+
+
 def test_the_paper_suite_names_every_shipped_entry_with_its_method_and_settings():
-    """`paper` declares exactly the leaderboard's entries, each with the entry's method spec and
-    settings, on the tasks its runs cover and at least the seeds they hold."""
-    units = expand(load_suite("paper"))
-    entries = {u.entry for u in units}
-    assert entries == {p.stem for p in BOARD.glob("*.json")}
-    for path in BOARD.glob("*.json"):
-        shipped = json.loads(path.read_text())
-        mine = [u for u in units if u.entry == path.stem]
-        assert {(u.method, json.dumps(u.settings, sort_keys=True)) for u in mine} == \
-            {(shipped["method_spec"], json.dumps(shipped["config"]["settings"], sort_keys=True))}
-        held = {(r["task"].split("/")[1].removesuffix("-v0"), r["seed"]) for r in shipped["runs"]}
-        declared = {(u.task, u.seed) for u in mine}
-        assert held <= declared and {t for t, _ in held} == {t for t, _ in declared}, path.stem
+    """`paper` in the named protocol declares exactly the leaderboard's named entries (the
+    ceilings and self-demo among them), each with the entry's method spec and settings, on the
+    tasks its runs cover and at least the seeds they hold; every anonymous entry is one of
+    `paper`'s own (anonymous) entries, with its settings, on seeds it declares (their reruns are
+    under way, so an anonymous entry may cover fewer tasks: docs/headroom.md)."""
+    from xdio_bench.experiments.suites import in_protocol
+
+    named = expand(in_protocol(load_suite("paper"), "named"))
+    anonymous = expand(load_suite("paper"))
+    board = {p.stem: p for p in BOARD.glob("*.json")}
+    is_named = {n: "protocol" not in json.loads(p.read_text())["config"]["settings"] for n, p in board.items()}
+    assert {u.entry for u in named} == {n for n, named_entry in is_named.items() if named_entry}
+    for name, path in board.items():
+        if is_named[name]:
+            _declares(named, path)
+        else:
+            assert name in {u.entry for u in anonymous}, name
+            _declares(anonymous, path, every_task=False)
 
 
 def test_method_replaces_a_suites_methods_and_leaves_out_its_reference_groups():
@@ -129,9 +146,10 @@ def test_collect_rebuilds_an_entry_from_its_imported_runs_and_leaves_out_stale_o
     assert result.exit_code == 0 and "10 run(s) stored" in result.output, result.output
     assert "0 run(s) stored, 10 already there" in runner.invoke(
         app, ["store-import", str(BOARD / "cca-k5-named.json"), "--store", str(store)]).output
-    result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures"], env={"COLUMNS": "400"})
+    result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures", "--protocol", "named"],
+                           env={"COLUMNS": "400"})
     assert result.exit_code == 0, result.output
-    assert "not in the store yet:" in result.output and "cca-k20 (10 runs)" in result.output
+    assert "not in the store yet:" in result.output and "cca-k20-named (10 runs)" in result.output
     assert sorted(p.name for p in out.glob("*.json")) == ["cca-k5-named.json"]
     built, shipped = validate(out / "cca-k5-named.json").results, json.loads((BOARD / "cca-k5-named.json").read_text())
     for key in ("method", "method_spec", "config", "summary", "dataset_hashes"):
@@ -262,10 +280,10 @@ def test_report_puts_the_v1_tasks_in_their_own_tables_with_the_papers_v0_number_
 
 
 def test_report_paired_compares_two_entries_seed_by_seed():
-    result = runner.invoke(app, ["report", "paired", "xdio", "cyclegan", "--task", "M-R2R", "--board", str(BOARD)])
+    result = runner.invoke(app, ["report", "paired", "xdio-named", "cyclegan-named", "--task", "M-R2R", "--board", str(BOARD)])
     assert result.exit_code == 0, result.output
-    assert result.output == "M-R2R: xdio − cyclegan = +0.017 [-0.037, +0.059] (xdio better on 7/10 seeds)\n"
-    missing = runner.invoke(app, ["report", "paired", "xdio", "nope", "--task", "M-R2R", "--board", str(BOARD)],
+    assert result.output == "M-R2R: xdio-named − cyclegan-named = +0.017 [-0.037, +0.059] (xdio-named better on 7/10 seeds)\n"
+    missing = runner.invoke(app, ["report", "paired", "xdio-named", "nope", "--task", "M-R2R", "--board", str(BOARD)],
                             env={"COLUMNS": "300"})
     assert missing.exit_code == 2 and "nope.json: no such leaderboard entry" in missing.output
 
@@ -338,7 +356,8 @@ def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path,
         expected = "holds 1 run(s) the store lacks (xDIO/M-R2R-v0 seed 99"
     before = json.dumps(there)
     (out / "cca-k5-named.json").write_text(before)
-    result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures"], env={"COLUMNS": "400"})
+    result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures", "--protocol", "named"],
+                           env={"COLUMNS": "400"})
     assert result.exit_code == 2 and expected in result.output, result.output
     assert (out / "cca-k5-named.json").read_text() == before
 
@@ -346,10 +365,14 @@ def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path,
 def test_an_entry_off_the_protocols_budgets_never_takes_the_methods_own_file_name():
     from xdio_bench.experiments.suites import entry_suffix
 
-    assert entry_suffix({"num_demos": None, "overrides": {}}) == ""
-    tiny, other = entry_suffix({"overrides": {"policy_steps": 500}}), entry_suffix({"overrides": {"policy_steps": 600}})
+    anonymous = {"protocol": "anonymous"}
+    assert entry_suffix({"num_demos": None, "overrides": {}, **anonymous}) == ""
+    tiny = entry_suffix({"overrides": {"policy_steps": 500}, **anonymous})
+    other = entry_suffix({"overrides": {"policy_steps": 600}, **anonymous})
     assert tiny.startswith("-bco") and other.startswith("-bco") and tiny != other
-    assert entry_suffix({"num_demos": 5, "overrides": {"policy_steps": 500}}) == "-k5" + tiny
+    assert entry_suffix({"num_demos": 5, "overrides": {"policy_steps": 500}, **anonymous}) == "-k5" + tiny
+    # settings without a protocol are named ones (every file before protocol version 2)
+    assert entry_suffix({"num_demos": 5, "overrides": {}}) == "-k5-named"
 
 
 def test_a_sweeps_k_is_bounded_by_each_tasks_own_files():

@@ -476,3 +476,23 @@ def test_progress_that_does_not_follow_is_refused(tmp_path, base, attack):
         del split["progress"]
     refused(submit(tmp_path, results), needle)
     nothing_written(tmp_path)
+
+
+def test_an_entry_whose_protocol_does_not_follow_is_refused(tmp_path, base):
+    """The card's protocol must be what the runs were handed; a run's protocol must be its
+    settings' (a named run passed off as anonymous, or the reverse), with its version."""
+    refused(submit(tmp_path, base, card_path=card(tmp_path, protocol="anonymous")),
+            "protocol: 'anonymous', but the entry's runs were handed the named problem")
+    relabelled = copy.deepcopy(base)
+    relabelled["config"]["settings"]["protocol"] = "anonymous"  # the runs record nothing: named
+    refused(submit(tmp_path, relabelled, card_path=card(tmp_path, protocol="anonymous")),
+            "protocol 'named' is not the settings' 'anonymous'")
+    unversioned = copy.deepcopy(base)
+    for run in unversioned["runs"]:
+        run["protocol"] = "named"
+    refused(submit(tmp_path, unversioned), "without its protocol_version")
+    bogus = copy.deepcopy(base)
+    bogus["runs"][0]["protocol"] = "peeking"
+    refused(submit(tmp_path, bogus), "runs.0.protocol")
+    refused(submit(tmp_path, base, card_path=card(tmp_path, protocol="peeking")), "protocol")
+    nothing_written(tmp_path)

@@ -149,16 +149,24 @@ def collect_results(store: Path = typer.Argument(..., help="the run store"),
                     out: Path = typer.Option(..., "--out", help="folder of the results files to build"),
                     suite: Optional[str] = typer.Option(None, help="build this suite's entries (e.g. paper, "
                                                         "into leaderboard/results): each holds every stored run of "
-                                                        "its method, settings and tasks")) -> None:
+                                                        "its method, settings and tasks"),
+                    protocol: Optional[str] = typer.Option(None, help="with --suite: its grid in this protocol "
+                                                           "(named: the board's named track)")) -> None:
     """Build results files (one per entry) from a run store, leaving out and listing stale runs
     (built from datasets rebuilt since). Replaces `merge` and the part files."""
     from xdio_bench.experiments.collect import CollectError, collect
     from xdio_bench.experiments.store import RunStore
-    from xdio_bench.experiments.suites import expand, load_suite
+    from xdio_bench.evaluation.anonymity import check_protocol
+    from xdio_bench.experiments.suites import expand, in_protocol, load_suite
 
     if not store.is_dir():
         raise UserError(f"store {store}: not a folder" if store.exists() else f"store {store}: no such folder")
-    units = expand(load_suite(suite)) if suite else None
+    if protocol is not None and not suite:
+        raise UserError("--protocol needs --suite (a store's runs record their own protocol)")
+    chosen = load_suite(suite) if suite else None
+    if chosen is not None and protocol is not None:
+        chosen = in_protocol(chosen, check_protocol(protocol))
+    units = expand(chosen) if chosen is not None else None
     try:
         report = collect(RunStore(store), out, units)
     except CollectError as e:

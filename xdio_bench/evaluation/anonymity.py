@@ -36,6 +36,13 @@ def settings_protocol(settings: dict | None) -> str:
     return check_protocol((settings or {}).get("protocol", "named"))
 
 
+def protocol_setting(protocol: str) -> dict[str, str]:
+    """A ``config.settings``' protocol part: ``{"protocol": "anonymous"}``, or nothing for the
+    named protocol (every file before the field is a named one, so named settings stay the
+    settings they always were and resume and collect into the shipped named entries)."""
+    return {} if check_protocol(protocol) == "named" else {"protocol": protocol}
+
+
 def file_suffix(protocol: str) -> str:
     """What a results file's or entry's name adds for ``protocol``: ``-named`` for the named one."""
     return "-named" if check_protocol(protocol) == "named" else ""

@@ -13,7 +13,7 @@ from typing import Any, Callable
 
 from xdio_bench.data.store import available_tasks, installed_hashes
 from xdio_bench.evaluation import results as results_io
-from xdio_bench.evaluation.anonymity import DEFAULT_PROTOCOL, check_protocol, file_suffix
+from xdio_bench.evaluation.anonymity import DEFAULT_PROTOCOL, file_suffix, protocol_setting
 from xdio_bench.evaluation.bco import BCOConfig, task_config
 from xdio_bench.evaluation.protocol import RunResult, run
 from xdio_bench.methods import CorrespondenceMethod, resolve_method
@@ -59,7 +59,7 @@ def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int =
                for t in chosen}
     settings = results_io.normalise({"num_demos": num_demos, "num_proxy": num_proxy,
                                      "alpha_iterations": alpha, "overrides": overrides,
-                                     "protocol": check_protocol(protocol)})
+                                     **protocol_setting(protocol)})
     out = out or Path("results") / f"{results_io.safe_name(entry.name)}{file_suffix(protocol)}.json"
 
     if out.exists():

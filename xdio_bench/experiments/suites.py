@@ -19,7 +19,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from xdio_bench._io import sha256_bytes, sha256_json
-from xdio_bench.evaluation.anonymity import file_suffix, settings_protocol
+from xdio_bench.evaluation.anonymity import file_suffix, protocol_setting, settings_protocol
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 
@@ -106,7 +106,7 @@ def settings_dict(setting: Setting, overrides: dict[str, Any]) -> dict[str, Any]
     return {"num_demos": setting.num_demos, "num_proxy": setting.num_proxy,
             "alpha_iterations": setting.alpha_iterations,
             "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in sorted(overrides.items())},
-            "protocol": setting.protocol}
+            **protocol_setting(setting.protocol)}
 
 
 def settings_hash(settings: dict[str, Any]) -> str:
@@ -236,6 +236,13 @@ def _seeds(spec: Union[int, list[int]]) -> list[int]:
     return list(range(spec)) if isinstance(spec, int) else sorted(set(spec))
 
 
+def in_protocol(suite: Suite, protocol: str) -> Suite:
+    """``suite`` with every setting of every group in ``protocol`` (``--protocol named``)."""
+    return suite.model_copy(update={"groups": [
+        g.model_copy(update={"settings": [st.model_copy(update={"protocol": protocol}) for st in g.settings]})
+        for g in suite.groups]})
+
+
 def expand(suite: Suite, methods: list[str] | None = None, tasks: list[str] | None = None,
            seeds: list[int] | None = None, overrides: dict[str, Any] | None = None) -> list[Unit]:
     """The suite's runs, in order and without duplicates. ``methods`` replaces every new-methods
@@ -296,9 +303,7 @@ def plan(suite: str | Path | None, methods: list[str] | None, tasks: list[str] |
         raise SuiteError("K, M and alpha come from the suite; write a suite file to vary them")
     chosen = load_suite(suite)
     if setting.protocol != Setting().protocol:  # --protocol named: the suite's grid in the named track
-        chosen = chosen.model_copy(update={"groups": [
-            g.model_copy(update={"settings": [st.model_copy(update={"protocol": setting.protocol})
-                                              for st in g.settings]}) for g in chosen.groups]})
+        chosen = in_protocol(chosen, setting.protocol)
     units = expand(chosen, methods=methods, tasks=tasks, seeds=seeds, overrides=overrides)
     touched = {u.entry for u in units}
     entries = [u for u in expand(chosen, methods=methods, overrides=overrides) if u.entry in touched]

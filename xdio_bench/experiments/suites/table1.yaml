@@ -17,15 +17,18 @@ groups:
     tasks: [M-A2A, M-A2A-v1]
     seeds: 10
     settings: [{protocol: named}]
+    new_methods: false
   - description: the named track's learning-free maps that read state names and the task id (docs/headroom.md)
-    methods: [keypoint-geometry, keypoint-angles]
+    methods: [keypoint-angles]
     tasks: [VC-R2R, VC-R2W]
     seeds: 10
     settings: [{protocol: named}]
+    new_methods: false
   - methods: [joint-reading]
     tasks: [M-R2R]
     seeds: 10
     settings: [{protocol: named}]
+    new_methods: false
   - description: the learning-free references of the v1 legged tasks (docs/headroom.md)
     methods: [random]
     tasks: [M-A2A-v1, M-A2C-v1]
@@ -35,3 +38,4 @@ groups:
     tasks: [M-A2A-v1, M-A2C-v1]
     seeds: 10
     settings: [{protocol: named}]
+    new_methods: false

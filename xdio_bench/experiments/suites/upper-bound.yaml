@@ -9,28 +9,36 @@ groups:
   - methods: [self-demo]
     tasks: [V-R2R, D-R2R, M-R2R, V-R2W, VC-R2R, VC-R2W]
     seeds: 10
-    settings: [{num_demos: 200}]
+    settings: [{num_demos: 200, protocol: named}]
     entry: self-demo-k200
     new_methods: false
   - methods: [self-demo]
     tasks: [M-A2A, M-A2C]
     seeds: 10
+    settings: [{protocol: named}]
     entry: self-demo-locomotion
     new_methods: false
   - methods: [ground-truth]
+    settings: [{protocol: named}]
+    entry: ground-truth
     tasks: [V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R, M-R2R]
     seeds: 10
     new_methods: false
   - methods: [ground-truth]
+    settings: [{protocol: named}]
+    entry: ground-truth
     tasks: [M-A2A, M-A2C]
     seeds: 3
     new_methods: false
   - methods: [self-demo]
     tasks: [M-A2A-v1, M-A2C-v1]
     seeds: 10
+    settings: [{protocol: named}]
     entry: self-demo-locomotion
     new_methods: false
   - methods: [ground-truth]
+    settings: [{protocol: named}]
+    entry: ground-truth
     tasks: [M-A2A-v1, M-A2C-v1]
     seeds: 10
     new_methods: false
