@@ -298,3 +298,20 @@ def test_a_bad_protocol_is_one_line_and_writes_nothing(tmp_path, monkeypatch, ar
     assert result.exit_code == 2 and culprit in result.output, result.output
     assert "Traceback" not in result.output and len(result.output.strip().splitlines()) == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["STORE"]
+
+
+def test_a_task_is_saturated_only_where_every_paper_method_is_near_its_ranked_ceiling():
+    from xdio_bench.leaderboard import Board, headroom
+
+    vc, m = "xDIO/VC-R2R-v0", "xDIO/M-A2A-v0"
+    near = {vc: 0.97, m: 0.02}
+    entries = {"ground-truth": _entry("ground-truth", "ground-truth", {vc: 1.0, m: 0.03}, True),
+               **{n: _entry(n, n, near) for n in ("xdio", "cca", "if")}}
+    assert not headroom(Board(dict(entries)))[vc]["saturated"]  # cyclegan not run yet: open
+    entries["cyclegan"] = _entry("cyclegan", "cyclegan", near)
+    room = headroom(Board(dict(entries)))
+    assert room[vc]["saturated"] and not room[m]["saturated"]  # M-A2A: near a ceiling of 0.03 is no feat
+    entries["cyclegan"] = _entry("cyclegan", "cyclegan", {vc: 0.9})
+    assert not headroom(Board(dict(entries)))[vc]["saturated"]
+    # each track on its own: the named track has none of these entries
+    assert not headroom(Board(dict(entries)), "named")[vc]["saturated"]

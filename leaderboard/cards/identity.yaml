@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 62543f77e22b8c962ac4c14c5052400b5b36905c
+commit: 44884a6e740b75db47123526fd8d1bd2c19829da
 licence: MIT
 data:
 - proxy-tasks

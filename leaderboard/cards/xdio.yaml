@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 62543f77e22b8c962ac4c14c5052400b5b36905c
+commit: 44884a6e740b75db47123526fd8d1bd2c19829da
 licence: MIT
 data:
 - proxy-tasks

@@ -29,8 +29,8 @@ LEARNING_FREE = {
               "keypoint-geometry", "keypoint-angles", "random"),
 }
 NO_LEARNING_REFERENCES = tuple(m for m in LEARNING_FREE["named"] if m != "random")
-# The paper's four methods: a task where every one of them is within SATURATION of its ceiling
-# is marked saturated in that track (it no longer separates them).
+# The paper's four methods: a task where every one of them has an entry within SATURATION of
+# its ceiling is marked saturated in that track (it no longer separates them).
 PAPER_METHODS = ("xdio", "cca", "if", "cyclegan")
 SATURATION = 0.05
 # The one rule of what the board ranks (leaderboard/SCHEMA.md):
@@ -205,7 +205,8 @@ def _headroom_rows(board: Board, protocol: str) -> dict[str, dict[str, Any]]:
                       # without a ceiling, self-demo only bounds it: the verdict stays open
                       "tests_correspondence": (top - scored[best] >= HEADROOM_MARGIN) if task in ceiling else None,
                       # only where the track ranks the task: near a ceiling that is itself near 0 is no feat
-                      "saturated": bool(methods) and task in ceiling and top - scored[best] >= HEADROOM_MARGIN
+                      "saturated": len(methods) == len(PAPER_METHODS) and task in ceiling
+                      and top - scored[best] >= HEADROOM_MARGIN
                       and all(top - m <= SATURATION for m in methods)}
     return rows
 

@@ -19,7 +19,7 @@ groups:
     settings: [{protocol: named}]
     new_methods: false
   - description: the named track's learning-free maps that read state names and the task id (docs/headroom.md)
-    methods: [keypoint-angles]
+    methods: [keypoint-geometry, keypoint-angles]
     tasks: [VC-R2R, VC-R2W]
     seeds: 10
     settings: [{protocol: named}]

@@ -1,0 +1,15 @@
+# Method card of the leaderboard entry keypoint-geometry-named (leaderboard/SCHEMA.md)
+name: keypoint-geometry-named
+method: keypoint-geometry
+version: 0.1.0
+authors:
+- xdio_bench maintainers
+code_url: repo:xdio_bench/references.py
+commit: 44884a6e740b75db47123526fd8d1bd2c19829da
+licence: MIT
+data:
+- proxy-tasks
+description: 'Learning-free, named track: the camera keypoints read by name as a planar 2-link arm seen from its
+  base: the elbow''s image ellipse whitened to a circle, image angles, orientation by the elbow side, theta1 cut
+  at the widest gap, moment-matched.'
+protocol: named
