@@ -108,6 +108,8 @@ MALFORMED = {
     "K beyond the task's files": ("groups:\n  - methods: [identity]\n    tasks: [V-R2R]\n    settings: [{num_demos: 300}]\n",
                                   "num_demos 300: V-R2R's files hold 200 demos a task"),
     "includes itself": ("include: [self.yaml]\ngroups: []\n", "includes itself"),
+    "unknown protocol": ("groups:\n  - methods: [identity]\n    settings: [{protocol: peeking}]\n",
+                         "groups.0.settings.0.protocol"),
 }
 
 
