@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 44884a6e740b75db47123526fd8d1bd2c19829da
+commit: 234cf8d47f3e454876fa7f18e66130b005a0f9d6
 licence: MIT
 data:
 - proxy-tasks
