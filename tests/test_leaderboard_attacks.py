@@ -350,6 +350,14 @@ MALFORMED = {
     "version": {"provenance": ("package_version", "9.9.9")},
     "references-hash-bad": {"provenance": ("references_sha256", "xyz")},
     "run-provenance-bad": {"set": ("run_provenance", [{"provenance": {}, "runs": [["xDIO/D-R2R-v0"]]}])},
+    # unknown keys, anywhere: refused and named, never copied onto the board
+    "unknown-top-level": {"set": ("shiny", 1)},
+    "unknown-in-run": {"run": ("bonus", 0.5)},
+    "unknown-in-split": {"split": ("bonus", 0.5)},
+    "unknown-in-settings": {"settings": ("bonus", 1)},
+    "unknown-in-provenance": {"provenance": ("bonus", "x")},
+    "host-unknown-key": {"run": ("host", {"cpu_capability": "AVX2", "machine": "x86_64", "torch": "2", "numpy": "2",
+                                          "mujoco": "3", "bonus": 1})},
 }
 
 
@@ -496,3 +504,110 @@ def test_an_entry_whose_protocol_does_not_follow_is_refused(tmp_path, base):
     refused(submit(tmp_path, bogus), "runs.0.protocol")
     refused(submit(tmp_path, base, card_path=card(tmp_path, protocol="peeking")), "protocol")
     nothing_written(tmp_path)
+
+
+def test_an_unknown_key_is_named(tmp_path, base):
+    results = copy.deepcopy(base)
+    results["runs"][3]["bonus"] = 1
+    refused(submit(tmp_path, results), "runs.3.bonus: Extra inputs are not permitted")
+    results = copy.deepcopy(base)
+    results["summary"][V]["bonus"] = 1.0
+    refused(submit(tmp_path, results), f"summary.{V}.bonus: not a figure the benchmark computes")
+    nothing_written(tmp_path)
+
+
+# --- 9. plain files only: a symbolic link is never followed ------------------------------------------
+
+def test_a_symlinked_results_file_or_card_is_refused_by_submit(tmp_path, base):
+    real = tmp_path / "real.json"
+    real.write_text(json.dumps(base))
+    link = tmp_path / "link.json"
+    link.symlink_to(real)
+    refused(submit(tmp_path, link), "link.json: a symbolic link")
+    card_link = tmp_path / "card-link.yaml"
+    card_link.symlink_to(card(tmp_path))
+    refused(submit(tmp_path, base, card_path=card_link), "card-link.yaml: a symbolic link")
+    nothing_written(tmp_path)
+
+
+def test_a_symlink_on_the_board_is_an_invalid_entry(tmp_path, base):
+    from xdio_bench.leaderboard import collect
+
+    assert submit(tmp_path, base).exit_code == 0
+    board = tmp_path / "board"
+    outside = tmp_path / "outside.json"
+    outside.write_text(json.dumps(base))
+    (board / "results" / "linked.json").symlink_to(outside)
+    (board / "cards" / "linked.yaml").write_bytes((board / "cards" / "mine.yaml").read_bytes().replace(b"mine", b"linked"))
+    (board / "results" / "passwd.json").write_text(json.dumps(base))
+    (board / "cards" / "passwd.yaml").symlink_to("/etc/passwd")
+    found = collect(board)
+    assert set(found.entries) == {"mine"}
+    assert "a symbolic link" in found.invalid["linked"] and "a symbolic link" in found.invalid["passwd"]
+
+
+# --- 10. one entry, one set of runs --------------------------------------------------------------------
+
+def _copy_made(base: dict, how: str) -> dict:
+    """``base`` with every return of V-R2R changed ``how`` (and every figure made to follow, so only
+    the copy test can tell)."""
+    import numpy as np
+
+    from xdio_bench.data.store import shipped_references
+    from xdio_bench.evaluation.results import summarise_runs
+    from xdio_bench.evaluation.scoring import normalised_score
+
+    results = copy.deepcopy(base)
+    rng = np.random.default_rng(0)
+    refs = shipped_references()["tasks"]
+    change = {"exact": lambda x: x, "shifted": lambda x: x + 1e-3, "scaled": lambda x: x * (1 + 1e-6),
+              "jittered": lambda x: x + rng.normal(0, 1e-9, x.shape)}[how]
+    for r in results["runs"]:
+        if r["status"] != "ok":
+            continue
+        for split, row in r["inference"].items():
+            row["returns"] = [float(v) for v in change(np.asarray(row["returns"]))]
+            row["mean_return"] = float(np.mean(row["returns"]))
+            ref = refs[r["task"]][split]
+            row["score"] = normalised_score(row["mean_return"], ref["random"]["mean_return"], ref["expert"]["mean_return"])
+        r["score"] = float(np.mean([row["score"] for row in r["inference"].values()]))
+    results["summary"] = summarise_runs(results["runs"])
+    return results
+
+
+@pytest.mark.parametrize("how", ["exact", "shifted", "scaled", "jittered"])
+def test_a_copy_of_an_entry_under_another_name_is_refused(tmp_path, base, how):
+    assert submit(tmp_path, base).exit_code == 0
+    before = sorted(p.name for p in (tmp_path / "board").glob("**/*"))
+    result = submit(tmp_path, _copy_made(base, how), card_path=card(tmp_path, name="mine-copy"))
+    refused(result, "are the runs of the entry 'mine'", "--name mine --replace")
+    assert sorted(p.name for p in (tmp_path / "board").glob("**/*")) == before
+
+
+def test_a_resubmission_of_the_same_entry_goes_through_replace(tmp_path, base):
+    assert submit(tmp_path, base).exit_code == 0
+    result = submit(tmp_path, _copy_made(base, "shifted"), "--replace")
+    assert result.exit_code == 0 and "replaced mine" in result.output, result.output
+
+
+def test_runs_that_cannot_be_told_apart_are_not_copies(base):
+    """The letter's returns are a few integers that many policies share; and the same method in
+    another protocol may hold the same runs (CCA's map is permutation-equivariant)."""
+    from xdio_bench.leaderboard import load_entry, shared_runs
+    from xdio_bench.leaderboard.copies import fingerprint
+
+    board = ROOT / "leaderboard"
+    xdio, if_ = load_entry(board, "xdio"), load_entry(board, "if")
+    letter = [r for r in xdio.results["runs"] if r["task"] == "xDIO/VC-R2W-v0"]
+    assert all(fingerprint(r) is None for r in letter)
+    assert shared_runs(xdio, if_) == []
+    assert shared_runs(load_entry(board, "cca"), load_entry(board, "cca-named")) == []
+
+
+def test_verify_names_the_entries_that_share_runs(tmp_path, base):
+    assert submit(tmp_path, base).exit_code == 0
+    board = tmp_path / "board"
+    (board / "results" / "sneaky.json").write_text(json.dumps(base))  # put there by hand, past submit
+    (board / "cards" / "sneaky.yaml").write_bytes((board / "cards" / "mine.yaml").read_bytes().replace(b"mine", b"sneaky"))
+    result = runner.invoke(app, ["verify", "mine", "--board", str(board)], env={"COLUMNS": "300"})
+    assert result.exit_code == 0 and "shares runs with sneaky: 20 run(s)" in result.output, result.output

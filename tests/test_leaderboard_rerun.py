@@ -61,7 +61,9 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
                                               refs["expert"]["mean_return"])
             r["score"] = split["score"]
     tampered["summary"] = summarise_runs(tampered["runs"])
-    tampered["run_provenance"] = [{"provenance": {"cpu_capability": "AVX512"}, "runs": [[task, seed]]}]
+    for r in tampered["runs"]:
+        if (r["task"], r["seed"]) == (task, seed):
+            r["host"] = here.host  # recorded on a host of this one's kind: only bit for bit will do
     board = tmp_path / "board"
     (board / "results").mkdir(parents=True)
     (board / "cards").mkdir()
@@ -72,10 +74,38 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     result = runner.invoke(app, ["verify", "moment-matching-named", "--board", str(board), "--rerun", "1",
                                  "--task", "V-R2W"], env={"COLUMNS": "300"})
     assert result.exit_code == 1, result.output
-    assert "re-running 1 run(s) drawn with --sample-seed 0: V-R2W-v0 seed" in result.output
-    assert re.search(r"DIFFERENT max \|Δ return\| 0\.5 \(score recorded", result.output), result.output
-    assert "0/1 re-runs reproduce" in result.output
-    assert "of the differing runs' hosts: AVX512" in result.output, result.output
+    assert f"drawn with --sample-seed 0 on a {here.host['cpu_capability']} host: V-R2W-v0 seed" in result.output
+    assert re.search(r"differs max \|Δ return\| 0\.5 \(score recorded", result.output), result.output
+    assert "a host of the run's own kind reproduces it bit for bit" in result.output
+    assert "0/1 re-runs agree" in result.output
+
+
+def _outcome(z: dict[str, float], recorded: dict | None, diff: float = 0.3, error: str | None = None):
+    from xdio_bench.leaderboard.rerun import RerunOutcome
+    from xdio_bench.seeding import host
+
+    return RerunOutcome("xDIO/V-R2R-v0", 0, diff, 0.9, 0.91, 1.0, error, recorded, host(), z)
+
+
+def test_the_verdicts_of_a_rerun():
+    """Bit for bit; within noise only on a host of another (or an unrecorded) kind and within
+    the Bonferroni bound; differs otherwise (own kind, far off, no spread, failed)."""
+    from xdio_bench.leaderboard.rerun import DIFFERS, NOISE, SAME, judge, z_threshold
+    from xdio_bench.seeding import host
+
+    here, other = host(), {**host(), "cpu_capability": "AVX2", "blas": "openblas 0.3.30 Haswell"}
+    limit = z_threshold(6 * 2)  # the six outcomes below, two splits each
+    assert 3.2 < limit < 3.4  # 0.01 over 12 comparisons, two-sided
+    cases = [(_outcome({"a": 0.1, "b": 0.2}, here, diff=0.0), SAME),
+             (_outcome({"a": 0.1, "b": 0.2}, here), DIFFERS),               # own kind: must be exact
+             (_outcome({"a": 0.1, "b": limit - 0.01}, other), NOISE),
+             (_outcome({"a": 0.1, "b": 1.0}, None), NOISE),                 # kind not recorded
+             (_outcome({"a": 0.1, "b": limit + 0.01}, other), DIFFERS),     # beyond the seed-to-seed spread
+             (_outcome({"a": float("nan"), "b": 0.0}, other), DIFFERS)]     # nothing to judge by
+    outcomes = judge([o for o, _ in cases])
+    assert [o.verdict for o in outcomes] == [v for _, v in cases], [(o.verdict, o.why) for o in outcomes]
+    failed = judge([_outcome({}, other, diff=float("inf"), error="rerun failed: boom")])[0]
+    assert failed.verdict == DIFFERS and failed.why == "rerun failed: boom"
 
 
 def test_the_inverse_model_does_not_depend_on_which_task_ran_first():

@@ -495,8 +495,9 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
     """Validate an entry (every figure recomputed) and optionally re-run sampled runs of it."""
     import time
 
-    from xdio_bench.leaderboard import load_entry, validate
-    from xdio_bench.leaderboard.rerun import RETURN_TOLERANCE, rerun as rerun_runs, sample_runs
+    from xdio_bench.leaderboard import collect, load_entry, shared_with, validate
+    from xdio_bench.leaderboard.rerun import DIFFERS, SAME, rerun as rerun_runs, sample_runs
+    from xdio_bench.seeding import cpu_capability
 
     path = Path(entry)
     board = board_folder(board)
@@ -506,32 +507,32 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
                   "its returns and the shipped references)", highlight=False, soft_wrap=True)
     for note in found.notes:
         console.print(f"  note: {note}", highlight=False, soft_wrap=True)
+    shared = shared_with(found, collect(board))
+    for other, runs in shared.items():
+        console.print(f"  [yellow]shares runs[/] with {other}: {len(runs)} run(s), e.g. "
+                      f"{runs[0][0].split('/')[1]} seed {runs[0][1]} (leaderboard/SCHEMA.md, one entry, one set "
+                      "of runs)", highlight=False, soft_wrap=True)
     if rerun <= 0:
         return
     picks = sample_runs(found, rerun, sample_seed, task)
-    console.print(f"re-running {len(picks)} run(s) drawn with --sample-seed {sample_seed}: "
-                  + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks), highlight=False, soft_wrap=True)
+    console.print(f"re-running {len(picks)} run(s) drawn with --sample-seed {sample_seed} on a "
+                  f"{cpu_capability()} host: " + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks),
+                  highlight=False, soft_wrap=True)
     start = time.perf_counter()
-
-    def report(o) -> None:
-        verdict = "[green]same[/]" if o.ok else "[red]DIFFERENT[/]"
+    outcomes = rerun_runs(found, picks, lambda o: err_console.print(
+        f"  {o.task.split('/')[1]} seed {o.seed} done ({o.seconds:.0f} s)", highlight=False))
+    colour = {SAME: "green", DIFFERS: "red"}
+    for o in outcomes:
         rerun_score = "—" if o.rerun_score is None else f"{o.rerun_score:.6f}"
-        console.print(f"  {o.task.split('/')[1]} seed {o.seed}: {verdict} max |Δ return| {o.max_abs_diff:.3g} "
-                      f"(score recorded {o.recorded_score:.6f}, rerun {rerun_score}; {o.seconds:.0f} s)"
-                      + (f" {o.error}" if o.error else ""), highlight=False, soft_wrap=True)
-
-    outcomes = rerun_runs(found, picks, report)
+        console.print(f"  {o.task.split('/')[1]} seed {o.seed}: [{colour.get(o.verdict, 'yellow')}]{o.verdict}[/] "
+                      f"max |Δ return| {o.max_abs_diff:.3g} (score recorded {o.recorded_score:.6f}, rerun "
+                      f"{rerun_score}; recorded on {o.recorded_cpu or 'a host not recorded'})"
+                      + (f": {o.why}" if o.why else ""), highlight=False, soft_wrap=True)
     bad = [o for o in outcomes if not o.ok]
-    console.print(f"{len(outcomes) - len(bad)}/{len(outcomes)} re-runs reproduce the entry (tolerance "
-                  f"{RETURN_TOLERANCE:g} relative; {time.perf_counter() - start:.0f} s)", highlight=False, soft_wrap=True)
+    console.print(f"{len(outcomes) - len(bad)}/{len(outcomes)} re-runs agree with the entry "
+                  f"({time.perf_counter() - start:.0f} s; the verdicts: docs/specification.md §6)",
+                  highlight=False, soft_wrap=True)
     if bad:
-        from xdio_bench.seeding import cpu_capability
-
-        here = cpu_capability()
-        there = sorted({o.recorded_cpu or "not recorded" for o in bad})
-        console.print(f"  CPU capability of this machine: {here}; of the differing runs' hosts: {', '.join(there)} "
-                      "(runs agree bit for bit between hosts of one capability, docs/specification.md §6)",
-                      highlight=False, soft_wrap=True)
         raise typer.Exit(1)
 
 

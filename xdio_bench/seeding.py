@@ -108,6 +108,25 @@ def seed_everything(seed: int) -> np.random.Generator:
     return np.random.default_rng(seed)
 
 
+def host() -> dict[str, str | None]:
+    """What, besides the code, decides a run's last bits, recorded in every run: torch's CPU
+    capability, the BLAS kernel family numpy/scipy's OpenBLAS picked for this CPU, the machine,
+    and the versions of the numeric libraries (docs/specification.md §6)."""
+    import platform
+
+    import mujoco
+    import numpy
+    import scipy.linalg  # noqa: F401  (loads scipy's own OpenBLAS, so the record never depends on import order)
+    import torch
+    from threadpoolctl import threadpool_info
+
+    blas = sorted({f"{i['internal_api']} {i.get('version') or '?'} {i.get('architecture') or '?'}"
+                   for i in threadpool_info() if i.get("user_api") == "blas"})
+    return {"cpu_capability": cpu_capability(), "blas": "; ".join(blas) or None,
+            "machine": platform.machine(), "torch": torch.__version__, "numpy": numpy.__version__,
+            "mujoco": mujoco.__version__}
+
+
 def cpu_capability() -> str:
     """The vector unit torch picks its float kernels by (e.g. ``AVX2``): runs agree bit for bit
     only between hosts of one capability (docs/specification.md §6)."""

@@ -35,7 +35,7 @@ from xdio_bench.methods import AlignmentProblem, CorrespondenceMethod, MethodErr
 from xdio_bench.pace import pace_ratio, retime
 from xdio_bench.rollout import Episode
 from xdio_bench.sealing import SealedError, sealed
-from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, seed_everything, stream
+from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, host, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
 
@@ -247,6 +247,8 @@ class RunResult:
     references_sha256: str | None = None  # digest of the task's reference returns it was scored with
     protocol: str | None = None  # what the method was handed: "anonymous" or "named" (None: before v2)
     protocol_version: int | None = None  # evaluation.anonymity.PROTOCOL_VERSION (None: version 1)
+    # where it ran (seeding.host), filled in by the process that runs it: a Ray worker's own host
+    host: dict[str, str | None] = field(default_factory=host)
 
 
 def inference_record(env, episodes: list[Episode], reference: dict[str, Any]) -> dict[str, Any]:

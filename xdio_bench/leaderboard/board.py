@@ -102,8 +102,17 @@ def paths(root: Path, name: str) -> tuple[Path, Path]:
     return root / RESULTS_DIR / f"{name}.json", root / CARDS_DIR / f"{name}.yaml"
 
 
+def refuse_symlink(path: Path, what: str = "") -> None:
+    """A board's files and ``submit``'s arguments are read where they are: a symbolic link
+    (which would bring in a file from outside the board, or a system file) is refused."""
+    if Path(path).is_symlink():
+        raise EntryError(f"{path}: a symbolic link{what}; the board reads only plain files")
+
+
 def load_entry(root: Path, name: str) -> Entry:
     results, card = paths(root, name)
+    for path in (Path(root), Path(root) / RESULTS_DIR, Path(root) / CARDS_DIR, results, card):
+        refuse_symlink(path)
     entry = validate(results, card if card.exists() else None, name)
     if entry.card is None:
         raise EntryError(f"{card}: the entry {name!r} has no method card")
@@ -133,7 +142,12 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
     """Validate ``results_file`` with its card and copy both onto the board under ``name``
     (default: the card's name). An existing entry of that name is replaced only with
     ``replace``, and the outcome says what it was."""
+    from xdio_bench.leaderboard.copies import shared_with
+
     results_file, root = Path(results_file), Path(root)
+    for given in (results_file, card_file):
+        if given is not None:
+            refuse_symlink(Path(given))
     if card_file is None:
         if name is None:
             raise EntryError("no method card: pass --card CARD.yaml (leaderboard/SCHEMA.md)")
@@ -155,6 +169,13 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
                         f"{old.results.get('created', '?')}")
         except EntryError as e:
             replaced = f"{name}: an invalid entry ({e})"
+    # One entry, one set of runs (leaderboard/copies.py): the entry it replaces aside, no other
+    # entry may hold the same runs.
+    for other, runs in shared_with(entry, collect(root), exclude=(name,)).items():
+        task, seed = runs[0]
+        raise EntryError(f"{results_file}: {len(runs)} of its runs are the runs of the entry {other!r} "
+                         f"(first: {task} seed {seed}); one entry, one set of runs: resubmit that entry "
+                         f"with --name {other} --replace")
     for path in (target, card_target):
         if path.resolve().parent != (root / path.parent.name).resolve():
             raise EntryError(f"{path}: outside the board {root}")  # cannot happen for a slug; belt and braces
@@ -237,6 +258,7 @@ def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
     invalid: dict[str, str] = {}
     for path in sorted((Path(root) / TOLERANCE_DIR).glob("*.json")):
         try:
+            refuse_symlink(path)
             profile = _checked_profile(Profile.model_validate(read_json(path, strict=True)), path)
         except (ValueError, OSError) as e:  # pydantic's ValidationError is a ValueError
             invalid[path.name] = str(e).splitlines()[0]

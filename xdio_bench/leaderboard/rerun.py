@@ -2,30 +2,44 @@
 
 ``xdio-bench verify ENTRY --rerun K`` draws K finished (task, seed) runs with a seeded generator,
 re-runs each from the entry's ``method_spec`` with the entry's settings and BCO configuration, and
-compares every per-episode return. On one platform (same CPU kind, torch, MuJoCo, numpy) a run is
-deterministic: every network and stream is seeded and torch runs single-threaded, so the returns
-agree bit for bit (measured: max |Δ| = 0 on the shipped moment-matching and identity entries).
-The tolerance is therefore tight, :data:`RETURN_TOLERANCE` relative to the return scale: loose
-enough for last-bit differences of a float reduction order, far below any change of a policy
-(one episode step of a different action moves a return by ~1e-3 or more).
+compares every per-episode return. Each rerun gets one of three verdicts:
 
-"One platform" includes the CPU's vector unit, by which torch picks its float kernels: a run made
-on an AVX-512 host reruns slightly apart on an AVX2 one (docs/specification.md §6). Each outcome
-carries the capability the run was recorded under, where its file says (``run_provenance``), so
-a difference can be told from a change of host.
+* **reproduces bit for bit**: every return within :data:`RETURN_TOLERANCE` (relative to the return
+  scale: last-bit differences of a reduction order, far below any change of a policy). On one
+  host kind (same CPU capability, BLAS kernels, torch, numpy, MuJoCo) a run is deterministic: every
+  network and stream is seeded and torch runs single-threaded.
+* **consistent within noise (other capability)**: not bit for bit, but the run was recorded on a
+  host of another kind (or one that did not record its kind), whose float kernels differ in the
+  last bits; BCO amplifies those into another policy, so the rerun is another draw of the same
+  method. It is judged against the entry's own seed-to-seed spread: per inference split,
+  z = |rerun score − recorded score| / (√2 σ), σ the standard deviation of that split's score over
+  the entry's seeds of the task (√2: the difference of two draws). Every z must stay below the
+  two-sided normal quantile at :data:`FAMILY_ALPHA`, Bonferroni-corrected over every split of
+  every rerun of the call; so a correct entry fails the whole call at most 1 % of the time, and
+  runs that came from other code (another method, other settings) differ by many σ.
+* **differs**: anything else, including any difference on a host of the run's own kind, a failed
+  rerun, and a task with fewer than :data:`MIN_SPREAD_SEEDS` seeds or no spread to judge by.
+
+Measured in docs/specification.md §6 (verify across capabilities).
 """
 
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import dataclass
-from typing import Callable
+from dataclasses import dataclass, field
+from typing import Any, Callable
 
 import numpy as np
 
 from xdio_bench.leaderboard.validate import Entry
 
 RETURN_TOLERANCE = 1e-6
+FAMILY_ALPHA = 0.01
+MIN_SPREAD_SEEDS = 3
+SAME, NOISE, DIFFERS = "reproduces bit for bit", "consistent within noise (other capability)", "differs"
+# what must agree for a run to reproduce bit for bit (seeding.host)
+HOST_KIND = ("cpu_capability", "blas", "machine", "torch", "numpy", "mujoco")
 
 
 @dataclass
@@ -37,11 +51,74 @@ class RerunOutcome:
     rerun_score: float | None
     seconds: float
     error: str | None = None
-    recorded_cpu: str | None = None  # the recording host's torch CPU capability, if its file says
+    recorded_host: dict[str, Any] | None = None  # where the run was made, where its file says
+    rerun_host: dict[str, Any] | None = None
+    split_z: dict[str, float] = field(default_factory=dict)  # per split: |Δ score| / (√2 σ)
+    verdict: str = DIFFERS
+    why: str = ""
+
+    @property
+    def bit_for_bit(self) -> bool:
+        return self.error is None and self.max_abs_diff <= RETURN_TOLERANCE * max(1.0, abs(self.recorded_score))
 
     @property
     def ok(self) -> bool:
-        return self.error is None and self.max_abs_diff <= RETURN_TOLERANCE * max(1.0, abs(self.recorded_score))
+        return self.verdict != DIFFERS
+
+    @property
+    def recorded_cpu(self) -> str | None:
+        return (self.recorded_host or {}).get("cpu_capability")
+
+
+def same_kind(a: dict[str, Any] | None, b: dict[str, Any] | None) -> bool | None:
+    """Whether two hosts are of one kind (None: the recording host did not say)."""
+    if not a or not b:
+        return None
+    keys = [k for k in HOST_KIND if k in a and k in b]  # older provenance records lack blas, machine
+    return all(a[k] == b[k] for k in keys) if "cpu_capability" in keys else None
+
+
+def z_threshold(n_comparisons: int, alpha: float = FAMILY_ALPHA) -> float:
+    """The two-sided normal quantile at ``alpha`` over ``n_comparisons`` (Bonferroni)."""
+    from scipy.stats import norm
+
+    return float(norm.ppf(1 - alpha / (2 * max(1, n_comparisons))))
+
+
+def split_spread(entry: Entry, task: str) -> dict[str, float]:
+    """Per inference split: the standard deviation (ddof 1) of its score over the entry's
+    finished seeds of ``task`` (nan with fewer than MIN_SPREAD_SEEDS seeds)."""
+    runs = [r for r in entry.results["runs"] if r["task"] == task and r["status"] == "ok"]
+    splits = list(runs[0]["inference"]) if runs else []
+    return {s: float(np.std([r["inference"][s]["score"] for r in runs], ddof=1))
+            if len(runs) >= MIN_SPREAD_SEEDS else math.nan for s in splits}
+
+
+def judge(outcomes: list[RerunOutcome]) -> list[RerunOutcome]:
+    """Give every outcome its verdict (module docstring), in place; returns them."""
+    n = sum(max(1, len(o.split_z)) for o in outcomes)
+    limit = z_threshold(n)
+    for o in outcomes:
+        kind = same_kind(o.recorded_host, o.rerun_host)
+        if o.error is not None:
+            o.verdict, o.why = DIFFERS, o.error
+        elif o.bit_for_bit:
+            o.verdict, o.why = SAME, ""
+        elif kind:
+            o.verdict, o.why = DIFFERS, "a host of the run's own kind reproduces it bit for bit"
+        elif not o.split_z or any(math.isnan(z) for z in o.split_z.values()):
+            o.verdict, o.why = DIFFERS, (f"no seed-to-seed spread to judge by (fewer than {MIN_SPREAD_SEEDS} "
+                                         "seeds, or every seed scores alike)")
+        else:
+            worst = max(o.split_z, key=o.split_z.get)
+            there = o.recorded_cpu or "not recorded"
+            if o.split_z[worst] <= limit:
+                o.verdict = NOISE
+                o.why = f"recorded on {there}, rerun on {(o.rerun_host or {}).get('cpu_capability')}; max z {o.split_z[worst]:.2f} ≤ {limit:.2f}"
+            else:
+                o.verdict = DIFFERS
+                o.why = f"{worst}: z {o.split_z[worst]:.1f} > {limit:.2f} (the entry's seed-to-seed spread)"
+    return outcomes
 
 
 def sample_runs(entry: Entry, k: int, seed: int = 0, task: str | None = None) -> list[tuple[str, int]]:
@@ -74,27 +151,46 @@ def run_again(entry: Entry, task: str, seed: int):
                protocol=settings_protocol(settings))
 
 
-def rerun(entry: Entry, picks: list[tuple[str, int]],
-          on_done: Callable[[RerunOutcome], None] | None = None) -> list[RerunOutcome]:
-    """Re-run each (task, seed) of ``picks`` and compare its returns with the entry's."""
+def recorded_hosts(entry: Entry) -> dict[tuple[str, int], dict[str, Any]]:
+    """(task, seed) -> the host its run was made on: the run's own record, else its group in
+    ``run_provenance``, else the file's provenance when the file has no groups (one process
+    wrote it). Runs with none of these are left out: their host is not known."""
     from xdio_bench.evaluation.results import provenance_by_run
 
+    results = entry.results
+    grouped = provenance_by_run(results, entry.name)
+    out: dict[tuple[str, int], dict[str, Any]] = {}
+    for r in results["runs"]:
+        key = (r["task"], r["seed"])
+        where = r.get("host") or grouped.get(key) or (None if results.get("run_provenance") else results["provenance"])
+        if where and where.get("cpu_capability"):
+            out[key] = where
+    return out
+
+
+def rerun(entry: Entry, picks: list[tuple[str, int]],
+          on_done: Callable[[RerunOutcome], None] | None = None) -> list[RerunOutcome]:
+    """Re-run each (task, seed) of ``picks``, compare its returns with the entry's, and judge
+    every outcome (``judge``); ``on_done`` sees each outcome as it comes, before the verdicts."""
     recorded = {(r["task"], r["seed"]): r for r in entry.results["runs"]}
-    recorded_cpu = {k: p.get("cpu_capability") for k, p in provenance_by_run(entry.results, entry.name).items()}
+    hosts = recorded_hosts(entry)
     outcomes = []
     for task, seed in picks:
         start = time.perf_counter()
         result = run_again(entry, task, seed)
-        old, cpu = recorded[(task, seed)], recorded_cpu.get((task, seed))
+        old = recorded[(task, seed)]
         if result.status != "ok":
             outcome = RerunOutcome(task, seed, float("inf"), old["score"], None, time.perf_counter() - start,
-                                   f"rerun {result.status}: {result.error}", cpu)
+                                   f"rerun {result.status}: {result.error}", hosts.get((task, seed)), result.host)
         else:
             diffs = [np.max(np.abs(np.asarray(result.inference[s]["returns"]) - np.asarray(old["inference"][s]["returns"])))
                      for s in old["inference"]]
+            spread = split_spread(entry, task)
+            z = {s: abs(result.inference[s]["score"] - old["inference"][s]["score"]) / (math.sqrt(2) * spread[s])
+                 if spread[s] > 0 else math.nan for s in old["inference"]}
             outcome = RerunOutcome(task, seed, float(max(diffs)), old["score"], result.score,
-                                   time.perf_counter() - start, recorded_cpu=cpu)
+                                   time.perf_counter() - start, None, hosts.get((task, seed)), result.host, z)
         outcomes.append(outcome)
         if on_done:
             on_done(outcome)
-    return outcomes
+    return judge(outcomes)

@@ -54,7 +54,9 @@ def check_name(name: str, what: str = "entry name") -> str:
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="ignore", frozen=False)
+    # An unknown key is refused, named (``runs.3.extra: Extra inputs are not permitted``): nothing
+    # the benchmark did not write is copied onto the board.
+    model_config = ConfigDict(extra="forbid", frozen=False)
 
 
 class Split(_Model):
@@ -66,6 +68,17 @@ class Split(_Model):
     # The graded measure per episode (recorded by every run written since it was added; absent in older runs).
     progress: Optional[list[Annotated[FiniteFloat, Field(ge=0.0, le=1.0)]]] = None
     mean_progress: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
+
+
+class Host(_Model):
+    """What decides a run's last bits besides the code: the CPU capability torch dispatches its
+    kernels by, the BLAS kernel family, and the numeric libraries' versions (xdio_bench.seeding.host)."""
+    cpu_capability: StrictStr = Field(max_length=40)
+    blas: Optional[StrictStr] = Field(default=None, max_length=80)
+    machine: StrictStr = Field(max_length=40)
+    torch: StrictStr = Field(max_length=40)
+    numpy: StrictStr = Field(max_length=40)
+    mujoco: StrictStr = Field(max_length=40)
 
 
 class Run(_Model):
@@ -87,6 +100,8 @@ class Run(_Model):
     # what the method was handed, and the protocol's version (absent before version 2: named)
     protocol: Optional[Literal["anonymous", "named"]] = None
     protocol_version: Optional[StrictInt] = Field(default=None, ge=2)
+    # the host the run was made on (absent in runs made before runs recorded it)
+    host: Optional[Host] = None
 
     @field_validator("dataset_hashes")
     @classmethod
@@ -111,20 +126,36 @@ class Config(_Model):
 
 
 class Provenance(_Model):
-    model_config = ConfigDict(extra="allow")
     package_version: StrictStr
     git_commit: Optional[StrictStr]
     references_sha256: str = Field(pattern=SHA256)
+    python: StrictStr = Field(max_length=40)
+    platform: StrictStr = Field(max_length=200)
+    numpy: StrictStr = Field(max_length=40)
+    torch: StrictStr = Field(max_length=40)
+    mujoco: StrictStr = Field(max_length=40)
+    gymnasium: StrictStr = Field(max_length=40)
+    cpu_capability: Optional[StrictStr] = Field(default=None, max_length=40)  # recorded since leaderboard v2
 
 
 class RunProvenance(_Model):
     """Which runs ran under one provenance (``collect`` writes these, ``merge`` keeps them)."""
-    provenance: dict[str, Any]
+    provenance: Provenance
     runs: list[tuple[StrictStr, StrictInt]]
 
 
+class MergedFrom(_Model):
+    """A part ``merge`` read (the deprecated way of joining parallel evaluations)."""
+    file: StrictStr = Field(max_length=1000)
+    provenance: Provenance
+
+
+class RunKey(_Model):
+    task: StrictStr
+    seed: StrictInt
+
+
 class ResultsFile(_Model):
-    model_config = ConfigDict(extra="allow")
     format: Literal["xdio-bench-results-v1"]
     method: StrictStr = Field(min_length=1, max_length=200)
     method_spec: StrictStr = Field(min_length=1, max_length=500)
@@ -132,8 +163,12 @@ class ResultsFile(_Model):
     provenance: Provenance
     dataset_hashes: dict[str, str]
     runs: list[Run] = Field(min_length=1)
-    summary: dict[str, dict[str, Any]] = {}
+    summary: dict[str, dict[str, Any]] = {}  # its keys: validate.check_results (the recomputed ones)
     run_provenance: list[RunProvenance] = []
+    created: Optional[StrictStr] = Field(default=None, max_length=40)
+    updated: Optional[StrictStr] = Field(default=None, max_length=40)
+    merged_from: list[MergedFrom] = []
+    dropped_stale: list[RunKey] = []
 
 
 class Card(_Model):
@@ -242,3 +277,4 @@ class Profile(_Model):
     distortions: dict[str, dict[str, ProfileSplit]]
     # the agent's files its episodes come from; absent in profiles made before they recorded it
     dataset_hashes: Optional[dict[StrictStr, StrictStr]] = None
+    provenance: Optional[Provenance] = None

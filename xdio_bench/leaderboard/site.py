@@ -219,7 +219,8 @@ def _media(name: str, media: Path | None, out: Path) -> list[dict[str, str]]:
         return []
     found = []
     for src in sorted((Path(media) / name).iterdir()):
-        if src.is_file() and src.suffix.lower() in MEDIA_SUFFIXES:
+        # a link would copy a file from anywhere onto a public site: renders are plain files
+        if src.is_file() and not src.is_symlink() and src.suffix.lower() in MEDIA_SUFFIXES:
             dest = out / "media" / name / src.name
             dest.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(src, dest)

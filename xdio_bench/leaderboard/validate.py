@@ -262,6 +262,9 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
             raise EntryError(f"{where}: summary.{task_id}: a summary row for a task with no runs")
         if task_id not in claimed:
             raise EntryError(f"{where}: summary lacks {task_id}, which has runs")
+        unknown = sorted(set(claimed[task_id]) - set(recomputed[task_id]))
+        if unknown:
+            raise EntryError(f"{where}: summary.{task_id}.{unknown[0]}: not a figure the benchmark computes")
         for key, value in recomputed[task_id].items():
             if key.endswith("seconds"):
                 continue  # timings: informative, machine-dependent, not a result
