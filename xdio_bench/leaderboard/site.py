@@ -40,6 +40,18 @@ HERE = Path(__file__).parent
 MEDIA_SUFFIXES = (".mp4", ".gif", ".png", ".webm")
 TRACK_COLOURS = {"zero-shot": "#1f77b4", "adapted": "#d62728", "oracle": "#7f7f7f", "unknown": "#9467bd"}
 TAU = np.linspace(-0.25, 1.25, 121)
+# A spreadsheet evaluates a text cell that starts with one of these as a formula (OWASP, "CSV
+# injection"): =HYPERLINK(...) in a method name would be a live link in whoever opens the download.
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def inert(value: Any) -> Any:
+    """``value`` as a CSV cell that no spreadsheet evaluates: a text that starts like a formula
+    gets a leading ``'`` (the OWASP rule); numbers, booleans and None are written as they are,
+    so a negative score stays a number. The JSON download is data and stays raw."""
+    if isinstance(value, str) and value.startswith(FORMULA_STARTS):
+        return "'" + value
+    return value
 
 
 def short(task: str) -> str:
@@ -295,7 +307,7 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=list(rows[0]) if rows else ["entry"])
     writer.writeheader()
-    writer.writerows(rows)
+    writer.writerows({k: inert(v) for k, v in row.items()} for row in rows)
     atomic_write_bytes(out / "leaderboard.csv", buffer.getvalue().encode())
     for asset in ("board.js", "board.css"):
         atomic_write_bytes(out / asset, (HERE / "static" / asset).read_bytes())
