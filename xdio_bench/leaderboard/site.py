@@ -250,13 +250,15 @@ def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) 
 
 
 def ranks_of(board: Board) -> dict[tuple[str, str], int]:
-    """(entry, task) -> rank by IQM among the ranked cells of that task (1 is best)."""
+    """(entry, task) -> rank by IQM among the ranked cells of that task in the entry's track (1
+    is best). Tied cells share a rank and the next one skips (1, 2, 2, 4: standard competition
+    ranking). A tie is on the exact recomputed IQM, not on its two shown decimals: every viewer
+    recomputes the same float, and cells that print alike may still rank apart."""
     ranks = {}
     for track in (board.main, board.named):  # each track ranks its own cells
         for task in task_ids():
-            cells = sorted(((e.summary[task]["iqm"], n) for n, e in track.items()
-                            if board.rank_status(e, task) is None), reverse=True)
-            ranks.update({(n, task): i + 1 for i, (_, n) in enumerate(cells)})
+            iqms = {n: e.summary[task]["iqm"] for n, e in track.items() if board.rank_status(e, task) is None}
+            ranks.update({(n, task): 1 + sum(other > iqm for other in iqms.values()) for n, iqm in iqms.items()})
     return ranks
 
 
