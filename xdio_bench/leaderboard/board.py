@@ -40,6 +40,17 @@ HEADROOM_MARGIN = 0.3
 CEILING_REFERENCE = "ground-truth"
 RANDOM_POLICY = "random policy"  # the normalised score's 0: no map, no imitation
 NOT_TESTING = "the task does not test correspondence (headroom < {margin})"
+# One mark per reason a cell is shown but not ranked, each with its legend (printed once): †
+# marks a task's column in a track it does not test correspondence in, and that column's cells
+# carry no other mark; a cell of another column, one mark per reason of its own (by the kinds of
+# Entry.unranked_reasons). The oracle and other-settings tables say in their titles why they
+# are not ranked.
+UNTESTED_MARK = "†"
+UNTESTED_LEGEND = ("on a task's column: the task does not test correspondence learning in that track "
+                   "(the headroom rule; the numbers under the track's table), so none of its cells is ranked "
+                   "there, and they carry no other mark")
+MARKS = {"seeds": ("‡", f"on a cell: not ranked, its seeds are not 0..N-1 with N ≥ {MIN_SEEDS}"),
+         "failed": ("¶", "on a cell: not ranked, a run of it failed (its results file and web page give the error)")}
 
 
 @dataclass
@@ -80,15 +91,41 @@ class Board:
         (None: no ceiling yet)."""
         return {task: row["tests_correspondence"] for task, row in headroom(self, protocol).items()}
 
-    def rank_status(self, entry: Entry, task: str) -> str | None:
-        """None if the (entry, task) cell is ranked in its track, else why it is shown but not
-        ranked: the entry's own reasons (oracle, seeds, failures), or the task's headroom verdict
-        in the entry's track."""
+    def untested(self, entry: Entry, task: str) -> bool:
+        """Is (entry, task) a scored cell in a column its track marks † (the task does not test
+        correspondence in the entry's protocol)? Oracles are ranked in no track."""
         scored = "mean" in entry.summary.get(task, {})
         verdict = headroom(self, entry.protocol).get(task, {}).get("tests_correspondence")
-        if scored and not entry.oracle and verdict is False:
-            return NOT_TESTING.format(margin=HEADROOM_MARGIN)  # the task's reason comes first
-        return entry.rank_status(task)
+        return scored and not entry.oracle and verdict is False
+
+    def unranked_reasons(self, entry: Entry, task: str) -> dict[str, str]:
+        """Why the (entry, task) cell is not ranked in its track, by kind (empty: ranked): the
+        task's headroom verdict (``untested``) alone where it holds, else the entry's own reasons
+        (:meth:`Entry.unranked_reasons`)."""
+        if self.untested(entry, task):
+            return {"untested": NOT_TESTING.format(margin=HEADROOM_MARGIN)}
+        return entry.unranked_reasons(task)
+
+    def rank_status(self, entry: Entry, task: str) -> str | None:
+        """None if the (entry, task) cell is ranked in its track, else why it is shown but not
+        ranked (``; ``-joined): the task's headroom verdict in the entry's track comes first and
+        alone, else the entry's own reasons (oracle, setting, failures, seeds)."""
+        return "; ".join(self.unranked_reasons(entry, task).values()) or None
+
+    def marks(self, entry: Entry, task: str) -> list[str]:
+        """The cell's marks in its track's table: one per reason of its own (MARKS); none in a †
+        column (the header's mark covers its cells), none for oracles and other settings."""
+        reasons = self.unranked_reasons(entry, task)
+        return [mark for kind, (mark, _) in MARKS.items() if kind in reasons]
+
+
+def legend(board: Board) -> list[tuple[str, str]]:
+    """(mark, meaning) of each mark the tracks' tables carry, once each: † where a track marks a
+    column, then the cells' marks in MARKS order."""
+    used = {m for p in (RANKED_PROTOCOL, "named") for e in board.track(p).values()
+            for t in task_ids() for m in board.marks(e, t)}
+    out = [(UNTESTED_MARK, UNTESTED_LEGEND)] if any(untested_tasks(board, p) for p in LEARNING_FREE) else []
+    return out + [(mark, meaning) for mark, meaning in MARKS.values() if mark in used]
 
 
 def task_ids() -> list[str]:
@@ -299,7 +336,8 @@ def _tolerance_lines(root: Path) -> list[str]:
     return lines
 
 
-def cell_text(entry: Entry, task: str) -> str:
+def cell_text(entry: Entry, task: str, marks: list[str] | tuple[str, ...] = ()) -> str:
+    """A Markdown cell: the recomputed statistics, then ``marks`` (Board.marks)."""
     row = entry.summary.get(task)
     if row is None:
         return ""
@@ -311,18 +349,17 @@ def cell_text(entry: Entry, task: str) -> str:
         text += f", {row['progress']:.0%} of the way"
     if row.get("map_error") is not None:
         text += f", {100 * row['map_error']:.1f} cm"
-    if entry.default_setting and not entry.oracle and entry.rank_status(task) is not None:
-        text += " ‡"
-    return text
+    return " ".join([text, *marks])
 
 
-def _table(entries: dict[str, Entry], untested: dict[str, str], label: bool) -> list[str]:
+def _table(board: Board, entries: dict[str, Entry], untested: dict[str, str], label: bool) -> list[str]:
     tasks = task_ids()
-    lines = ["| entry | track | " + " | ".join(t.split("/")[1] + (" †" if t in untested else "") for t in tasks) + " |",
+    lines = ["| entry | track | " + " | ".join(t.split("/")[1] + (f" {UNTESTED_MARK}" if t in untested else "")
+                                              for t in tasks) + " |",
              "|---|---|" + "---|" * len(tasks)]
     for name, e in entries.items():
         title = f"{name} ({e.variation})" if label and e.variation else name
-        lines.append(f"| {title} | {e.track} | " + " | ".join(cell_text(e, t) for t in tasks) + " |")
+        lines.append(f"| {title} | {e.track} | " + " | ".join(cell_text(e, t, board.marks(e, t)) for t in tasks) + " |")
     return lines
 
 
@@ -364,9 +401,9 @@ def _track_lines(board: Board, protocol: str) -> list[str]:
     untested = untested_tasks(board, protocol)
     entries = board.track(protocol)
     lines = ["", f"## {protocol.capitalize()} track", "", TRACK_TITLES[protocol], ""]
-    lines += _table(entries, untested, label=False) if entries else ["(no entries yet)"]
+    lines += _table(board, entries, untested, label=False) if entries else ["(no entries yet)"]
     for task, why in untested.items():
-        lines.append(f"† {task.split('/')[1]}: not ranked in the {protocol} track — it does not test "
+        lines.append(f"{UNTESTED_MARK} {task.split('/')[1]}: not ranked in the {protocol} track — it does not test "
                      f"correspondence learning there: {why}.")
     return lines + _headroom_lines(board, protocol)
 
@@ -382,16 +419,20 @@ def render_markdown(board: Board) -> str:
              "bootstrap interval (success rate, number of seeds), and the map's ground-truth error where "
              "one exists (fingertip for the arms, torso for the ants). Track column: `zero-shot` methods use "
              "the proxy tasks only, `adapted` ones also the expert's inference-task states (method card). "
-             f"‡ shown, not ranked: a ranked cell needs seeds 0..N-1 with N ≥ {MIN_SEEDS} and no failed run."]
+             "A cell of a track's table is ranked where its task tests correspondence learning in that track, "
+             f"with seeds 0..N-1, N ≥ {MIN_SEEDS}, and no failed run; one shown but not ranked carries one "
+             "mark per reason."]
+    marks = legend(board)
+    lines += ["", "Marks:", "", *(f"* {mark} {meaning}." for mark, meaning in marks)] if marks else []
     lines += _track_lines(board, RANKED_PROTOCOL)
     lines += _track_lines(board, "named")
     lines += _tolerance_lines(board.root) if board.root is not None else []
     if board.oracles:
         lines += ["", "Oracles and ceilings (handed the agent's hidden demos, or reading both domains' physics; never ranked):", ""]
-        lines += _table(board.oracles, {}, label=True)
+        lines += _table(board, board.oracles, {}, label=True)
     if board.other:
         lines += ["", "Other settings (the figures' variations of K and M; not ranked with the tables above):", ""]
-        lines += _table(board.other, {}, label=True)
+        lines += _table(board, board.other, {}, label=True)
     if board.invalid:
         lines += ["", "Invalid entries (not shown):", ""]
         lines += [f"* `{name}`: {reason}" for name, reason in sorted(board.invalid.items())]

@@ -27,8 +27,10 @@ from xdio_bench.leaderboard.board import (
     LEARNING_FREE,
     SATURATION,
     UNRECORDED_PROFILE,
+    UNTESTED_MARK,
     Board,
     headroom,
+    legend,
     table_rows,
     task_ids,
     tolerance,
@@ -246,7 +248,8 @@ def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) 
         return None
     if "mean" not in row:
         return {"na": True}
-    return {"na": False, "row": row, "rank": ranks.get((e.name, task)), "why": board.rank_status(e, task)}
+    return {"na": False, "row": row, "rank": ranks.get((e.name, task)), "why": board.rank_status(e, task),
+            "marks": board.marks(e, task)}
 
 
 def ranks_of(board: Board) -> dict[tuple[str, str], int]:
@@ -272,7 +275,6 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     (out / "figures").mkdir(exist_ok=True)
     env = _env()
     tasks = task_ids()
-    untested = untested_tasks(board)
     ranks = ranks_of(board)
 
     figures = []
@@ -323,11 +325,15 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
             table.append({"name": name, "e": e, "group": group,
                           "cells": [_cell(board, e, t, ranks) for t in tasks]})
     profiles, bad_profiles = tolerance(board.root) if board.root is not None else ({}, {})
+    untested_by = {p: untested_tasks(board, p) for p in LEARNING_FREE}
+    # one header for both tracks' rows: its † names the tracks the task does not test correspondence in
+    untested_in = {t: [p for p, marked in untested_by.items() if t in marked] for t in tasks}
     index = env.get_template("index.html.j2").render(
-        tasks=tasks, untested=untested, table=table, figures=figures, invalid=board.invalid,
+        tasks=tasks, untested_in=untested_in, untested_mark=UNTESTED_MARK, legend=legend(board), table=table,
+        figures=figures, invalid=board.invalid,
         min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, margin=HEADROOM_MARGIN, saturation=SATURATION,
         headrooms={p: headroom(board, p) for p in LEARNING_FREE}, learning_free=LEARNING_FREE,
-        untested_by={p: untested_tasks(board, p) for p in LEARNING_FREE},
+        untested_by=untested_by,
         profiles=profiles, bad_profiles=bad_profiles, distortions=DISTORTIONS, unrecorded_profile=UNRECORDED_PROFILE)
     atomic_write_bytes(out / "index.html", index.encode())
 

@@ -98,22 +98,32 @@ class Entry:
         return ", ".join(parts)
 
     def rank_status(self, task: str) -> str | None:
-        """None if the (entry, task) cell is ranked, else why it is shown but not ranked."""
+        """None if the (entry, task) cell is ranked, else why it is shown but not ranked (every
+        reason, ``; ``-joined)."""
+        return "; ".join(self.unranked_reasons(task).values()) or None
+
+    def unranked_reasons(self, task: str) -> dict[str, str]:
+        """Why the (entry, task) cell is not ranked, by kind (empty: ranked). ``unscored``,
+        ``oracle`` and ``setting`` stand alone (the cell is in no ranked table); ``failed`` and
+        ``seeds`` may come together, each with a mark of its own on the board. The seed set is
+        that of the runs, failed or not, so one failed run is one reason, not also a missing seed."""
         row = self.summary.get(task)
         if row is None or "mean" not in row:
-            return "no scored runs"
+            return {"unscored": "no scored runs"}
         if self.oracle:
-            return "oracle (hidden data or privileged physics)"
+            return {"oracle": "oracle (hidden data or privileged physics)"}
         if not self.default_setting:
-            return "other settings"
+            return {"setting": "other settings"}
+        reasons = {}
         if row["n_failed"]:
-            return f"{row['n_failed']} failed run(s)"
-        seeds = sorted(self.per_seed[task])
+            reasons["failed"] = f"{row['n_failed']} failed run(s)"
+        failed = {r["seed"] for r in self.results["runs"] if r["task"] == task and r["status"] == "failed"}
+        seeds = sorted(set(self.per_seed.get(task, {})) | failed)
         if seeds != list(range(len(seeds))):
-            return "seeds are not 0..N-1"
-        if len(seeds) < MIN_SEEDS:
-            return f"{len(seeds)} seeds (ranking needs {MIN_SEEDS})"
-        return None
+            reasons["seeds"] = "seeds are not 0..N-1"
+        elif len(seeds) < MIN_SEEDS:
+            reasons["seeds"] = f"{len(seeds)} seeds (ranking needs {MIN_SEEDS})"
+        return reasons
 
 
 def expected_bco(task: CrossDomainTask, settings: dict[str, Any], where: str = "") -> dict[str, Any]:
