@@ -185,6 +185,20 @@ def test_seeds_must_be_zero_to_n_minus_one_to_rank(base):
     assert entry.rank_status(V) == "8 seeds (ranking needs 10)"
 
 
+def test_a_failed_run_is_one_reason_and_too_few_seeds_another(base):
+    """Each reason is its own (a mark each on the board): a failed seed counts in the seed set,
+    so one failure is not also a gap in 0..N-1."""
+    from xdio_bench.leaderboard.validate import Entry
+
+    failed = {"task": V, "seed": 3, "status": "failed", "error": "diverged"}
+    entry = Entry("x", {**base, "runs": [failed]}, None, False, {V: {"mean": 1.0, "n_failed": 1}},
+                  {V: {s: [1.0] for s in range(10) if s != 3}})
+    assert entry.unranked_reasons(V) == {"failed": "1 failed run(s)"}
+    entry.per_seed[V] = {s: [1.0] for s in range(8) if s != 3}
+    assert entry.unranked_reasons(V) == {"failed": "1 failed run(s)", "seeds": "8 seeds (ranking needs 10)"}
+    assert entry.rank_status(V) == "1 failed run(s); 8 seeds (ranking needs 10)"
+
+
 # --- 3. oracles are marked by the benchmark ------------------------------------------------------
 
 def test_self_demo_under_another_name_is_refused(tmp_path):
