@@ -27,8 +27,10 @@ from xdio_bench.leaderboard.board import (
     LEARNING_FREE,
     SATURATION,
     UNRECORDED_PROFILE,
+    UNTESTED_MARK,
     Board,
     headroom,
+    legend,
     table_rows,
     task_ids,
     tolerance,
@@ -40,6 +42,18 @@ HERE = Path(__file__).parent
 MEDIA_SUFFIXES = (".mp4", ".gif", ".png", ".webm")
 TRACK_COLOURS = {"zero-shot": "#1f77b4", "adapted": "#d62728", "oracle": "#7f7f7f", "unknown": "#9467bd"}
 TAU = np.linspace(-0.25, 1.25, 121)
+# A spreadsheet evaluates a text cell that starts with one of these as a formula (OWASP, "CSV
+# injection"): =HYPERLINK(...) in a method name would be a live link in whoever opens the download.
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def inert(value: Any) -> Any:
+    """``value`` as a CSV cell that no spreadsheet evaluates: a text that starts like a formula
+    gets a leading ``'`` (the OWASP rule); numbers, booleans and None are written as they are,
+    so a negative score stays a number. The JSON download is data and stays raw."""
+    if isinstance(value, str) and value.startswith(FORMULA_STARTS):
+        return "'" + value
+    return value
 
 
 def short(task: str) -> str:
@@ -235,17 +249,20 @@ def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) 
         return None
     if "mean" not in row:
         return {"na": True}
-    return {"na": False, "row": row, "rank": ranks.get((e.name, task)), "why": board.rank_status(e, task)}
+    return {"na": False, "row": row, "rank": ranks.get((e.name, task)), "why": board.rank_status(e, task),
+            "marks": board.marks(e, task)}
 
 
 def ranks_of(board: Board) -> dict[tuple[str, str], int]:
-    """(entry, task) -> rank by IQM among the ranked cells of that task (1 is best)."""
+    """(entry, task) -> rank by IQM among the ranked cells of that task in the entry's track (1
+    is best). Tied cells share a rank and the next one skips (1, 2, 2, 4: standard competition
+    ranking). A tie is on the exact recomputed IQM, not on its two shown decimals: every viewer
+    recomputes the same float, and cells that print alike may still rank apart."""
     ranks = {}
     for track in (board.main, board.named):  # each track ranks its own cells
         for task in task_ids():
-            cells = sorted(((e.summary[task]["iqm"], n) for n, e in track.items()
-                            if board.rank_status(e, task) is None), reverse=True)
-            ranks.update({(n, task): i + 1 for i, (_, n) in enumerate(cells)})
+            iqms = {n: e.summary[task]["iqm"] for n, e in track.items() if board.rank_status(e, task) is None}
+            ranks.update({(n, task): 1 + sum(other > iqm for other in iqms.values()) for n, iqm in iqms.items()})
     return ranks
 
 
@@ -259,7 +276,6 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     (out / "figures").mkdir(exist_ok=True)
     env = _env()
     tasks = task_ids()
-    untested = untested_tasks(board)
     ranks = ranks_of(board)
 
     figures = []
@@ -296,7 +312,7 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=list(rows[0]) if rows else ["entry"])
     writer.writeheader()
-    writer.writerows(rows)
+    writer.writerows({k: inert(v) for k, v in row.items()} for row in rows)
     atomic_write_bytes(out / "leaderboard.csv", buffer.getvalue().encode())
     for asset in ("board.js", "board.css"):
         atomic_write_bytes(out / asset, (HERE / "static" / asset).read_bytes())
@@ -310,11 +326,15 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
             table.append({"name": name, "e": e, "group": group,
                           "cells": [_cell(board, e, t, ranks) for t in tasks]})
     profiles, bad_profiles = tolerance(board.root) if board.root is not None else ({}, {})
+    untested_by = {p: untested_tasks(board, p) for p in LEARNING_FREE}
+    # one header for both tracks' rows: its † names the tracks the task does not test correspondence in
+    untested_in = {t: [p for p, marked in untested_by.items() if t in marked] for t in tasks}
     index = env.get_template("index.html.j2").render(
-        tasks=tasks, untested=untested, table=table, figures=figures, invalid=board.invalid,
+        tasks=tasks, untested_in=untested_in, untested_mark=UNTESTED_MARK, legend=legend(board), table=table,
+        figures=figures, invalid=board.invalid,
         min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, margin=HEADROOM_MARGIN, saturation=SATURATION,
         headrooms={p: headroom(board, p) for p in LEARNING_FREE}, learning_free=LEARNING_FREE,
-        untested_by={p: untested_tasks(board, p) for p in LEARNING_FREE},
+        untested_by=untested_by,
         profiles=profiles, bad_profiles=bad_profiles, distortions=DISTORTIONS, unrecorded_profile=UNRECORDED_PROFILE)
     atomic_write_bytes(out / "index.html", index.encode())
 
