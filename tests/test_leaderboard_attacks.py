@@ -625,3 +625,17 @@ def test_verify_names_the_entries_that_share_runs(tmp_path, base):
     (board / "cards" / "sneaky.yaml").write_bytes((board / "cards" / "mine.yaml").read_bytes().replace(b"mine", b"sneaky"))
     result = runner.invoke(app, ["verify", "mine", "--board", str(board)], env={"COLUMNS": "300"})
     assert result.exit_code == 0 and "shares runs with sneaky: 20 run(s)" in result.output, result.output
+
+
+def test_an_invalid_entry_s_reason_is_shown_as_code_not_markdown(tmp_path, base):
+    from xdio_bench.leaderboard import collect, render_markdown
+
+    assert submit(tmp_path, base).exit_code == 0
+    board = tmp_path / "board"
+    evil = copy.deepcopy(base)
+    evil["method_spec"] = "[click](http://evil.example) | ![x](http://evil.example/x.png) `y`"
+    (board / "results" / "evil.json").write_text(json.dumps(evil))
+    (board / "cards" / "evil.yaml").write_bytes((board / "cards" / "mine.yaml").read_bytes().replace(b"mine", b"evil"))
+    line = next(x for x in render_markdown(collect(board)).splitlines() if x.startswith("* `evil`"))
+    code = line.removeprefix("* `evil`: ")
+    assert code.startswith("`") and code.endswith("`") and code.count("`") == 2, line

@@ -430,6 +430,9 @@ def _track_lines(board: Board, protocol: str) -> list[str]:
     return lines + _headroom_lines(board, protocol)
 
 
+BACKTICK, APOSTROPHE = "`", "'"
+
+
 def render_markdown(board: Board) -> str:
     """leaderboard/README.md: the ranked (anonymous) track, the named track, the oracles, the
     other settings, invalid entries."""
@@ -457,7 +460,8 @@ def render_markdown(board: Board) -> str:
         lines += _table(board, board.other, {}, label=True)
     if board.invalid:
         lines += ["", "Invalid entries (not shown):", ""]
-        lines += [f"* `{name}`: {reason}" for name, reason in sorted(board.invalid.items())]
+        # a reason quotes the file (a method_spec, a key): shown as code, never as Markdown
+        lines += [f"* `{name}`: `{reason.replace(BACKTICK, APOSTROPHE)}`" for name, reason in sorted(board.invalid.items())]
     return "\n".join(lines) + "\n"
 
 
