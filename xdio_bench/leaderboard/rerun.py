@@ -111,10 +111,10 @@ def judge(outcomes: list[RerunOutcome]) -> list[RerunOutcome]:
                                          "seeds, or every seed scores alike)")
         else:
             worst = max(o.split_z, key=o.split_z.get)
-            there = o.recorded_cpu or "not recorded"
             if o.split_z[worst] <= limit:
                 o.verdict = NOISE
-                o.why = f"recorded on {there}, rerun on {(o.rerun_host or {}).get('cpu_capability')}; max z {o.split_z[worst]:.2f} ≤ {limit:.2f}"
+                o.why = (f"rerun on {(o.rerun_host or {}).get('cpu_capability')}; max z {o.split_z[worst]:.2f} ≤ "
+                         f"{limit:.2f} (the entry's seed-to-seed spread)")
             else:
                 o.verdict = DIFFERS
                 o.why = f"{worst}: z {o.split_z[worst]:.1f} > {limit:.2f} (the entry's seed-to-seed spread)"
