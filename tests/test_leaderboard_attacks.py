@@ -88,7 +88,9 @@ def test_a_method_field_with_a_path_is_refused_not_followed(tmp_path, base):
     for r in results["runs"]:
         r["method"] = results["method"]
     result = submit(tmp_path, results, card_path=card(tmp_path, method=results["method"]))
-    refused(result, "resolves to method 'moment-matching', the file says '../../xdio_bench/data/files/manifest'")
+    refused(result, "method name '../../xdio_bench/data/files/manifest' is not a slug")
+    result = submit(tmp_path, results)  # the card is right; the results file's method is not
+    refused(result, "entry.json: method: Value error, method name '../../xdio_bench/data/files/manifest' is not a slug")
     nothing_written(tmp_path)
 
 

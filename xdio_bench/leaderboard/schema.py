@@ -14,6 +14,7 @@ from typing import Annotated, Any, Literal, Optional
 
 import yaml
 from pydantic import (
+    AfterValidator,
     AllowInfNan,
     BaseModel,
     ConfigDict,
@@ -81,8 +82,12 @@ class Host(_Model):
     mujoco: StrictStr = Field(max_length=40)
 
 
+# A method's `name` names files and shows on every page: a slug, as an entry name is.
+MethodName = Annotated[str, Strict(), AfterValidator(lambda v: check_name(v, "method name"))]
+
+
 class Run(_Model):
-    method: StrictStr
+    method: MethodName
     task: StrictStr
     seed: StrictInt = Field(ge=0)
     status: Literal["ok", "failed", "not-applicable"]
@@ -157,7 +162,7 @@ class RunKey(_Model):
 
 class ResultsFile(_Model):
     format: Literal["xdio-bench-results-v1"]
-    method: StrictStr = Field(min_length=1, max_length=200)
+    method: MethodName
     method_spec: StrictStr = Field(min_length=1, max_length=500)
     config: Config
     provenance: Provenance
@@ -176,7 +181,7 @@ class Card(_Model):
 
     model_config = ConfigDict(extra="forbid")
     name: StrictStr
-    method: StrictStr = Field(min_length=1, description="the method's `name` in its results")
+    method: MethodName = Field(description="the method's `name` in its results")
     version: StrictStr = Field(min_length=1, max_length=40)
     authors: list[StrictStr] = Field(min_length=1)
     code_url: StrictStr = Field(pattern=r"^(https?://\S+|repo:[\w./-]+)$")
