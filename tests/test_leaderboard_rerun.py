@@ -95,7 +95,7 @@ def test_the_verdicts_of_a_rerun():
 
     here, other = host(), {**host(), "cpu_capability": "AVX2", "blas": "openblas 0.3.30 Haswell"}
     limit = z_threshold(6 * 2)  # the six outcomes below, two splits each
-    assert 3.2 < limit < 3.4  # 0.01 over 12 comparisons, two-sided
+    assert 3.4 < limit < 3.6  # 0.005 over 12 comparisons, two-sided
     cases = [(_outcome({"a": 0.1, "b": 0.2}, here, diff=0.0), SAME),
              (_outcome({"a": 0.1, "b": 0.2}, here), DIFFERS),               # own kind: must be exact
              (_outcome({"a": 0.1, "b": limit - 0.01}, other), NOISE),
@@ -104,6 +104,11 @@ def test_the_verdicts_of_a_rerun():
              (_outcome({"a": float("nan"), "b": 0.0}, other), DIFFERS)]     # nothing to judge by
     outcomes = judge([o for o, _ in cases])
     assert [o.verdict for o in outcomes] == [v for _, v in cases], [(o.verdict, o.why) for o in outcomes]
+    # each within the Bonferroni bound, but jointly far out: the χ² test calls them different
+    many = judge([_outcome({"a": 2.5, "b": 2.5}, other) for _ in range(5)])
+    assert all(o.verdict == DIFFERS and "together the 5 rerun(s) differ" in o.why for o in many), many[0].why
+    calm = judge([_outcome({"a": 0.5, "b": 1.0}, other) for _ in range(5)])
+    assert all(o.verdict == NOISE for o in calm)
     failed = judge([_outcome({}, other, diff=float("inf"), error="rerun failed: boom")])[0]
     assert failed.verdict == DIFFERS and failed.why == "rerun failed: boom"
 

@@ -13,10 +13,14 @@ compares every per-episode return. Each rerun gets one of three verdicts:
   last bits; BCO amplifies those into another policy, so the rerun is another draw of the same
   method. It is judged against the entry's own seed-to-seed spread: per inference split,
   z = |rerun score − recorded score| / (√2 σ), σ the standard deviation of that split's score over
-  the entry's seeds of the task (√2: the difference of two draws). Every z must stay below the
-  two-sided normal quantile at :data:`FAMILY_ALPHA`, Bonferroni-corrected over every split of
-  every rerun of the call; so a correct entry fails the whole call at most 1 % of the time, and
-  runs that came from other code (another method, other settings) differ by many σ.
+  the entry's seeds of the task (√2: the difference of two draws, an upper bound when the two
+  share the seed's data). Two tests, each at half of :data:`FAMILY_ALPHA`: every z stays below
+  the two-sided normal quantile, Bonferroni-corrected over every split of every rerun of the
+  call, and together the reruns' Σ z² stays below the χ² quantile with one degree of freedom a
+  split (the joint test: runs of other code that each sit within the spread give themselves away
+  over several reruns). A correct entry fails a call at most 1 % of the time; runs made by other
+  code are caught where they differ from what the entry's method gives by more than that spread
+  allows, and only a host of the run's own kind can tell apart code whose scores are closer.
 * **differs**: anything else, including any difference on a host of the run's own kind, a failed
   rerun, and a task with fewer than :data:`MIN_SPREAD_SEEDS` seeds or no spread to judge by.
 
@@ -78,11 +82,18 @@ def same_kind(a: dict[str, Any] | None, b: dict[str, Any] | None) -> bool | None
     return all(a[k] == b[k] for k in keys) if "cpu_capability" in keys else None
 
 
-def z_threshold(n_comparisons: int, alpha: float = FAMILY_ALPHA) -> float:
+def z_threshold(n_comparisons: int, alpha: float = FAMILY_ALPHA / 2) -> float:
     """The two-sided normal quantile at ``alpha`` over ``n_comparisons`` (Bonferroni)."""
     from scipy.stats import norm
 
     return float(norm.ppf(1 - alpha / (2 * max(1, n_comparisons))))
+
+
+def chi2_threshold(n_splits: int, alpha: float = FAMILY_ALPHA / 2) -> float:
+    """The bound on Σ z² over ``n_splits`` split comparisons (z standard normal under the null)."""
+    from scipy.stats import chi2
+
+    return float(chi2.ppf(1 - alpha, max(1, n_splits)))
 
 
 def split_spread(entry: Entry, task: str) -> dict[str, float]:
@@ -118,6 +129,14 @@ def judge(outcomes: list[RerunOutcome]) -> list[RerunOutcome]:
             else:
                 o.verdict = DIFFERS
                 o.why = f"{worst}: z {o.split_z[worst]:.1f} > {limit:.2f} (the entry's seed-to-seed spread)"
+    judged = [o for o in outcomes if o.verdict == NOISE]
+    n_splits = sum(len(o.split_z) for o in judged)
+    total = sum(z * z for o in judged for z in o.split_z.values())
+    if judged and total > chi2_threshold(n_splits):
+        for o in judged:
+            o.verdict = DIFFERS
+            o.why = (f"each within the spread, but together the {len(judged)} rerun(s) differ: Σ z² {total:.1f} > "
+                     f"{chi2_threshold(n_splits):.1f} over {n_splits} splits")
     return outcomes
 
 
