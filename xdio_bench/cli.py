@@ -15,7 +15,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from xdio_bench.evaluation.config import load_overrides
+from xdio_bench.evaluation.config import check_option, load_overrides
 from xdio_bench.cli_base import (
     BOARD_HELP,
     METHOD_HELP,
@@ -373,6 +373,8 @@ def diagnose(
     from xdio_bench.evaluation.results import provenance
     from xdio_bench.tasks import get_task
 
+    check_option("--seed", seed, 0)
+    check_option("--alpha", alpha, 0)
     the_task = get_task(task)
     names = [check_distortion(d) for d in (distortion or DISTORTIONS)]
     config = task_config(the_task, alpha_iterations=alpha)

@@ -12,7 +12,7 @@ from pydantic import ValidationError
 from rich.table import Table
 
 from xdio_bench.cli_base import METHOD_HELP, PROTOCOL_HELP, UserError, app, board_folder, console, err_console, print_summary, user_errors
-from xdio_bench.evaluation.config import load_overrides
+from xdio_bench.evaluation.config import check_option, load_overrides
 
 
 def _entries(board: Optional[Path]) -> Path:
@@ -79,9 +79,11 @@ def sweep(
         _print_suites()
         return
     overrides = load_overrides(config) if config else {}
+    check_option("--seed-start", seed_start, 0)
+    check_option("--alpha", alpha, 0)
+    if seeds is not None:
+        check_option("--seeds", seeds, 1)
     seed_list = list(range(seed_start, seed_start + seeds)) if seeds is not None else None
-    if seeds is not None and seeds < 1:
-        raise UserError(f"--seeds must be at least 1, got {seeds}")
     if suite is not None and seed_start and seeds is None:
         raise UserError("--seed-start with --suite needs --seeds (how many from there)")
     tasks = task
@@ -96,8 +98,9 @@ def sweep(
         setting = S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha,
                             protocol=protocol)
     except ValidationError as e:
-        raise UserError("; ".join(f"--{str(err['loc'][0]).replace('_', '-')}: {err['msg']}"
-                                  for err in e.errors())) from None
+        options = {"alpha_iterations": "--alpha"}  # the others are named as their fields
+        raise UserError("; ".join(f"{options.get(str(err['loc'][0]), '--' + str(err['loc'][0]).replace('_', '-'))}: "
+                                  f"{err['msg']}" for err in e.errors())) from None
     chosen = S.plan(suite, method or None, tasks, seed_list, setting, overrides)
     units = chosen.units
     if not units:

@@ -39,6 +39,7 @@ from xdio_bench._io import atomic_write_json, read_json
 from xdio_bench.envs.locomotion import LocomotionEnv
 from xdio_bench.evaluation.anonymity import DEFAULT_PROTOCOL, check_protocol, file_suffix, settings_protocol
 from xdio_bench.evaluation.bco import BCOConfig, task_config
+from xdio_bench.evaluation.config import check_option
 from xdio_bench.families import get_family
 from xdio_bench.methods import CorrespondenceMethod, MethodError, resolve_method
 from xdio_bench.tasks import CrossDomainTask, get_task
@@ -287,6 +288,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
     from xdio_bench.rollout import run_episode
     from xdio_bench.seeding import bco_evaluation_seeds
 
+    check_option("--seed", seed, 0)
     task = get_task(task_name)
     splits = list(splits) if splits else [task.inference_splits[0]]
     if "all" in splits:

@@ -8,8 +8,10 @@ saw to the inverse model's data, relabel, refit.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
-from typing import Any, Callable, Sequence
+import math
+from dataclasses import asdict, dataclass, field, fields, replace
+from types import MappingProxyType
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 import torch
@@ -48,11 +50,102 @@ class BCOConfig:
     # on: measured on M-A2A-v1, it did not raise the ceiling.
     match_pace: bool = False
 
+    def __post_init__(self) -> None:
+        # Every way of making a config (task_config, dataclasses.replace, a recorded one read
+        # back) goes through here, so no run starts from a value its fit would choke on late or,
+        # worse, run with (a negative step count trains nothing and is scored all the same).
+        for f in fields(self):
+            value = getattr(self, f.name)
+            problem = SETTING_RULES[f.name](value)
+            if problem:
+                raise ValueError(f"BCOConfig.{f.name}: {problem}")
+            if isinstance(value, list):  # the layer widths, read back from JSON
+                object.__setattr__(self, f.name, tuple(value))
+
     def to_dict(self) -> dict[str, Any]:
         out = asdict(self)
         if not self.match_pace:  # results written before the setting existed record none
             del out["match_pace"]
         return out
+
+
+# -- what each setting may hold ---------------------------------------------------------------
+# One rule per BCOConfig field, written once: BCOConfig itself, `--config` files, a suite's
+# `bco:` and the leaderboard's recomputation of an entry's configuration all check with these.
+# A rule returns what is wrong with a value, or None.
+
+def integer_problem(value: Any, minimum: int) -> str | None:
+    """What is wrong with ``value`` as an integer >= ``minimum`` (a bool or a float never is one)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        return f"must be an integer >= {minimum}, got {value!r}"
+    return None
+
+
+def _count(minimum: int) -> Callable[[Any], str | None]:
+    return lambda value: integer_problem(value, minimum)
+
+
+def _widths(value: Any) -> str | None:
+    if not isinstance(value, (list, tuple)) or any(integer_problem(w, 1) for w in value):
+        return f"must be a list of layer widths, each an integer >= 1, got {value!r}"
+    return None
+
+
+def _number(low: float, *, above: bool) -> Callable[[Any], str | None]:
+    def rule(value: Any) -> str | None:
+        real = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+        if real and (value > low if above else value >= low):
+            return None
+        problem = f"must be a finite number {'>' if above else '>='} {low:g}, got {value!r}"
+        try:
+            if isinstance(value, str) and math.isfinite(float(value)):
+                # YAML 1.1 reads 1e-3 (no dot) as text: the likely cause, so say it
+                problem += " (YAML reads 1e-3 as text; write 0.001 or 1.0e-3)"
+        except ValueError:
+            pass
+        return problem
+    return rule
+
+
+def _flag(value: Any) -> str | None:
+    return None if isinstance(value, bool) else f"must be true or false, got {value!r}"
+
+
+SETTING_RULES: Mapping[str, Callable[[Any], str | None]] = MappingProxyType({
+    "exploration_steps": _count(1),
+    "inverse_hidden": _widths,
+    "policy_hidden": _widths,
+    "learning_rate": _number(0.0, above=True),
+    "inverse_steps": _count(1),
+    "policy_steps": _count(1),
+    "batch_size": _count(1),
+    "eval_episodes": _count(1),
+    "alpha_iterations": _count(0),
+    "alpha_steps": _count(1),
+    "alpha_noise": _number(0.0, above=False),
+    "match_pace": _flag,
+})
+
+
+def check_overrides(overrides: Any, where: str = "") -> dict[str, Any]:
+    """``overrides`` (BCO settings by field name) checked against :data:`SETTING_RULES`: every
+    key a field of BCOConfig, every value of its type and in its range. The first problem is a
+    one-line ValueError naming ``where`` (a file, a field of a suite) and the key; lists come
+    back as tuples (the config's own type). Run before any work, so a bad value never gets as
+    far as a fit."""
+    at = f"{where}: " if where else ""
+    if not isinstance(overrides, Mapping):
+        raise ValueError(f"{at}BCO overrides are a mapping of setting: value, got {type(overrides).__name__} "
+                         f"{overrides!r}")
+    names = [f.name for f in fields(BCOConfig)]
+    unknown = [k for k in overrides if k not in names]
+    if unknown:
+        raise ValueError(f"{at}unknown BCO settings {unknown}; valid: {', '.join(names)}")
+    for key, value in overrides.items():
+        problem = SETTING_RULES[key](value)
+        if problem:
+            raise ValueError(f"{at}{key}: {problem}")
+    return {k: tuple(v) if isinstance(v, list) else v for k, v in overrides.items()}
 
 
 def default_config(family: str) -> BCOConfig:
@@ -62,8 +155,8 @@ def default_config(family: str) -> BCOConfig:
 
 def task_config(task: Any, **settings: Any) -> BCOConfig:
     """The protocol's BCO settings on ``task``: its agent family's, then ``settings`` (BCO(α),
-    a run's overrides)."""
-    return replace(default_config(task.domain("agent").family), **settings)
+    a run's overrides), checked (:func:`check_overrides`)."""
+    return replace(default_config(task.domain("agent").family), **check_overrides(settings, "BCO settings"))
 
 
 class MLP(nn.Module):

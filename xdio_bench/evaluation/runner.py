@@ -14,7 +14,8 @@ from typing import Any, Callable
 from xdio_bench.data.store import available_tasks, installed_hashes
 from xdio_bench.evaluation import results as results_io
 from xdio_bench.evaluation.anonymity import DEFAULT_PROTOCOL, file_suffix, protocol_setting
-from xdio_bench.evaluation.bco import BCOConfig, task_config
+from xdio_bench.evaluation.bco import BCOConfig, check_overrides, task_config
+from xdio_bench.evaluation.config import check_option
 from xdio_bench.evaluation.protocol import RunResult, run
 from xdio_bench.methods import CorrespondenceMethod, resolve_method
 from xdio_bench.tasks import CrossDomainTask, get_task
@@ -49,12 +50,14 @@ def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int =
                     overrides: dict[str, Any] | None = None, protocol: str = DEFAULT_PROTOCOL) -> EvaluationPlan:
     """What ``eval`` will run: ``method`` (a name :func:`resolve_method` takes) on ``tasks``
     (default: every task whose data is present) x seeds ``seed_start ..``, into ``out`` (default
-    ``results/<method slug>.json``). An ``out`` holding another method or settings is refused."""
+    ``results/<method slug>.json``). An ``out`` holding another method, method spec or settings
+    is refused. Every option is checked before anything runs or is written."""
+    check_option("--seeds", seeds, 1)
+    check_option("--seed-start", seed_start, 0)
+    check_option("--alpha", alpha, 0)
+    overrides = check_overrides(overrides or {}, "overrides")
     entry = resolve_method(method)
     chosen = [get_task(t) for t in tasks] if tasks else available_tasks()
-    if seeds < 1:
-        raise ValueError(f"--seeds must be at least 1, got {seeds}")
-    overrides = overrides or {}
     configs = {t.key: task_config(t, **{"alpha_iterations": alpha, **overrides})
                for t in chosen}
     settings = results_io.normalise({"num_demos": num_demos, "num_proxy": num_proxy,

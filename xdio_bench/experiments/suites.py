@@ -16,10 +16,11 @@ from pathlib import Path
 from typing import Any, Literal, Optional, Union
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, field_validator
 
 from xdio_bench._io import sha256_bytes, sha256_json
 from xdio_bench.evaluation.anonymity import file_suffix, protocol_setting, settings_protocol
+from xdio_bench.evaluation.config import yaml_problem
 
 SUITES_DIR = Path(__file__).resolve().parent / "suites"
 
@@ -29,12 +30,13 @@ class SuiteError(ValueError):
 
 
 class Setting(BaseModel):
-    """One protocol setting: inference demos K, proxy tasks M, BCO(α) rounds."""
+    """One protocol setting: inference demos K, proxy tasks M, BCO(α) rounds. Strict integers,
+    as BCO settings are: "5", 5.0 and true are refused, not coerced."""
 
     model_config = ConfigDict(extra="forbid")
-    num_demos: Optional[int] = Field(None, ge=1)  # at most the task's demos a file: checked in make_unit
-    num_proxy: Optional[int] = Field(None, ge=1, le=4)
-    alpha_iterations: int = Field(0, ge=0)
+    num_demos: Optional[StrictInt] = Field(None, ge=1)  # at most the task's demos a file: checked in make_unit
+    num_proxy: Optional[StrictInt] = Field(None, ge=1, le=4)
+    alpha_iterations: StrictInt = Field(0, ge=0)
     protocol: Literal["anonymous", "named"] = "anonymous"  # what the method is handed
 
 
@@ -46,7 +48,7 @@ class Group(BaseModel):
     description: str = ""
     methods: list[str] = Field(min_length=1)
     tasks: Union[Literal["all"], list[str]] = "all"
-    seeds: Union[int, list[int]] = 10
+    seeds: Union[StrictInt, list[StrictInt]] = 10
     settings: list[Setting] = Field(default_factory=lambda: [Setting()], min_length=1)
     bco: dict[str, Any] = Field(default_factory=dict)
     entry: str = "{method}{suffix}"
@@ -89,16 +91,11 @@ class Suite(BaseModel):
 
 
 def check_overrides(overrides: dict[str, Any]) -> dict[str, Any]:
-    """BCO overrides must name fields of BCOConfig; lists stay lists (JSON form)."""
-    import dataclasses
+    """BCO overrides checked as ``--config``'s are (xdio_bench.evaluation.bco.check_overrides:
+    known fields, each value of its type and range); lists stay lists (JSON form)."""
+    from xdio_bench.evaluation.bco import check_overrides as check_bco
 
-    from xdio_bench.evaluation.bco import BCOConfig
-
-    fields = [f.name for f in dataclasses.fields(BCOConfig)]
-    unknown = [k for k in overrides if k not in fields]
-    if unknown:
-        raise ValueError(f"unknown BCO settings {unknown}; valid: {', '.join(fields)}")
-    return {k: list(v) if isinstance(v, tuple) else v for k, v in overrides.items()}
+    return {k: list(v) if isinstance(v, tuple) else v for k, v in check_bco(overrides).items()}
 
 
 def settings_dict(setting: Setting, overrides: dict[str, Any]) -> dict[str, Any]:
@@ -207,7 +204,7 @@ def load_suite(name: str | Path, _seen: tuple[Path, ...] = ()) -> Suite:
     try:
         raw = yaml.safe_load(path.read_text())
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
-        raise SuiteError(f"{path}: not a readable YAML file ({' '.join(str(e).split())})") from None
+        raise SuiteError(f"{path}: not a readable YAML file ({yaml_problem(e)})") from None
     if not isinstance(raw, dict):
         raise SuiteError(f"{path}: a suite is a mapping with name, groups (and include); got {type(raw).__name__}")
     raw.setdefault("name", path.stem)

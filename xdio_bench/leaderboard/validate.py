@@ -22,7 +22,7 @@ import numpy as np
 import xdio_bench
 from xdio_bench.data.store import reference_digest, shipped_hashes, shipped_references, shipped_references_sha256
 from xdio_bench.evaluation.anonymity import settings_protocol
-from xdio_bench.evaluation.bco import BCOConfig, task_config
+from xdio_bench.evaluation.bco import check_overrides, task_config
 from xdio_bench.evaluation.problem import dataset_keys
 from xdio_bench.evaluation.results import normalise, summarise_runs
 from xdio_bench.evaluation.scoring import normalised_score
@@ -117,12 +117,12 @@ class Entry:
 
 
 def expected_bco(task: CrossDomainTask, settings: dict[str, Any], where: str = "") -> dict[str, Any]:
-    """The BCO configuration that ``settings`` imply on ``task`` (JSON form)."""
-    overrides = {k: tuple(v) if isinstance(v, list) else v for k, v in settings.get("overrides", {}).items()}
-    fields = set(BCOConfig.__dataclass_fields__)
-    unknown = sorted(set(overrides) - fields)
-    if unknown:
-        raise EntryError(f"{where}: config.settings.overrides: unknown BCO settings {unknown}")
+    """The BCO configuration that ``settings`` imply on ``task`` (JSON form); overrides checked
+    as ``--config``'s are (known fields, each of its type and range)."""
+    try:
+        overrides = check_overrides(settings.get("overrides", {}), f"{where}: config.settings.overrides")
+    except ValueError as e:
+        raise EntryError(str(e)) from None
     config = task_config(task, **{"alpha_iterations": settings.get("alpha_iterations", 0), **overrides})
     return normalise(config.to_dict())
 
