@@ -94,7 +94,9 @@ def test_safe_name_never_makes_a_path(name, slug):
     assert results_io.safe_name(name) == slug and "/" not in slug and ".." not in slug
 
 
-def test_the_default_out_stays_inside_results(tmp_path, monkeypatch):
+def test_a_name_that_would_leave_results_is_refused_and_nothing_is_written(tmp_path, monkeypatch):
+    """A method's name must be a slug: a path-like one is refused in one line before anything
+    runs (safe_name, above, would still keep the default --out inside results/)."""
     (tmp_path / "slashy_methods.py").write_text(textwrap.dedent("""
         class Slashy:
             name = "../../escaped/method"
@@ -106,9 +108,9 @@ def test_the_default_out_stays_inside_results(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     result = runner.invoke(app, ["eval", "slashy_methods:Slashy", "--task", "D-R2R", "--seeds", "1",
                                  "--config", "tiny.yaml"], env={"COLUMNS": "300"})
-    assert result.exit_code == 0, result.output
-    written = [p for p in tmp_path.rglob("*.json")]
-    assert [p.relative_to(tmp_path) for p in written] == [Path("results/escaped-method.json")]
+    assert result.exit_code == 2 and "its name '../../escaped/method' is not a slug" in result.output
+    assert len(result.output.strip().splitlines()) == 1 and "Traceback" not in result.output
+    assert not (tmp_path / "results").exists() and not list(tmp_path.rglob("*.json"))
 
 
 @pytest.mark.slow  # two real processes, ~15-30 s on the shared 2-core machine

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.metadata
+import re
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -147,4 +148,19 @@ def resolve_method(name: str) -> CorrespondenceMethod:
     method = target() if isinstance(target, type) else target
     if not isinstance(method, CorrespondenceMethod):
         raise MethodError(f"method {name!r} has no `name` and `fit(problem, *, seed)`")
+    check_method_name(method.name, name)
     return method
+
+
+# A method's ``name`` names its results (``results/<name>.json``), its runs in a results file and
+# on the board: a slug, as entry names are (xdio_bench.leaderboard.schema.NAME_PATTERN).
+METHOD_NAME_PATTERN = r"[a-z0-9][a-z0-9._-]{0,63}"
+
+
+def check_method_name(name: object, spec: str) -> str:
+    """``name`` if it is a slug (lower-case letters, digits, '.', '_', '-'; at most 64, no '..'),
+    else a MethodError naming ``spec``: an empty or odd name would be written as it is."""
+    if not isinstance(name, str) or not re.fullmatch(METHOD_NAME_PATTERN, name) or ".." in name:
+        raise MethodError(f"method {spec!r}: its name {name!r} is not a slug (lower-case letters, digits, "
+                          "'.', '_', '-', starting with a letter or digit; at most 64, no '..')")
+    return name
