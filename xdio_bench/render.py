@@ -284,7 +284,7 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
     what was written per split. ``config`` overrides the run's BCO configuration (a smaller
     budget for a quick look; the policy is then not the one eval scored)."""
     from xdio_bench.evaluation.problem import build_problem
-    from xdio_bench.evaluation.protocol import fit_map, imitate, inverse_model_for, map_error
+    from xdio_bench.evaluation.protocol import MethodExit, fit_map, imitate, inverse_model_for, map_error
     from xdio_bench.rollout import run_episode
     from xdio_bench.seeding import bco_evaluation_seeds
 
@@ -317,6 +317,8 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
         state_map = fit_map(source.method, problem, seed, source.protocol)
     except MethodError as e:
         raise RenderError(str(e)) from None
+    except MethodExit as e:  # its SystemExit or KeyboardInterrupt: no film, one line, as a failed run says
+        raise RenderError(f"{source.method.name} on {task.env_id}: the fit raised {e}") from None
     say("training BCO (the inverse model, then each inference task's policy in order)")
     inverse = inverse_model_for(task, seed, config)
     setup_seconds = time.perf_counter() - start

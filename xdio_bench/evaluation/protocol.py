@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import signal
+import threading
 import time
 import traceback
 import warnings
@@ -43,20 +46,91 @@ FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 
 class MapError(ValueError):
-    """A state map returned the wrong shape or non-finite values, or raised."""
+    """A state map returned the wrong shape, values that are not real and finite, or raised."""
+
+
+class MethodExit(Exception):
+    """The method's own code (its fit, its map) raised a BaseException that is no Exception:
+    SystemExit, a KeyboardInterrupt of its own making, GeneratorExit. Carried as an Exception,
+    so that the run is recorded as failed with it, as with any other error of the method's."""
+
+    def __init__(self, raised: BaseException) -> None:
+        super().__init__(describe(raised))
+        self.raised = raised
+
+
+def describe(exc: BaseException) -> str:
+    """``Type: message`` of ``exc`` (``Type`` alone where it has no message, e.g. KeyboardInterrupt())."""
+    message = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {message}" if message else type(exc).__name__
+
+
+@contextlib.contextmanager
+def method_code() -> Iterator[None]:
+    """Run a block of the method's own code so that nothing it raises ends the process.
+
+    An Exception passes through (the caller records it). Any other BaseException becomes a
+    :class:`MethodExit` (an Exception), with one exception: the user's own Ctrl-C. A
+    KeyboardInterrupt does not say who raised it, so while the block runs a SIGINT handler notes
+    that a real signal arrived (then hands it to the handler it replaced, which raises as
+    before); after one, KeyboardInterrupt ends the evaluation whatever the method made of it —
+    raised it, swallowed it and returned, or raised something else instead. An interrupted fit
+    is not a result. Signals reach only the main thread: elsewhere no handler is needed, and a
+    KeyboardInterrupt there is the method's own.
+    """
+    interrupted = False
+    previous = signal.getsignal(signal.SIGINT) if threading.current_thread() is threading.main_thread() else None
+
+    def on_sigint(signum: int, frame: Any) -> None:
+        nonlocal interrupted
+        interrupted = True
+        if callable(previous):
+            previous(signum, frame)
+        elif previous != signal.SIG_IGN:  # SIG_DFL: end the evaluation as Python's default does
+            signal.default_int_handler(signum, frame)
+
+    # None: the handler was installed outside Python (cannot be restored); then every
+    # KeyboardInterrupt in the main thread is taken for the user's, as it always was.
+    watching = previous is not None
+    if watching:
+        signal.signal(signal.SIGINT, on_sigint)
+    try:
+        yield
+    except Exception as e:
+        if interrupted:
+            raise KeyboardInterrupt from e
+        raise
+    except BaseException as e:
+        is_main = threading.current_thread() is threading.main_thread()
+        if interrupted or (isinstance(e, KeyboardInterrupt) and is_main and not watching):
+            raise
+        raise MethodExit(e) from e
+    finally:
+        if watching:
+            signal.signal(signal.SIGINT, previous)
+    if interrupted:
+        raise KeyboardInterrupt
 
 
 def apply_map(state_map: StateMap, problem: AlignmentProblem, trajectories: list[np.ndarray],
               method: str) -> list[np.ndarray]:
-    """Map the body dims of each expert trajectory; pass the goal dims through. Checks the map."""
+    """Map the body dims of each expert trajectory; pass the goal dims through. Checks the map:
+    its values must be real numbers (a complex map is refused, never cast to its real part),
+    finite, and of the agent's shape."""
     e, a = problem.expert_structure, problem.agent_structure
     lengths = [len(t) for t in trajectories]
     states = np.concatenate(trajectories).astype(np.float64)
     try:
-        mapped = state_map(states[:, e.body].copy())
+        with method_code():  # converting its output (np.asarray) may run the method's code too
+            mapped = state_map(states[:, e.body].copy())
+            mapped = mapped if isinstance(mapped, np.ndarray) else np.asarray(mapped)
     except Exception as exc:  # the user's code: report it, do not crash the sweep
-        raise MapError(f"{method} on {problem.task}: the map raised {type(exc).__name__}: {exc}") from exc
-    mapped = np.asarray(mapped, dtype=np.float64) if not isinstance(mapped, np.ndarray) else mapped
+        raised = exc.raised if isinstance(exc, MethodExit) else exc
+        raise MapError(f"{method} on {problem.task}: the map raised {describe(raised)}") from exc
+    if mapped.dtype.kind not in "iuf":
+        raise MapError(f"{method} on {problem.task}: the map returned {mapped.dtype} values, expected real "
+                       "numbers (float or int)")
+    mapped = mapped.astype(np.float64, copy=False)
     if mapped.shape != (len(states), a.body_dim):
         raise MapError(f"{method} on {problem.task}: the map returned shape {mapped.shape}, "
                        f"expected {(len(states), a.body_dim)}")
@@ -176,9 +250,10 @@ def fit_map(method: CorrespondenceMethod, problem: AlignmentProblem, seed: int,
         return None
     handed, relabelling = handed_problem(problem, protocol, seed, reads_hidden_data(method))
     if reads_hidden_data(method):
-        return method.fit(handed, seed=seed)
+        with method_code():
+            return method.fit(handed, seed=seed)
     seal = functools.partial(sealed, str(method.name), tasks=handed.protocol == "anonymous")
-    with seal():
+    with seal(), method_code():
         fitted = method.fit(handed, seed=seed)
     restored = fitted if relabelling is None else relabelling.restore(fitted)
 
@@ -275,8 +350,10 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     """Fit ``method`` on ``task`` with ``seed`` (on what ``protocol`` hands it) and score the
     imitation of every inference task.
 
-    A failing map (exception, wrong shape, NaN) ends this run with ``status="failed"`` and its
-    one-line reason; the caller goes on with the next run.
+    A failing fit or map (an exception, SystemExit or a KeyboardInterrupt the method raised
+    itself, a wrong shape, complex or NaN values) ends this run with ``status="failed"`` and
+    its one-line reason; the caller goes on with the next run. The user's own Ctrl-C still ends
+    the process (:func:`method_code`).
     """
     task = get_task(task) if isinstance(task, str) else task
     config = config or task_config(task)
@@ -326,12 +403,13 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
         # e.g. identity where body dimensions differ: the entry does not apply to this task.
         result.status, result.error = "not-applicable", str(e)
     except Exception as e:
-        if type(e).__module__.startswith("xdio_bench"):
+        raised = e.raised if isinstance(e, MethodExit) else e
+        if raised is e and type(e).__module__.startswith("xdio_bench"):
             raise
-        # The method's own fit raised: its bug, reported and recorded, not a crash of the run.
-        where = traceback.extract_tb(e.__traceback__)[-1]
+        # The method's own fit raised (SystemExit too): its bug, reported and recorded, not a
+        # crash of the run, nor of the sweep it is part of.
+        where = traceback.extract_tb(raised.__traceback__)[-1]
         result.status = "failed"
-        result.error = (f"{method.name} on {task.env_id}: {type(e).__name__}: {e} "
-                        f"({where.filename}:{where.lineno})")
+        result.error = f"{method.name} on {task.env_id}: {describe(raised)} ({where.filename}:{where.lineno})"
     result.total_seconds = time.perf_counter() - start
     return result
