@@ -39,10 +39,12 @@ def normalise(obj: Any) -> Any:
     return json.loads(json.dumps(obj))
 
 
-def setting_of(results: dict[str, Any]) -> tuple[Any, Any]:
-    """(method, settings in JSON form) of a results file: two files (or a file and a run about
-    to be added) hold the same entry exactly when these are equal."""
-    return results.get("method"), normalise(results.get("config", {}).get("settings"))
+def setting_of(results: dict[str, Any]) -> tuple[Any, Any, Any]:
+    """(method, method spec, settings in JSON form) of a results file: two files (or a file and
+    a run about to be added) hold the same entry exactly when these are equal. The spec counts:
+    two methods may share a ``name`` and not their code."""
+    return (results.get("method"), results.get("method_spec"),
+            normalise(results.get("config", {}).get("settings")))
 
 
 def safe_name(name: str) -> str:

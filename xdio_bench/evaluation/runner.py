@@ -67,9 +67,13 @@ def plan_evaluation(method: str, tasks: list[str] | None = None, *, seeds: int =
 
     if out.exists():
         results = results_io.load_results(out)
-        if results_io.setting_of(results) != (entry.name, settings):
-            raise ValueError(f"{out} holds results of another configuration ({results['method']}, "
-                             f"{results['config'].get('settings')}); pass another --out or delete it")
+        held_name, held_spec, held_settings = results_io.setting_of(results)
+        if (held_name, held_settings) != (entry.name, settings):
+            raise ValueError(f"{out} holds results of another configuration ({held_name}, {held_settings}); "
+                             "pass another --out or delete it")
+        if held_spec != method:  # one name, other code: its seeds would be filed under the other's spec
+            raise ValueError(f"{out} holds results of method spec {held_spec!r}, not {method!r} (both named "
+                             f"{entry.name!r}); pass another --out or delete it")
         results["config"]["settings"] = settings
     else:
         results = results_io.new_results(entry.name, method, {"settings": settings, "bco": {}})

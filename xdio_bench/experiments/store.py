@@ -79,8 +79,17 @@ class RunStore:
                 / f"seed-{unit.seed}.json")
 
     def get(self, unit: Unit) -> StoredRun | None:
+        """The stored run of ``unit``, or None. Its path is the method spec's slug: where two
+        specs share one (``pkg.mod:Cls`` and an entry point ``pkg.mod.Cls``), the run of the other
+        spec is refused, never taken for this one's."""
         path = self.path(unit)
-        return self._read(path) if path.exists() else None
+        if not path.exists():
+            return None
+        stored = self._read(path)
+        if stored.method != unit.method:
+            raise StoreError(f"{path}: holds a run of method spec {stored.method!r}, not {unit.method!r} "
+                             "(the two share a folder name); use another --store")
+        return stored
 
     def put(self, unit: Unit, run: dict[str, Any], method_name: str, bco: dict[str, Any],
             provenance: dict[str, Any]) -> Path:
