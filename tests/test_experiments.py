@@ -110,6 +110,16 @@ MALFORMED = {
     "includes itself": ("include: [self.yaml]\ngroups: []\n", "includes itself"),
     "unknown protocol": ("groups:\n  - methods: [identity]\n    settings: [{protocol: peeking}]\n",
                          "groups.0.settings.0.protocol"),
+    # a suite's bco: goes through --config's checks, its settings and seeds are strict integers
+    "BCO value of the wrong type": ("groups:\n  - methods: [identity]\n    bco: {policy_steps: lots}\n",
+                                    "groups.0.bco: Value error, policy_steps: must be an integer >= 1, got 'lots'"),
+    "BCO value out of range": ("groups:\n  - methods: [identity]\n    bco: {learning_rate: -0.1}\n",
+                               "learning_rate: must be a finite number > 0, got -0.1"),
+    "K as text": ("groups:\n  - methods: [identity]\n    settings: [{num_demos: '5'}]\n",
+                  "groups.0.settings.0.num_demos: Input should be a valid integer"),
+    "alpha as a bool": ("groups:\n  - methods: [identity]\n    settings: [{alpha_iterations: true}]\n",
+                        "groups.0.settings.0.alpha_iterations: Input should be a valid integer"),
+    "seeds as a float": ("groups:\n  - methods: [identity]\n    seeds: 2.0\n", "groups.0.seeds"),
 }
 
 
@@ -318,6 +328,11 @@ BAD_ARGS = {
     "seed start alone with a suite": (["sweep", "--suite", "smoke", "--seed-start", "3"], "needs --seeds"),
     "unknown method": (["sweep", "--suite", "smoke", "--method", "no_such_pkg:M"], "cannot import module"),
     "suite keeps no task": (["sweep", "--suite", "table2", "--task", "V-R2R"], "the grid is empty"),
+    "negative seed start": (["sweep", "--method", "identity", "--task", "D-R2R", "--seed-start", "-1"],
+                            "--seed-start: must be an integer >= 0, got -1"),
+    "negative alpha": (["sweep", "--method", "identity", "--task", "D-R2R", "--alpha", "-1"],
+                       "--alpha: must be an integer >= 0, got -1"),
+    "no seeds": (["sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "0"], "--seeds: must be an integer >= 1"),
 }
 
 
@@ -340,7 +355,7 @@ def test_an_unreadable_stored_run_is_named_in_one_line(tmp_path):
 
 
 
-@pytest.mark.parametrize("clash", ["other-configuration", "runs-the-store-lacks"])
+@pytest.mark.parametrize("clash", ["other-configuration", "other-method-spec", "runs-the-store-lacks"])
 def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path, clash):
     """A results file of the same name but another configuration (an `eval` into results/ beside
     a sweep's entry), or holding runs the store lacks, is refused in one line and left as it was."""
@@ -350,6 +365,9 @@ def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path,
     there = json.loads((BOARD / "cca-k5-named.json").read_text())
     if clash == "other-configuration":
         there["config"]["settings"]["num_demos"] = None  # `eval cca` at the protocol's K
+        expected = "holds results of another method or configuration"
+    elif clash == "other-method-spec":  # `eval my_pkg:CCA`, a class named cca too, at the same settings
+        there["method_spec"] = "my_pkg:CCA"
         expected = "holds results of another method or configuration"
     else:
         extra = copy.deepcopy(there["runs"][0])

@@ -383,6 +383,22 @@ def test_malformed_input_is_one_line_naming_file_and_field(tmp_path, base, case)
     nothing_written(tmp_path)
 
 
+@pytest.mark.parametrize("override, message", [
+    ({"policy_steps": -5}, "policy_steps: must be an integer >= 1, got -5"),
+    ({"learning_rate": "1e-3"}, "learning_rate: must be a finite number > 0, got '1e-3'"),
+    ({"eval_episodes": 50.0}, "eval_episodes: must be an integer >= 1, got 50.0"),
+])
+def test_an_override_eval_would_refuse_is_refused_though_the_file_agrees_with_it(tmp_path, base, override, message):
+    """Settings and every task's recorded BCO config say the same bad value, so the file is
+    consistent: the validator checks overrides as `--config` does (one rule for both)."""
+    results = copy.deepcopy(base)
+    results["config"]["settings"]["overrides"] = override
+    for bco in results["config"]["bco"].values():
+        bco.update(override)
+    refused(submit(tmp_path, results), f"entry.json: config.settings.overrides: {message}")
+    nothing_written(tmp_path)
+
+
 @pytest.mark.parametrize("change,needle", [
     ({"code_url": "ftp://x"}, "code_url"), ({"commit": "not-hex"}, "commit"), ({"data": ["everything"]}, "data.0"),
     ({"authors": []}, "authors"), ({"licence": None}, "licence"), ({"extra": 1}, "extra"),
