@@ -39,6 +39,7 @@ from xdio_bench._io import atomic_write_json, read_json
 from xdio_bench.envs.locomotion import LocomotionEnv
 from xdio_bench.evaluation.anonymity import DEFAULT_PROTOCOL, check_protocol, file_suffix, settings_protocol
 from xdio_bench.evaluation.bco import BCOConfig, task_config
+from xdio_bench.evaluation.config import check_option
 from xdio_bench.families import get_family
 from xdio_bench.methods import CorrespondenceMethod, MethodError, resolve_method
 from xdio_bench.tasks import CrossDomainTask, get_task
@@ -283,10 +284,11 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
     what was written per split. ``config`` overrides the run's BCO configuration (a smaller
     budget for a quick look; the policy is then not the one eval scored)."""
     from xdio_bench.evaluation.problem import build_problem
-    from xdio_bench.evaluation.protocol import fit_map, imitate, inverse_model_for, map_error
+    from xdio_bench.evaluation.protocol import MethodExit, fit_map, imitate, inverse_model_for, map_error
     from xdio_bench.rollout import run_episode
     from xdio_bench.seeding import bco_evaluation_seeds
 
+    check_option("--seed", seed, 0)
     task = get_task(task_name)
     splits = list(splits) if splits else [task.inference_splits[0]]
     if "all" in splits:
@@ -315,6 +317,8 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
         state_map = fit_map(source.method, problem, seed, source.protocol)
     except MethodError as e:
         raise RenderError(str(e)) from None
+    except MethodExit as e:  # its SystemExit or KeyboardInterrupt: no film, one line, as a failed run says
+        raise RenderError(f"{source.method.name} on {task.env_id}: the fit raised {e}") from None
     say("training BCO (the inverse model, then each inference task's policy in order)")
     inverse = inverse_model_for(task, seed, config)
     setup_seconds = time.perf_counter() - start
