@@ -509,7 +509,7 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
                   "its returns and the shipped references)", highlight=False, soft_wrap=True)
     for note in found.notes:
         console.print(f"  note: {note}", highlight=False, soft_wrap=True)
-    shared = shared_with(found, collect(board))
+    shared = shared_with(found, collect(board).entries)
     for other, runs in shared.items():
         console.print(f"  [yellow]shares runs[/] with {other}: {len(runs)} run(s), e.g. "
                       f"{runs[0][0].split('/')[1]} seed {runs[0][1]} (leaderboard/SCHEMA.md, one entry, one set "

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from xdio_bench._io import atomic_write_bytes
+from xdio_bench.leaderboard.copies import shared_with
 from xdio_bench.leaderboard.schema import EntryError, check_name, parse_card
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, tasks_by_id, validate
 from xdio_bench.tasks import TASKS
@@ -179,8 +180,6 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
     """Validate ``results_file`` with its card and copy both onto the board under ``name``
     (default: the card's name). An existing entry of that name is replaced only with
     ``replace``, and the outcome says what it was."""
-    from xdio_bench.leaderboard.copies import shared_with
-
     results_file, root = Path(results_file), Path(root)
     for given in (results_file, card_file):
         if given is not None:
@@ -208,7 +207,7 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
             replaced = f"{name}: an invalid entry ({e})"
     # One entry, one set of runs (leaderboard/copies.py): the entry it replaces aside, no other
     # entry may hold the same runs.
-    for other, runs in shared_with(entry, collect(root), exclude=(name,)).items():
+    for other, runs in shared_with(entry, collect(root).entries, exclude=(name,)).items():
         task, seed = runs[0]
         raise EntryError(f"{results_file}: {len(runs)} of its runs are the runs of the entry {other!r} "
                          f"(first: {task} seed {seed}); one entry, one set of runs: resubmit that entry "

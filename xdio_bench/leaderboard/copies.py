@@ -21,14 +21,11 @@ by construction on a task (:data:`EQUAL_BY_CONSTRUCTION`).
 from __future__ import annotations
 
 import json
-from typing import TYPE_CHECKING
+from collections.abc import Mapping
 
 import numpy as np
 
 from xdio_bench.leaderboard.validate import Entry
-
-if TYPE_CHECKING:
-    from xdio_bench.leaderboard.board import Board
 
 COPY_TOLERANCE = 1e-4
 MIN_DISTINCT, MIN_DISTINCT_FRACTION = 8, 0.2
@@ -90,11 +87,12 @@ def shared_runs(a: Entry, b: Entry) -> list[tuple[str, int]]:
     return sorted(found)
 
 
-def shared_with(entry: Entry, board: Board, exclude: tuple[str, ...] = ()) -> dict[str, list[tuple[str, int]]]:
-    """Every other entry of ``board`` (not named ``entry.name`` or in ``exclude``) that holds
-    runs of ``entry``, with those runs."""
+def shared_with(entry: Entry, entries: Mapping[str, Entry],
+                exclude: tuple[str, ...] = ()) -> dict[str, list[tuple[str, int]]]:
+    """Every other entry of ``entries`` (a board's, by name; not named ``entry.name`` or in
+    ``exclude``) that holds runs of ``entry``, with those runs."""
     out = {}
-    for name, other in sorted(board.entries.items()):
+    for name, other in sorted(entries.items()):
         if name == entry.name or name in exclude:
             continue
         runs = shared_runs(entry, other)
