@@ -657,3 +657,17 @@ def test_an_invalid_entry_s_reason_is_shown_as_code_not_markdown(tmp_path, base)
     line = next(x for x in render_markdown(collect(board)).splitlines() if x.startswith("* `evil`"))
     code = line.removeprefix("* `evil`: ")
     assert code.startswith("`") and code.endswith("`") and code.count("`") == 2, line
+
+
+def test_a_tolerance_profile_with_an_unknown_key_or_a_link_is_invalid(tmp_path):
+    from xdio_bench.leaderboard.board import tolerance
+
+    folder = tmp_path / "board" / "tolerance"
+    folder.mkdir(parents=True)
+    profile = json.loads((ROOT / "leaderboard" / "tolerance" / "M-A2A-v1.json").read_text())
+    profile["bonus"] = 1
+    (folder / "extra.json").write_text(json.dumps(profile))
+    (folder / "linked.json").symlink_to(ROOT / "leaderboard" / "tolerance" / "M-A2A-v1.json")
+    found, invalid = tolerance(tmp_path / "board")
+    assert not found
+    assert "bonus" in invalid["extra.json"] and "a symbolic link" in invalid["linked.json"], invalid

@@ -288,7 +288,9 @@ def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
     progress; and the files that are not valid profiles, with the reason."""
     from xdio_bench._io import read_json
     from xdio_bench.evaluation.diagnose import profile_rows
-    from xdio_bench.leaderboard.schema import Profile
+    from pydantic import ValidationError
+
+    from xdio_bench.leaderboard.schema import Profile, one_line
 
     found: dict[str, dict[str, Any]] = {}
     invalid: dict[str, str] = {}
@@ -296,7 +298,10 @@ def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
         try:
             refuse_symlink(path)
             profile = _checked_profile(Profile.model_validate(read_json(path, strict=True)), path)
-        except (ValueError, OSError) as e:  # pydantic's ValidationError is a ValueError
+        except ValidationError as e:  # one line naming the field, as for an entry
+            invalid[path.name] = one_line(path, e)
+            continue
+        except (ValueError, OSError) as e:
             invalid[path.name] = str(e).splitlines()[0]
             continue
         found[path.stem] = {"task": profile["task"], "splits": profile["splits"],

@@ -208,7 +208,8 @@ class Card(_Model):
         return "adapted" if "expert-inference-states" in self.data else "zero-shot"
 
 
-def _one_line(path: Path, error: ValidationError) -> str:
+def one_line(path: Path, error: ValidationError) -> str:
+    """A pydantic error as one line: the file, the first field's path, its message."""
     first = error.errors()[0]
     where = ".".join(str(p) for p in first["loc"]) or "(top level)"
     more = f" (and {error.error_count() - 1} more)" if error.error_count() > 1 else ""
@@ -247,7 +248,7 @@ def parse_results(path: Path) -> tuple[dict[str, Any], ResultsFile]:
     try:
         model = ResultsFile.model_validate(raw)
     except ValidationError as e:
-        raise EntryError(_one_line(path, e)) from None
+        raise EntryError(one_line(path, e)) from None
     return raw, model
 
 
@@ -263,13 +264,15 @@ def parse_card(path: Path) -> Card:
     try:
         return Card.model_validate(raw)
     except ValidationError as e:
-        raise EntryError(_one_line(path, e)) from None
+        raise EntryError(one_line(path, e)) from None
 
 
 class ProfileSplit(_Model):
     returns: list[FiniteFloat] = Field(min_length=1)
     successes: list[StrictBool] = Field(min_length=1)
     progress: list[Annotated[FiniteFloat, Field(ge=0.0, le=1.0)]] = Field(min_length=1)
+    # written by the profiles of the first sessions; never shown: the board recomputes each score
+    score: Optional[FiniteFloat] = None
 
 
 class Profile(_Model):
