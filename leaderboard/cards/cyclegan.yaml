@@ -1,0 +1,14 @@
+# Method card of the leaderboard entry cyclegan (leaderboard/SCHEMA.md)
+name: cyclegan
+method: cyclegan
+version: 0.1.0
+authors:
+- xdio_bench maintainers
+code_url: repo:baselines/cyclegan.py
+commit: 4ccae9e603af95902b179370416ef04890afe07d
+licence: MIT
+data:
+- proxy-tasks
+description: 'CycleGAN-style cycle-consistent map baseline: xDIO''s code without MI, temporal position
+  or adaptation.'
+protocol: anonymous
