@@ -140,11 +140,11 @@ def paths(root: Path, name: str) -> tuple[Path, Path]:
     return root / RESULTS_DIR / f"{name}.json", root / CARDS_DIR / f"{name}.yaml"
 
 
-def refuse_symlink(path: Path, what: str = "") -> None:
+def refuse_symlink(path: Path) -> None:
     """A board's files and ``submit``'s arguments are read where they are: a symbolic link
     (which would bring in a file from outside the board, or a system file) is refused."""
     if Path(path).is_symlink():
-        raise EntryError(f"{path}: a symbolic link{what}; the board reads only plain files")
+        raise EntryError(f"{path}: a symbolic link; the board reads only plain files")
 
 
 def load_entry(root: Path, name: str) -> Entry:
@@ -207,7 +207,9 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
             replaced = f"{name}: an invalid entry ({e})"
     # One entry, one set of runs (leaderboard/copies.py): the entry it replaces aside, no other
     # entry may hold the same runs.
-    for other, runs in shared_with(entry, collect(root).entries, exclude=(name,)).items():
+    shared = shared_with(entry, collect(root).entries, exclude=(name,))
+    if shared:
+        other, runs = next(iter(shared.items()))
         task, seed = runs[0]
         raise EntryError(f"{results_file}: {len(runs)} of its runs are the runs of the entry {other!r} "
                          f"(first: {task} seed {seed}); one entry, one set of runs: resubmit that entry "
