@@ -153,7 +153,7 @@ def resolve_method(name: str) -> CorrespondenceMethod:
 
 
 # A method's ``name`` names its results (``results/<name>.json``), its runs in a results file and
-# on the board: a slug, as entry names are (xdio_bench.leaderboard.schema.NAME_PATTERN).
+# on the board: a slug. The one slug rule: the leaderboard's entry names use it too.
 METHOD_NAME_PATTERN = r"[a-z0-9][a-z0-9._-]{0,63}"
 
 

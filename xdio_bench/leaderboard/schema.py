@@ -28,13 +28,14 @@ from pydantic import (
 )
 
 from xdio_bench.evaluation.results import FORMAT, ResultsError
+from xdio_bench.methods import METHOD_NAME_PATTERN
 
 # Entry files are read whole: anything larger is refused before parsing. The largest shipped
 # entry (6 tasks x 10 seeds x 50 episodes) is about 0.6 MB.
 MAX_ENTRY_BYTES = 8 * 1024 * 1024
 MAX_CARD_BYTES = 64 * 1024
 # Entry names become file names and URLs: a slug, never a path.
-NAME_PATTERN = r"^[a-z0-9][a-z0-9._-]{0,63}$"
+NAME_PATTERN = rf"^{METHOD_NAME_PATTERN}$"  # one slug rule for methods' and entries' names
 SHA256 = r"^[0-9a-f]{64}$"
 
 
