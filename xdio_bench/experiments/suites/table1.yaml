@@ -33,9 +33,9 @@ groups:
     methods: [random]
     tasks: [M-A2A-v1, M-A2C-v1]
     seeds: 10
-  - description: "proxy-replay reads the task id (the arena's symmetry): named track"
+  - description: "proxy-replay reads the task id (the arena's symmetry, the arms' shared task layout): named track"
     methods: [proxy-replay]
-    tasks: [M-A2A-v1, M-A2C-v1]
+    tasks: [V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R, M-R2R, M-A2A-v1, M-A2C-v1]
     seeds: 10
     settings: [{protocol: named}]
     new_methods: false
