@@ -1,4 +1,5 @@
-"""The networks the baselines share: an MLP and the learned map ψ in the benchmark's units."""
+"""What the baselines share: an MLP, the learned map ψ in the benchmark's units, and a map fitted
+on inferred pairs."""
 
 from __future__ import annotations
 
@@ -7,6 +8,8 @@ from typing import Sequence
 import numpy as np
 import torch
 from torch import nn
+
+from xdio_bench.methods import StateMap
 
 
 def mlp(n_in: int, n_out: int, hidden: Sequence[int]) -> nn.Sequential:
@@ -32,3 +35,17 @@ class LearnedMap:
         with torch.no_grad():
             y = self.decoder(self.encoder(torch.as_tensor(x, dtype=torch.float32))).double().numpy()
         return y * self.std_out + self.mean_out
+
+
+def fit_pair_map(expert_states: np.ndarray, agent_states: np.ndarray, mean_a: np.ndarray, std_a: np.ndarray,
+                 hidden: Sequence[int], steps: int, learning_rate: float, batch_size: int,
+                 rng: np.random.Generator) -> StateMap:
+    """ψ fitted on inferred pairs (expert body state -> agent body state) with the benchmark's
+    own regression (the one BCO and the ceilings use), its targets standardised by the agent's
+    proxy moments: how the methods that infer pairs (gw, tcc) turn them into a map."""
+    from xdio_bench.evaluation.bco import fit_regression
+
+    target = (np.asarray(agent_states, np.float64) - mean_a) / std_a
+    model = fit_regression(np.asarray(expert_states, np.float64), target, hidden, steps, learning_rate,
+                           batch_size, rng)
+    return lambda body_states: model.numpy_forward(body_states) * std_a + mean_a

@@ -11,7 +11,9 @@ import torch
 
 from xdio_baselines.cca import CCA
 from xdio_baselines.cyclegan import CycleGAN, CycleGANConfig
+from xdio_baselines.gw import GW, GWConfig
 from xdio_baselines.invariant_features import IFConfig, InvariantFeatures
+from xdio_baselines.tcc import TCC, TCCConfig
 from xdio_baselines.xdio import XDIO, XDIOConfig, XDIOTrainer
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.evaluation.protocol import apply_map
@@ -40,10 +42,12 @@ def tiny(name: str) -> CorrespondenceMethod:
         "cyclegan": lambda: CycleGAN(CycleGANConfig(**TINY_XDIO)),
         "cca": lambda: CCA(),
         "if": lambda: InvariantFeatures(IFConfig(rounds=2, steps_per_round=3, batch_size=16)),
+        "gw": lambda: GW(GWConfig(pairs_per_task=1, max_states=20, max_iter=5, sinkhorn_iterations=200, steps=5)),
+        "tcc": lambda: TCC(TCCConfig(steps=3, frames=8, map_steps=5)),
     }[name]()
 
 
-METHODS = ["xdio", "cyclegan", "cca", "if"]
+METHODS = ["xdio", "cyclegan", "cca", "if", "gw", "tcc"]
 
 
 @pytest.mark.parametrize("name", METHODS)
@@ -149,6 +153,34 @@ def test_xdio_training_step(benchmark):
     problem = small_problem("V-R2R", n=20)
     trainer = XDIOTrainer(problem, XDIOConfig(position_pretrain_steps=3), seed=0)
     benchmark(trainer.step)
+
+
+def _fingertip_error(state_map, problem: AlignmentProblem, task: str) -> float:
+    """The map's ground-truth error (m) on the task's inference demos: fingertip to fingertip."""
+    from xdio_bench.evaluation.protocol import map_error
+    from xdio_bench.tasks import get_task
+
+    domains = get_task(task)
+    envs = (domains.domain("expert").make(), domains.domain("agent").make())
+    demos = [d for ds in problem.expert_inference.values() for d in ds]
+    return map_error(*envs, np.concatenate(demos), np.concatenate(apply_map(state_map, problem, demos, "test")))
+
+
+@pytest.mark.parametrize("method, times_closer", [
+    (GW(GWConfig(pairs_per_task=2, max_states=40, steps=800, sinkhorn_iterations=1000)), 5.0),
+    (TCC(TCCConfig(steps=400, map_steps=800)), 2.5),
+], ids=["gw", "tcc"])
+def test_the_later_methods_learn_the_correspondence(method, times_closer):
+    """On M-R2R (3-link expert, 2-link agent: a known map, fingertip to fingertip), a budget of
+    seconds puts gw's and tcc's maps several times closer to the truth than a random linear map
+    with the same proxy moments: at seed 0, 29 cm against gw's 2.4 and tcc's 10.4 cm (at their
+    full budgets 2.6 and 7.1 cm)."""
+    from xdio_bench.references import RandomLinear
+
+    problem, _ = build_problem("M-R2R", seed=0)
+    chance = _fingertip_error(RandomLinear().fit(problem, seed=0), problem, "M-R2R")
+    learned = _fingertip_error(method.fit(problem, seed=0), problem, "M-R2R")
+    assert learned < chance / times_closer, (learned, chance)
 
 
 def test_ablation_entries_switch_off_exactly_their_part():

@@ -46,7 +46,7 @@ def user_errors(fn: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
-METHOD_HELP = ("reference name (self-demo, identity, moment-matching, shared-parts, random, xdio, cca, if, cyclegan), "
+METHOD_HELP = ("reference name (self-demo, identity, moment-matching, shared-parts, random, xdio, cca, if, cyclegan, gw, tcc), "
                "package.module:Class, or an entry point of group xdio_bench.methods")
 PROTOCOL_HELP = ("what the method is handed: anonymous (the ranked protocol: body dimensions in a seeded "
                  "order under neutral labels, no task id) or named (names, documented order, task id)")

@@ -9,7 +9,7 @@ nothing needs to inherit from this package's classes::
             return lambda body_states: body_states[:, :problem.agent_structure.body_dim]
 
 Methods are named on the command line as a reference entry (``identity``, ``moment-matching``,
-``random``, ``self-demo``, and the paper's entries ``xdio``, ``cca``, ``if``, ``cyclegan``), as
+``random``, ``self-demo``, and the paper's entries ``xdio``, ``cca``, ``if``, ``cyclegan``, and the later ``gw`` and ``tcc``), as
 ``package.module:Class``, or by the name of an entry point in the group ``xdio_bench.methods``.
 """
 
@@ -114,6 +114,8 @@ REFERENCE_METHODS: dict[str, str] = {
     "cca": "xdio_baselines.cca:CCA",
     "if": "xdio_baselines.invariant_features:InvariantFeatures",
     "cyclegan": "xdio_baselines.cyclegan:CycleGAN",
+    "gw": "xdio_baselines.gw:GW",
+    "tcc": "xdio_baselines.tcc:TCC",
     "xdio-no-adaptation": "xdio_baselines.xdio:XDIOWithoutAdaptation",
     "xdio-no-mi": "xdio_baselines.xdio:XDIOWithoutMI",
     "xdio-no-temporal": "xdio_baselines.xdio:XDIOWithoutTemporal",

@@ -49,6 +49,8 @@ SALT_RANDOM_MAP = 0xBAD           # the `random` reference's mixing matrix
 SALT_XDIO = 0xD10                 # xDIO's minibatches
 SALT_CCA = 0xCCA                  # CCA's time pairing
 SALT_INVARIANT_FEATURES = 0x1F    # IF's pairing and minibatches
+SALT_GW = 0x6E0                   # gw's trajectory pairs and its map's regression
+SALT_TCC = 0x7CC                  # tcc's encoders, frame samples and its map's regression
 SALT_GROUND_TRUTH_FIT = 0xA11     # the legs' ceiling: its regression on hidden time-aligned pairs
 SALT_TOLERANCE_NOISE = 0x70E      # `xdio-bench diagnose`: the noise its noise-F distortions add
 
