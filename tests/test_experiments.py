@@ -82,11 +82,12 @@ def test_method_replaces_a_suites_methods_and_leaves_out_its_reference_groups():
 
 
 def test_a_suite_may_say_all_tasks(tmp_path):
-    from xdio_bench.tasks import TASKS
+    """`all` is the board's tasks (a dial's own levels are named, as the dials suite does)."""
+    from xdio_bench.tasks import board_tasks
 
     path = tmp_path / "mine.yaml"
     path.write_text("name: mine\ngroups:\n  - methods: [identity]\n    tasks: all\n    seeds: [3]\n")
-    assert [u.task for u in expand(load_suite(path))] == list(TASKS)
+    assert [u.task for u in expand(load_suite(path))] == [t.key for t in board_tasks()]
 
 
 def test_suites_lists_what_ships():

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Optional
+from typing import Optional, Sequence
 
 import typer
 from rich.table import Table
@@ -32,21 +32,38 @@ from xdio_bench.cli_base import (
 )
 
 
+def compact_tasks(names: Sequence[str]) -> str:
+    """Domain task names in a few characters: ``wall-E, wall-N`` as ``wall-E/N``."""
+    prefixes = {n.rsplit("-", 1)[0] for n in names}
+    if len(names) > 1 and len(prefixes) == 1 and all("-" in n for n in names):
+        return f"{prefixes.pop()}-" + "/".join(n.rsplit("-", 1)[1] for n in names)
+    return ", ".join(names)
+
+
 @app.command("list")
 def list_tasks() -> None:
-    """List the cross-domain tasks (domains, splits) and the domains."""
-    from xdio_bench.tasks import DOMAINS, TASKS
+    """List the cross-domain tasks (domains, splits), the dials, and the domains."""
+    from xdio_bench.tasks import DIALS, DOMAINS, TASKS
 
-    table = Table(title="Cross-domain tasks (split proxy-j / inference-j is the j-th domain task listed; V-R2W: write-C)")
-    for col in ("id", "expert domain", "agent domain", "proxy tasks", "inference tasks"):
-        table.add_column(col)
+    # Ids are never wrapped or cut (they are what a user copies): 80 columns hold every row.
+    table = Table(title="Cross-domain tasks (proxy-j / inference-j: the j-th domain task listed)")
+    table.add_column("id", no_wrap=True, min_width=max(len(t.env_id) for t in TASKS.values()))
+    for col in ("expert → agent", "proxy tasks", "inference tasks"):
+        table.add_column(col, overflow="fold")
     for t in TASKS.values():
-        # proxy-j / inference-j are the j-th domain task of each list.
-        table.add_row(t.env_id, t.expert, t.agent, ", ".join(t.proxy), ", ".join(t.inference.values()))
+        table.add_row(t.env_id, f"{t.expert} → {t.agent}", compact_tasks(t.proxy),
+                      compact_tasks(list(t.inference.values())))
     console.print(table)
+    dials = Table(title="Dials (docs/dials.md): levels, easiest first")
+    dials.add_column("dial", no_wrap=True)
+    dials.add_column("levels (task keys)")
+    for name, levels in DIALS.items():
+        dials.add_row(name, ", ".join(levels))
+    console.print(dials)
     domains = Table(title="Domains")
-    for col in ("id", "state dims (body + goal)", "description"):
-        domains.add_column(col)
+    domains.add_column("id", no_wrap=True, min_width=max(len(d.env_id) for d in DOMAINS.values()))
+    for col in ("state dims (body + goal)", "description"):
+        domains.add_column(col, overflow="fold")
     for d in DOMAINS.values():
         structure = d.make().state_structure
         domains.add_row(d.env_id, f"{structure.dim} ({structure.body_dim} + {structure.dim - structure.body_dim})",

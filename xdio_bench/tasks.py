@@ -63,6 +63,9 @@ class CrossDomainTask:
     inference: Mapping[str, str]  # split name -> domain task
     description: str
     version: int = 0
+    # False for a level of a dial (DIALS) that is not a board task of its own: the board's
+    # columns, `eval`'s and the suites' default task lists leave it out; naming it runs it.
+    board: bool = True
 
     @property
     def env_id(self) -> str:
@@ -129,6 +132,19 @@ REACHER_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
 _REACHER = "xdio_bench.envs.reacher:ReacherEnv"
 _REACHER_CAMERA = "xdio_bench.envs.reacher_camera:ReacherCameraEnv"
 
+
+def _camera_levels():
+    from xdio_bench.envs.reacher_camera import CAMERA_LEVELS
+
+    return CAMERA_LEVELS
+
+
+def _camera_level(level: int) -> str:
+    """The domain that sees Reacher2 through the viewpoint dial's camera ``level``."""
+    from xdio_bench.envs.reacher_camera import VC_LEVEL
+
+    return "Reacher2Camera" if level == VC_LEVEL else f"Reacher2Camera-L{level}"
+
 # --- the legged bodies ----------------------------------------------------------------------
 # Each task starts the body on a 2-degree arc of the 5 m circle centred at its angle, facing the
 # centre (the goal). HalfCheetah is planar: its track runs along the radius, so its tasks differ
@@ -181,6 +197,15 @@ DOMAINS: dict[str, Domain] = {
                "Reacher2 seen from a 180-degree planar offset: theta1 reported as theta1 + pi"),
         Domain("Reacher2Camera", "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
                "Reacher2 seen by a tilted, rolled pinhole camera: image-plane elbow and fingertip"),
+        # The morphology dial's arms (docs/dials.md): equal links, Reacher2's 0.3 m reach.
+        Domain("Reacher2Twin", "reacher", _REACHER, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
+               "Reacher2 itself under another name (its datasets are other episodes)"),
+        *(Domain(f"Reacher{n}", "reacher", _REACHER, {"xml_file": f"reacher{n}.xml"}, REACHER_TASKS,
+                 f"planar {n}-link arm, links {0.3 / n:g} m x {n}") for n in (4, 5, 6)),
+        *(Domain(_camera_level(k), "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml", "camera": camera},
+                 REACHER_TASKS, f"Reacher2 through the viewpoint dial's camera {k} (elevation "
+                 f"{camera.elevation_deg:g} deg, roll {camera.roll_deg:g} deg, {camera.distance:g} m)")
+          for k, camera in enumerate(_camera_levels()) if _camera_level(k) != "Reacher2Camera"),
         Domain("Ant4", "locomotion", _ANT, {"xml_file": "ant4.xml"}, ANT_TASKS,
                "gymnasium's 4-legged ant"),
         Domain("Ant6", "locomotion", _ANT, {"xml_file": "ant4.xml", "n_legs": 6}, ANT_TASKS,
@@ -225,8 +250,35 @@ TASKS: dict[str, CrossDomainTask] = {
         CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _OVERSHOOTS,
                         "morphology: 4-legged ant -> planar half-cheetah, overshoot the goal and come back",
                         version=1),
+        # The viewpoint dial's other levels (docs/dials.md): VC-R2R and VC-R2W through camera k.
+        *(CrossDomainTask(f"{name}-L{k}", _camera_level(k), "Reacher2", _WALLS, inference,
+                          f"the viewpoint dial, level {k}: {what}", board=False)
+          for name, inference, what in (("VC-R2R", _CORNERS, "reach the corners"),
+                                        ("VC-R2W", {"write-C": "write-C"}, "write the letter C"))
+          for k in range(len(_camera_levels())) if _camera_level(k) != "Reacher2Camera"),
+        # The morphology dial's other levels: an expert arm of n links (n = 3 is M-R2R).
+        *(CrossDomainTask(f"M-R2R-N{n}", expert, "Reacher2", _WALLS, _CORNERS,
+                          f"the morphology dial, level {n} links: {what}", board=False)
+          for n, expert, what in ((2, "Reacher2Twin", "the agent's own arm (identity solves it)"),
+                                  (4, "Reacher4", "4-link arm -> 2-link arm"),
+                                  (5, "Reacher5", "5-link arm -> 2-link arm"),
+                                  (6, "Reacher6", "6-link arm -> 2-link arm"))),
     )
 }
+
+# The dials (docs/dials.md): each a tuple of task keys, easiest level first. A level that is a
+# board task (VC-R2R, VC-R2W) is that task: same id, same data.
+DIALS: dict[str, tuple[str, ...]] = {
+    f"viewpoint-{what}": tuple(name if _camera_level(k) == "Reacher2Camera" else f"{name}-L{k}"
+                               for k in range(len(_camera_levels())))
+    for what, name in (("reach", "VC-R2R"), ("letter", "VC-R2W"))
+}
+DIALS["morphology"] = ("M-R2R-N2", "M-R2R", "M-R2R-N4", "M-R2R-N5", "M-R2R-N6")
+
+
+def board_tasks() -> list[CrossDomainTask]:
+    """The tasks the board has a column for, in TASKS order (every task but the dials' own levels)."""
+    return [t for t in TASKS.values() if t.board]
 
 
 def get_task(name: str) -> CrossDomainTask:

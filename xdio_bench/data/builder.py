@@ -187,9 +187,14 @@ def pin_references(root: Path | None = None) -> None:
 def build_domain(domain: str, root: Path | None = None, progress: Progress | None = None,
                  tasks: Iterable[str] | None = None) -> None:
     """Rebuild every file of ``domain`` (only those of ``tasks``, its domain tasks, if given)
-    and the references of the cross-domain tasks it is the agent of (those using ``tasks``)."""
+    and the references of the cross-domain tasks it is the agent of (those using ``tasks``);
+    a task it is the expert of gets its references built where it has none yet (a new dial
+    level: its agent's references are computed once, with that task)."""
     get_domain(domain)  # a clear error for an unknown name
     only = set(tasks) if tasks else None
     build_files([p for p in required_files(domain) if only is None or p[1] in only], root, progress)
-    build_references([t.key for t in TASKS.values() if t.agent == domain
+    root = root or data_root()
+    present = read_json(root / REFERENCES)["tasks"] if (root / REFERENCES).exists() else {}
+    build_references([t.key for t in TASKS.values()
+                      if (t.agent == domain or (t.expert == domain and t.env_id not in present))
                       and (only is None or only & set(t.splits.values()))], root)

@@ -212,12 +212,13 @@ def required_files(domain: str | None = None) -> list[tuple[str, str]]:
 
 
 def available_tasks(root: Path | None = None) -> list:
-    """The cross-domain tasks whose datasets and references are present (``eval``'s default)."""
-    from xdio_bench.tasks import TASKS
+    """The board's cross-domain tasks whose datasets and references are present (``eval``'s
+    default; a dial's own levels run when named)."""
+    from xdio_bench.tasks import board_tasks
 
     manifest, references = load_manifest(root), load_references(root)["tasks"]
     present = []
-    for t in TASKS.values():
+    for t in board_tasks():
         files = {file_key(d, s) for d, s in required_files() if d in (t.expert, t.agent)
                  and s in t.splits.values()}
         if files <= set(manifest["files"]) and t.env_id in references:

@@ -43,6 +43,11 @@ class PinholeCamera:
         forward = np.asarray(self.target) - self.position
         forward /= np.linalg.norm(forward)
         right = np.cross(forward, [0.0, 0.0, 1.0])
+        if np.linalg.norm(right) < 1e-9:
+            # Straight down: right is the limit of the tilted camera's, which does not depend on
+            # the elevation (the tilted formula is kept as it was: the shipped data used it).
+            az = np.radians(self.azimuth_deg)
+            right = np.array([-np.sin(az), np.cos(az), 0.0])
         right /= np.linalg.norm(right)
         up = np.cross(right, forward)
         roll = np.radians(self.roll_deg)
@@ -78,6 +83,22 @@ class PinholeCamera:
         return xy, np.linalg.solve(jac, duv[:, :, None])[:, :, 0]
 
 
+# The viewpoint dial (docs/dials.md): level k of VC-R2R and VC-R2W sees the arm through
+# CAMERA_LEVELS[k]. Level 0 looks straight down (the image is a similarity transform of the arm's
+# plane); level 3 is the VC tasks' own camera; beyond it the camera comes lower and nearer, so
+# the perspective grows (nearest to farthest keypoint depth: 1.02, 1.6, 2.2, 3.1, 4.7, 7.8, 15).
+CAMERA_LEVELS: tuple[PinholeCamera, ...] = (
+    PinholeCamera(elevation_deg=90.0, roll_deg=0.0),
+    PinholeCamera(elevation_deg=70.0, roll_deg=10.0),
+    PinholeCamera(elevation_deg=55.0, roll_deg=20.0),
+    PinholeCamera(),
+    PinholeCamera(elevation_deg=30.0, distance=0.40),
+    PinholeCamera(elevation_deg=22.0, distance=0.36),
+    PinholeCamera(elevation_deg=15.0, distance=0.33),
+)
+VC_LEVEL = 3  # CAMERA_LEVELS[VC_LEVEL] is PinholeCamera(): the level VC-R2R and VC-R2W are
+
+
 class ReacherCameraEnv(ReacherEnv):
     """
     ## Description
@@ -94,11 +115,11 @@ class ReacherCameraEnv(ReacherEnv):
     velocities, so the state is Markov.
 
     ## Arguments
-    ``camera``: a :class:`PinholeCamera` (default: the one of VC-R2R and VC-R2W); every other
-    argument is :class:`ReacherEnv`'s.
+    ``camera``: a :class:`PinholeCamera` (default: the one of VC-R2R and VC-R2W; the viewpoint
+    dial's levels are ``CAMERA_LEVELS``); every other argument is :class:`ReacherEnv`'s.
 
     ## Version History
-    * v0: initial release (the camera-viewpoint tasks).
+    * v0: initial release (the camera-viewpoint tasks; the viewpoint dial's cameras).
     """
 
     def __init__(self, camera: PinholeCamera | None = None, **kwargs: Any) -> None:

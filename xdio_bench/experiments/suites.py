@@ -245,14 +245,14 @@ def expand(suite: Suite, methods: list[str] | None = None, tasks: list[str] | No
     """The suite's runs, in order and without duplicates. ``methods`` replaces every new-methods
     group's methods (reference groups are left out); ``tasks`` keeps only those tasks; ``seeds``
     replaces every group's seeds; ``overrides`` (BCO) are laid over every group's."""
-    from xdio_bench.tasks import TASKS, get_task
+    from xdio_bench.tasks import board_tasks, get_task
 
     keep = {get_task(t).key for t in tasks} if tasks else None
     units: dict[tuple, Unit] = {}
     for group in suite.groups:
         if methods and not group.new_methods:
             continue
-        names = list(TASKS) if group.tasks == "all" else [get_task(t).key for t in group.tasks]
+        names = [t.key for t in board_tasks()] if group.tasks == "all" else [get_task(t).key for t in group.tasks]
         bco = {**group.bco, **check_overrides(overrides or {})}
         for method in methods or group.methods:
             for setting in group.settings:

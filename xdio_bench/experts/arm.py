@@ -8,7 +8,8 @@ Inverse kinematics always takes the positive-elbow solution so that the demonstr
 goal are unimodal: BC would average two elbow solutions into a pose that reaches neither.
 For the 3-link arm the redundancy is resolved by bending both distal joints equally, which has a
 closed form: with links of length l and equal bends β the tip lies at distance l(1 + 2 cos β)
-in direction θ1 + β.
+in direction θ1 + β. The morphology dial's 4- to 6-link arms bend every distal joint alike too
+(:func:`equal_bends_inverse_kinematics`).
 """
 
 from __future__ import annotations
@@ -36,7 +37,22 @@ def inverse_kinematics(goal: np.ndarray, link_lengths: np.ndarray) -> np.ndarray
         r = np.clip(r, 1e-6, 3 * l - 1e-6)
         bend = np.arccos(np.clip((r / l - 1.0) / 2.0, -1.0, 1.0))
         return np.array([heading - bend, bend, bend])
+    if len(link_lengths) > 3 and np.allclose(link_lengths, link_lengths[0]):
+        return equal_bends_inverse_kinematics(r, heading, len(link_lengths), float(link_lengths[0]))
     raise ValueError(f"no inverse kinematics for links {link_lengths}")
+
+
+def equal_bends_inverse_kinematics(r: float, heading: float, n: int, length: float) -> np.ndarray:
+    """Joint angles of an n-link arm of equal links whose n - 1 distal joints bend alike by β:
+    the links' directions θ1 + kβ sum to a tip at distance l·sin(nβ/2)/sin(β/2), in direction
+    θ1 + (n − 1)β/2 (the 3-link closed form above is the case n = 3). The distance falls from
+    n·l at β = 0 to 0 at β = 2π/n, so one β in between puts the tip at ``r``."""
+    from scipy.optimize import brentq
+
+    r = float(np.clip(r, 1e-6, n * length - 1e-6))
+    reach = lambda beta: length * np.sin(n * beta / 2) / np.sin(beta / 2) - r
+    bend = brentq(reach, 1e-9, 2 * np.pi / n - 1e-9, xtol=1e-12)
+    return np.array([heading - (n - 1) * bend / 2, *[bend] * (n - 1)])
 
 
 @dataclass

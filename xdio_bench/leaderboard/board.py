@@ -16,7 +16,7 @@ from xdio_bench._io import atomic_write_bytes
 from xdio_bench.leaderboard.copies import shared_with
 from xdio_bench.leaderboard.schema import EntryError, check_name, parse_card
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, tasks_by_id, validate
-from xdio_bench.tasks import TASKS
+from xdio_bench.tasks import board_tasks
 
 RESULTS_DIR, CARDS_DIR = "results", "cards"
 RANKED_PROTOCOL = "anonymous"
@@ -130,8 +130,9 @@ def legend(board: Board) -> list[tuple[str, str]]:
 
 
 def task_ids() -> list[str]:
-    """Every task of the benchmark, in TASKS order (new tasks appear without code changes)."""
-    return [t.env_id for t in TASKS.values()]
+    """Every task the board has a column for, in TASKS order (new tasks appear without code
+    changes; a dial's own levels are shown by `xdio-bench dials`, not as columns)."""
+    return [t.env_id for t in board_tasks()]
 
 
 def paths(root: Path, name: str) -> tuple[Path, Path]:
