@@ -95,3 +95,74 @@ def test_list_keeps_every_id_whole_in_80_columns():
         assert env_id in out, env_id
     for name, levels in DIALS.items():
         assert name in out
+
+
+def _entry(name, method, per_level, oracle=False, protocol="anonymous"):
+    """An entry with the given per-level per-seed scores (one split), summaries recomputed."""
+    from xdio_bench.evaluation.stats import summarise
+    from xdio_bench.leaderboard import Entry
+
+    config = {"settings": {"num_demos": None, "num_proxy": None, "alpha_iterations": 0, "overrides": {},
+                           "protocol": protocol}}
+    summary = {t: {**summarise(np.array(s, dtype=float)), "success_rate": 1.0, "n_failed": 0, "map_error": None}
+               for t, s in per_level.items()}
+    return Entry(name, {"method": method, "config": config, "runs": []}, None, oracle, summary,
+                 {t: {i: [x] for i, x in enumerate(s)} for t, s in per_level.items()})
+
+
+def _morphology_board(levels_of_b: int | None = None):
+    from xdio_bench.leaderboard import Board
+
+    levels = [get_task(k).env_id for k in DIALS["morphology"]]  # N2 .. N6
+    ceiling = {t: [1.0] * 5 for t in levels}
+    free = {t: [0.2] * 5 for t in levels}  # headroom 0.8 everywhere
+    # A keeps all of it to N4 and loses it after; B keeps 0.55 of it everywhere
+    kept = [1.0, 1.0, 1.0, 0.6, 0.1]
+    a = {t: [0.2 + 0.8 * r + d for d in (-0.01, 0.0, 0.01, 0.0, 0.0)] for r, t in zip(kept, levels)}
+    b = {t: [0.2 + 0.8 * 0.55] * 5 for t in levels[:levels_of_b]}
+    return Board({"ground-truth": _entry("ground-truth", "ground-truth", ceiling, oracle=True),
+                  "moment-matching": _entry("moment-matching", "moment-matching", free),
+                  "a": _entry("a", "a", a), "b": _entry("b", "b", b)}), levels
+
+
+def test_retained_headroom_area_and_breaking_point_are_what_the_definitions_give():
+    from xdio_bench.leaderboard.dials import dial_table
+
+    board, levels = _morphology_board()
+    table = dial_table(board, "morphology")
+    a, b = table["curves"]["a"], table["curves"]["b"]
+    assert list(table["curves"]) == ["a", "b"]  # ranked by area
+    np.testing.assert_allclose([a["retained"][t] for t in levels], [1.0, 1.0, 1.0, 0.6, 0.1], atol=1e-12)
+    assert a["area"] == pytest.approx(0.74) and b["area"] == pytest.approx(0.55)
+    assert a["breaking_point"] == "N6"
+    assert b["breaking_point"] is None and b["breaking_point_ci"] == [None, None]
+    assert a["area_ci"][0] <= a["area"] <= a["area_ci"][1] and a["area_ci"][1] - a["area_ci"][0] < 0.02
+
+
+def test_no_summaries_while_a_level_lacks_runs_or_a_ceiling():
+    from xdio_bench.leaderboard.dials import dial_table
+
+    board, levels = _morphology_board(levels_of_b=3)
+    table = dial_table(board, "morphology")
+    assert table["curves"]["b"]["area"] is None and table["curves"]["b"]["missing"] == levels[3:]
+    del board.entries["ground-truth"].per_seed[levels[4]]
+    del board.entries["ground-truth"].summary[levels[4]]
+    table = dial_table(board, "morphology")
+    assert table["unreferenced_levels"] == ["N6"] and all(c["area"] is None for c in table["curves"].values())
+
+
+def test_dials_command_prints_the_shipped_board_and_its_json():
+    import json
+
+    from typer.testing import CliRunner
+
+    from xdio_bench.cli import app
+
+    runner = CliRunner()
+    result = runner.invoke(app, ["dials", "--json"])
+    assert result.exit_code == 0, result.output
+    assert set(json.loads(result.output)) == set(DIALS)
+    result = runner.invoke(app, ["dials", "--protocol", "named"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0 and "morphology (named track)" in result.output
+    result = runner.invoke(app, ["dials", "--protocol", "anonymus"], env={"COLUMNS": "200"})
+    assert result.exit_code == 2 and "anonymus" in result.output

@@ -294,7 +294,7 @@ def test_the_shipped_board_marks_no_cell_of_a_dagger_column():
 
 def test_one_mark_per_reason_with_its_legend_on_the_web(edited):
     _, _, index = edited
-    html = index.read_text()
+    html = index.read_text().split("<h2>Dials</h2>")[0]  # the entries' table (the dials' rows link them too)
     (row,) = [r for r in html.split("<tr ") if 'href="entries/cca.html"' in r]
     marks = [c.split('<span class="marks">')[1].split("</span>")[0] for c in row.split("<td")[1:] if 'class="marks"' in c]
     assert sorted(marks) == ["¶", "‡", "‡ ¶"]

@@ -503,6 +503,55 @@ def show_leaderboard(board: Optional[Path] = typer.Option(None, help=BOARD_HELP)
         typer.echo(table, nl=False)
 
 
+@app.command("dials")
+@user_errors
+def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
+               protocol: str = typer.Option("anonymous", help="the track: anonymous (ranked) or named"),
+               as_json: bool = typer.Option(False, "--json", help="print the tables as JSON")) -> None:
+    """Per dial: the ceiling and best learning-free map per level, each method's retained headroom
+    per level, its area and breaking point with 95 % intervals (docs/dials.md)."""
+    from rich.table import Table
+
+    from xdio_bench.leaderboard import collect
+    from xdio_bench.leaderboard.dials import dial_tables
+    from xdio_bench.tasks import dial_labels, get_task
+
+    if protocol not in ("anonymous", "named"):
+        raise typer.BadParameter(f"--protocol must be anonymous or named, got {protocol!r}")
+    tables = dial_tables(collect(board_folder(board)), protocol)
+    if as_json:
+        typer.echo(json.dumps(tables, indent=1))
+        return
+    num = lambda x: "—" if x is None else f"{x:.2f}"
+    for dial, t in tables.items():
+        levels = [get_task(k).env_id for k in t["levels"]]
+        head = Table(title=f"{dial} ({protocol} track): retained headroom per level; † a level a map that "
+                           "learns nothing solves (headroom < 0.3)", title_justify="left")
+        head.add_column("", no_wrap=True)
+        for label in dial_labels(dial):
+            head.add_column(label, justify="right")
+        head.add_column("area [95 % CI]", justify="right")
+        head.add_column(f"breaks (r < {t['break_at']})", justify="right")
+        refs = t["references"]
+        head.add_row("ceiling", *[num(refs[x]["ceiling"]) if refs[x] else "—" for x in levels], "", "")
+        head.add_row("best learning-free", *[num(refs[x]["best_no_learning_score"]) + ("" if refs[x]["tests_correspondence"] else " †")
+                                            if refs[x] else "—" for x in levels], "", "")
+        for name, c in t["curves"].items():
+            area = "—" if c["area"] is None else f"{c['area']:.2f} [{c['area_ci'][0]:.2f}, {c['area_ci'][1]:.2f}]"
+            breaks = ("—" if c["area"] is None else (c["breaking_point"] or "none") + " ["
+                      + ", ".join(b or "none" for b in c["breaking_point_ci"]) + "]")
+            head.add_row(name, *[num(c["retained"].get(x)) for x in levels], area, breaks)
+        console.print(head)
+        if t["unreferenced_levels"]:
+            console.print("  no summaries yet: no ceiling run on " + ", ".join(t["unreferenced_levels"]),
+                          highlight=False, soft_wrap=True)
+        missing = {n: c["missing"] for n, c in t["curves"].items() if c["missing"]}
+        if missing and not t["unreferenced_levels"]:
+            console.print("  no summaries yet (levels without runs): " + "; ".join(
+                f"{n}: {', '.join(get_task(m).key for m in ms)}" for n, ms in missing.items()),
+                highlight=False, soft_wrap=True)
+
+
 @app.command("verify")
 @user_errors
 def verify_entry(entry: str = typer.Argument(..., help="entry name on the board, or a results file"),

@@ -276,6 +276,16 @@ DIALS: dict[str, tuple[str, ...]] = {
 DIALS["morphology"] = ("M-R2R-N2", "M-R2R", "M-R2R-N4", "M-R2R-N5", "M-R2R-N6")
 
 
+def dial_labels(dial: str) -> tuple[str, ...]:
+    """The level names of ``dial`` (``L0`` …, ``N2`` …): a level that is a board task is named by
+    its place (VC-R2R is L3, M-R2R is N3)."""
+    keys = DIALS[dial]
+    suffixes = [k.rsplit("-", 1)[1] for k in keys]
+    own = [(i, x) for i, x in enumerate(suffixes) if x[:1] in "LN" and x[1:].isdigit()]
+    letter, offset = own[0][1][0], int(own[0][1][1:]) - own[0][0]
+    return tuple(f"{letter}{i + offset}" for i in range(len(keys)))
+
+
 def board_tasks() -> list[CrossDomainTask]:
     """The tasks the board has a column for, in TASKS order (every task but the dials' own levels)."""
     return [t for t in TASKS.values() if t.board]

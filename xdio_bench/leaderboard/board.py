@@ -238,7 +238,8 @@ def headroom(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, dict[st
     return board._headroom[protocol]
 
 
-def _headroom_rows(board: Board, protocol: str) -> dict[str, dict[str, Any]]:
+def _headroom_rows(board: Board, protocol: str, tasks: list[str] | None = None) -> dict[str, dict[str, Any]]:
+    """headroom's rows, for the board's tasks or for ``tasks`` (a dial's levels)."""
     def means(method: str, in_track: bool = True) -> dict[str, float]:
         out: dict[str, float] = {}
         for e in board.entries.values():
@@ -251,7 +252,7 @@ def _headroom_rows(board: Board, protocol: str) -> dict[str, dict[str, Any]]:
     floor, ceiling, self_demo = free["random"], means(CEILING_REFERENCE, False), means("self-demo", False)
     paper = {m: means(m) for m in PAPER_METHODS}
     rows = {}
-    for task in task_ids():
+    for task in task_ids() if tasks is None else tasks:
         # The score's own zero is the uniform-random policy: learning-free, and on every task.
         scored = {RANDOM_POLICY: 0.0, **{m: v[task] for m, v in free.items() if task in v}}
         top = ceiling.get(task, self_demo.get(task))

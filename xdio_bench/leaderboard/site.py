@@ -36,7 +36,9 @@ from xdio_bench.leaderboard.board import (
     tolerance,
     untested_tasks,
 )
+from xdio_bench.leaderboard.dials import BREAK_AT, dial_figure, dial_tables
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry
+from xdio_bench.tasks import get_task
 
 HERE = Path(__file__).parent
 MEDIA_SUFFIXES = (".mp4", ".gif", ".png", ".webm")
@@ -307,6 +309,21 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
             atomic_write_bytes(out / f"figures/{name}.svg", svg)
             figures.append({"src": f"figures/{name}.svg", "caption": caption})
 
+    dials = []
+    for protocol in (RANKED_PROTOCOL, "named"):
+        for name, dial in dial_tables(board, protocol).items():
+            if not dial["curves"]:
+                continue
+            svg, src = dial_figure(dial), f"figures/dial-{name}{file_suffix(protocol)}.svg"
+            if svg:
+                atomic_write_bytes(out / src, svg)
+            # Ranked by area like a task's cells by IQM: ties share a rank; no area, no rank.
+            areas = {n: c["area"] for n, c in dial["curves"].items() if c["area"] is not None}
+            dials.append({"table": dial, "src": src if svg else None,
+                          "levels": [get_task(k).env_id for k in dial["levels"]],
+                          "ranks": {n: (1 + sum(o > a for o in areas.values())) if n in areas else None
+                                    for n in dial["curves"]}})
+
     rows = table_rows(board)
     atomic_write_bytes(out / "leaderboard.json", (json.dumps(rows, indent=1) + "\n").encode())
     buffer = io.StringIO()
@@ -334,7 +351,7 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
         figures=figures, invalid=board.invalid,
         min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, margin=HEADROOM_MARGIN, saturation=SATURATION,
         headrooms={p: headroom(board, p) for p in LEARNING_FREE}, learning_free=LEARNING_FREE,
-        untested_by=untested_by,
+        untested_by=untested_by, dials=dials, break_at=BREAK_AT,
         profiles=profiles, bad_profiles=bad_profiles, distortions=DISTORTIONS, unrecorded_profile=UNRECORDED_PROFILE)
     atomic_write_bytes(out / "index.html", index.encode())
 

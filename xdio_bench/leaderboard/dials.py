@@ -1,0 +1,134 @@
+"""The dials' curves and where each method breaks (docs/dials.md), recomputed from the board's
+per-seed scores like every other figure it shows.
+
+Per dial (``xdio_bench.tasks.DIALS``), per track, and per level: the ceiling (``ground-truth``)
+and the best learning-free map of that track (the headroom rule's, ``board._headroom_rows``).
+Per method entry of the track (default settings; the learning-free maps are the reference, not
+curves): its mean score per level, IQM with 95 % interval, and its *retained headroom*
+
+    r = (score − best learning-free) / (ceiling − best learning-free),
+
+on the levels that test correspondence in that track (headroom ≥ HEADROOM_MARGIN; a level a map
+that learns nothing solves has nothing to retain). Two summaries, each with a 95 % bootstrap
+interval (seeds resampled within each level, the references held fixed: they are the dial's
+axes, not the method's):
+
+* ``area``: the mean of r over those levels (the area under the retained-headroom curve with the
+  levels evenly spaced, divided by the dial's length: 1 keeps all the headroom everywhere);
+* ``breaking_point``: the first level at which r < BREAK_AT; ``None`` when no level breaks the
+  method (it holds to the dial's end).
+
+A method without runs on every testing level has no summaries (``missing`` names the levels),
+and neither has any method while a level has no ceiling run yet.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from xdio_bench.leaderboard.board import (HEADROOM_MARGIN, LEARNING_FREE, RANKED_PROTOCOL, Board,
+                                          _headroom_rows)
+from xdio_bench.tasks import DIALS, dial_labels, get_task
+
+BREAK_AT = 0.5
+N_RESAMPLES = 2000
+
+
+def _level_scores(per_seed: dict[int, list[float]]) -> np.ndarray:
+    """Per-seed task scores (mean over inference splits), seeds in order."""
+    return np.array([np.mean(per_seed[s]) for s in sorted(per_seed)], dtype=np.float64)
+
+
+def _summaries(retained: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Area and breaking point (level index; len(levels) when none breaks) of each row of
+    retained headroom (rows: curves, columns: testing levels)."""
+    area = retained.mean(axis=1)
+    below = retained < BREAK_AT
+    breaking = np.where(below.any(axis=1), below.argmax(axis=1), retained.shape[1])
+    return area, breaking
+
+
+def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict[str, Any]:
+    """The references per level and every method's curve and summaries on ``dial``."""
+    keys, labels = DIALS[dial], dial_labels(dial)
+    levels = [get_task(k).env_id for k in keys]
+    label = dict(zip(levels, labels))
+    refs = _headroom_rows(board, protocol, levels)
+    # A level without a ceiling yet leaves every summary open: the curve is not whole.
+    unreferenced = [t for t in levels if t not in refs]
+    testing = [t for t in levels if t in refs and refs[t]["headroom"] >= HEADROOM_MARGIN]
+    references = {t: {"ceiling": refs[t]["ceiling"], "best_no_learning": refs[t]["best_no_learning"],
+                      "best_no_learning_score": refs[t]["best_no_learning_score"], "headroom": refs[t]["headroom"],
+                      "tests_correspondence": t in testing} if t in refs else None for t in levels}
+    curves = {}
+    for name, entry in board.track(protocol).items():
+        if entry.method in LEARNING_FREE[protocol] or not any(t in entry.per_seed for t in levels):
+            continue
+        per_level = {t: {k: entry.summary[t][k] for k in ("mean", "iqm", "iqm_ci_low", "iqm_ci_high", "n_seeds")}
+                     for t in levels if "mean" in entry.summary.get(t, {})}
+        retained = {t: (per_level[t]["mean"] - references[t]["best_no_learning_score"]) / references[t]["headroom"]
+                    for t in testing if t in per_level}
+        missing = [t for t in testing if t not in per_level] + unreferenced
+        curve: dict[str, Any] = {"method": entry.method, "levels": per_level, "retained": retained,
+                                 "missing": missing, "area": None, "area_ci": None,
+                                 "breaking_point": None, "breaking_point_ci": None}
+        if testing and not missing:
+            # Bootstrap: each level's seeds resampled with replacement, independently.
+            rng = np.random.default_rng(0)
+            columns = []
+            for t in testing:
+                scores = _level_scores(entry.per_seed[t])
+                picks = rng.integers(0, len(scores), (N_RESAMPLES, len(scores)))
+                best, room = references[t]["best_no_learning_score"], references[t]["headroom"]
+                columns.append((scores[picks].mean(axis=1) - best) / room)
+            area, breaking = _summaries(np.stack(columns, axis=1))
+            point_area, point_break = _summaries(np.array([[retained[t] for t in testing]]))
+            level_of = lambda i: None if i >= len(testing) else label[testing[int(i)]]
+            curve.update(area=float(point_area[0]), area_ci=[float(x) for x in np.percentile(area, [2.5, 97.5])],
+                         breaking_point=level_of(point_break[0]),
+                         breaking_point_ci=[level_of(np.percentile(breaking, q, method="lower" if q < 50 else "higher"))
+                                            for q in (2.5, 97.5)])
+        curves[name] = curve
+    ranked = sorted(curves, key=lambda n: -np.inf if curves[n]["area"] is None else -curves[n]["area"])
+    return {"dial": dial, "protocol": protocol, "levels": list(keys), "labels": list(labels),
+            "testing_levels": [label[t] for t in testing], "unreferenced_levels": [label[t] for t in unreferenced],
+            "references": references,
+            "curves": {n: curves[n] for n in ranked}, "break_at": BREAK_AT}
+
+
+def dial_tables(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, dict[str, Any]]:
+    return {dial: dial_table(board, dial, protocol) for dial in DIALS}
+
+
+def dial_figure(table: dict[str, Any]) -> bytes | None:
+    """One line per method (mean score per level, IQM interval shaded), the ceiling and the best
+    learning-free map drawn: the web board's figure of a dial."""
+    import matplotlib.pyplot as plt
+
+    from xdio_bench.leaderboard.site import _svg
+
+    levels = [get_task(k).env_id for k in table["levels"]]
+    refs = table["references"]
+    if not table["curves"] and not any(refs.values()):
+        return None
+    x = np.arange(len(levels))
+    fig, ax = plt.subplots(figsize=(6.5, 3.6))
+    for label, key, style in (("ceiling (ground-truth)", "ceiling", "--"),
+                              ("best learning-free map", "best_no_learning_score", ":")):
+        ys = [refs[t][key] if refs[t] else np.nan for t in levels]
+        ax.plot(x, ys, style, color="#444", lw=1.2, label=label)
+    for name, curve in table["curves"].items():
+        rows = curve["levels"]
+        mean = [rows[t]["mean"] if t in rows else np.nan for t in levels]
+        low = [rows[t]["iqm_ci_low"] if t in rows else np.nan for t in levels]
+        high = [rows[t]["iqm_ci_high"] if t in rows else np.nan for t in levels]
+        (line,) = ax.plot(x, mean, "o-", lw=1.5, ms=3, label=name)
+        ax.fill_between(x, low, high, color=line.get_color(), alpha=0.15, lw=0)
+    ax.set_xticks(x, [f"{lab}\n{key}" for lab, key in zip(table["labels"], table["levels"])], fontsize=6)
+    ax.set_ylabel("normalised score (mean; IQM 95 % CI shaded)", fontsize=8)
+    ax.set_title(f"{table['dial']} ({table['protocol']} track)", fontsize=10)
+    ax.legend(fontsize=6, loc="lower left", ncol=2)
+    fig.tight_layout()
+    return _svg(fig)
