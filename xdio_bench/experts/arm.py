@@ -55,6 +55,11 @@ def equal_bends_inverse_kinematics(r: float, heading: float, n: int, length: flo
     return np.array([heading - (n - 1) * bend / 2, *[bend] * (n - 1)])
 
 
+# The 4+-link arms' base-angle targets lie in (top − 2π, top]: their walls' and corners' targets
+# span about −182° to +133°.
+BASE_TARGET_WINDOW_TOP = np.radians(160.0)
+
+
 @dataclass
 class ArmExpert:
     """IK + PD controller for :class:`ReacherEnv` (every arm domain, reach and trace tasks).
@@ -73,7 +78,15 @@ class ArmExpert:
     def act(self, env: ReacherEnv, rng: np.random.Generator | None = None) -> np.ndarray:
         target = inverse_kinematics(env.goal, env.link_lengths)
         error = target - env.data.qpos
-        error[0] = (error[0] + np.pi) % (2 * np.pi) - np.pi  # the base joint is unlimited
+        if env.n_links < 4:
+            error[0] = (error[0] + np.pi) % (2 * np.pi) - np.pi  # the base joint is unlimited: the short way
+        else:
+            # Arms of 4+ links curl their base past -180 degrees for corner-SW (θ1 = heading −
+            # (n − 1)β/2 ≈ −182° at n = 6), where the short way flips with the start's noise and
+            # the demos split into two routes, which no imitation can average. The base target is
+            # taken in one fixed window instead (it holds every wall and corner target of these arms).
+            top = BASE_TARGET_WINDOW_TOP
+            error[0] = top - (top - target[0]) % (2 * np.pi) - env.data.qpos[0]
         action = self.kp * error - self.kd * env.data.qvel
         if self.noise_std > 0:
             if rng is None:
