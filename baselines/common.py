@@ -10,6 +10,7 @@ import torch
 from torch import nn
 
 from xdio_bench.methods import StateMap
+from xdio_bench.regression import fit_regression
 
 
 def mlp(n_in: int, n_out: int, hidden: Sequence[int]) -> nn.Sequential:
@@ -43,8 +44,6 @@ def fit_pair_map(expert_states: np.ndarray, agent_states: np.ndarray, mean_a: np
     """ψ fitted on inferred pairs (expert body state -> agent body state) with the benchmark's
     own regression (the one BCO and the ceilings use), its targets standardised by the agent's
     proxy moments: how the methods that infer pairs (gw, tcc) turn them into a map."""
-    from xdio_bench.evaluation.bco import fit_regression
-
     target = (np.asarray(agent_states, np.float64) - mean_a) / std_a
     model = fit_regression(np.asarray(expert_states, np.float64), target, hidden, steps, learning_rate,
                            batch_size, rng)

@@ -17,7 +17,7 @@ import torch
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from test_inverse_store import reference_fit_regression  # noqa: E402  (the old loop)
 
-from xdio_bench.evaluation.bco import MLP, fit_regression  # noqa: E402
+from xdio_bench.regression import MLP, fit_regression  # noqa: E402
 
 
 def fused_fit(x, y, hidden, steps, lr, b, rng):

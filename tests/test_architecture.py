@@ -16,6 +16,7 @@ PACKAGES = {"xdio_bench": ROOT / "xdio_bench", "xdio_baselines": ROOT / "baselin
 # Lowest first; a module may import its own layer and the layers below it, never above.
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("foundation", ("xdio_bench._io", "xdio_bench.seeding", "xdio_bench.rollout", "xdio_bench.families",
+                    "xdio_bench.regression",
                     "xdio_bench.paths", "xdio_bench.sealing")),
     ("envs", ("xdio_bench.envs",)),
     ("tasks", ("xdio_bench.tasks", "xdio_bench")),

@@ -16,10 +16,12 @@ import pytest
 
 import xdio_bench  # noqa: F401
 from xdio_bench.data.store import available_tasks, load_trajectories
-from xdio_bench.envs.reacher_camera import CAMERA_LEVELS, VC_LEVEL, PinholeCamera
-from xdio_bench.tasks import DIALS, DOMAINS, TASKS, board_tasks, get_domain, get_task
+from xdio_bench.envs.reacher_camera import PinholeCamera
+from xdio_bench.tasks import CAMERA_LEVELS, DIALS, DOMAINS, TASKS, VC_LEVEL, board_tasks, get_domain, get_task
 
 LEVELS = [key for levels in DIALS.values() for key in levels]
+CAMERA_DOMAINS = [get_task(k).expert for k in DIALS["viewpoint-reach"]]
+CAMERAS = [get_domain(d).make().camera for d in CAMERA_DOMAINS]
 
 
 def _workspace(radius: float = 0.3, n: int = 60) -> np.ndarray:
@@ -43,14 +45,16 @@ def test_every_level_is_a_registered_task_with_its_data():
 
 def test_a_level_that_is_a_board_task_is_that_task():
     assert DIALS["viewpoint-reach"][VC_LEVEL] == "VC-R2R" and DIALS["viewpoint-letter"][VC_LEVEL] == "VC-R2W"
-    assert CAMERA_LEVELS[VC_LEVEL] == PinholeCamera() == get_domain("Reacher2Camera").make().camera
+    assert CAMERA_DOMAINS[VC_LEVEL] == "Reacher2Camera" and CAMERAS[VC_LEVEL] == PinholeCamera()
+    assert [PinholeCamera(**c) for c in CAMERA_LEVELS] == CAMERAS
+    assert [get_task(k).expert for k in DIALS["viewpoint-letter"]] == CAMERA_DOMAINS
     for dial in DIALS.values():
         assert [get_task(k).board for k in dial].count(True) == 1
 
 
 def test_every_camera_keeps_the_arm_in_front_and_the_perspective_grows_level_by_level():
     ratios = []
-    for camera in CAMERA_LEVELS:
+    for camera in CAMERAS:
         depth = _depths(camera)
         assert depth.min() > 0.02, camera  # every keypoint the arm can reach is in front
         ratios.append(depth.max() / depth.min())
@@ -58,7 +62,7 @@ def test_every_camera_keeps_the_arm_in_front_and_the_perspective_grows_level_by_
 
 
 def test_the_straight_down_camera_sees_a_similarity_transform_of_the_plane():
-    camera = CAMERA_LEVELS[0]
+    camera = CAMERAS[0]
     points = _workspace()
     uv, _ = camera.project(points, np.zeros_like(points))
     d_world = np.linalg.norm(points[1:, :2] - points[:-1, :2], axis=1)
@@ -68,9 +72,7 @@ def test_the_straight_down_camera_sees_a_similarity_transform_of_the_plane():
 
 @pytest.mark.parametrize("level", range(len(CAMERA_LEVELS)))
 def test_each_camera_level_determines_the_arm_exactly(level):
-    domain = next(d for d in DOMAINS.values() if d.kwargs.get("camera", PinholeCamera()) == CAMERA_LEVELS[level]
-                  and d.entry_point.endswith("ReacherCameraEnv"))
-    env = domain.make()
+    env = get_domain(CAMERA_DOMAINS[level]).make()
     rng = np.random.default_rng(level)
     joints = np.column_stack([rng.uniform(-np.pi + 1e-3, np.pi, 300), rng.uniform(-3, 3, 300),
                               rng.normal(0, 5, 300), rng.normal(0, 5, 300)])

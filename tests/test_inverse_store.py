@@ -11,8 +11,9 @@ import pytest
 import torch
 
 from xdio_bench.evaluation import inverse_store, protocol
-from xdio_bench.evaluation.bco import MLP, BCOConfig, fit_regression
+from xdio_bench.evaluation.bco import BCOConfig
 from xdio_bench.methods import resolve_method
+from xdio_bench.regression import MLP, fit_regression
 from xdio_bench.tasks import get_task
 
 TINY = BCOConfig(exploration_steps=600, inverse_steps=40, policy_steps=30, eval_episodes=2)

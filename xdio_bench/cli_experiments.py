@@ -19,7 +19,7 @@ def _entries(board: Optional[Path]) -> Path:
     """``--board`` (the entries' results files), default the repository's leaderboard/results."""
     return board if board is not None else board_folder(None) / "results"
 
-SUITE_HELP = ("a shipped suite (table1, table2, figures, self-demo, upper-bound, paper, smoke) or a YAML "
+SUITE_HELP = ("a shipped suite (table1, table2, figures, self-demo, upper-bound, paper, dials, smoke) or a YAML "
               "file of one; `--suite list` (or `xdio-bench suites`) lists them")
 
 

@@ -133,17 +133,31 @@ _REACHER = "xdio_bench.envs.reacher:ReacherEnv"
 _REACHER_CAMERA = "xdio_bench.envs.reacher_camera:ReacherCameraEnv"
 
 
-def _camera_levels():
-    from xdio_bench.envs.reacher_camera import CAMERA_LEVELS
-
-    return CAMERA_LEVELS
+# The viewpoint dial (docs/dials.md): level k of VC-R2R and VC-R2W sees the arm through the
+# pinhole camera with these settings (ReacherCameraEnv's PinholeCamera fields; {} is its default,
+# the VC tasks' own camera). Level 0 looks straight down (the image is a similarity transform of
+# the arm's plane); beyond level 3 the camera comes lower and nearer, so the perspective grows
+# (nearest to farthest keypoint depth over the arm's reach: 1.02, 1.6, 2.2, 3.1, 4.7, 7.8, 15).
+CAMERA_LEVELS: tuple[Mapping[str, float], ...] = (
+    MappingProxyType({"elevation_deg": 90.0, "roll_deg": 0.0}),
+    MappingProxyType({"elevation_deg": 70.0, "roll_deg": 10.0}),
+    MappingProxyType({"elevation_deg": 55.0, "roll_deg": 20.0}),
+    MappingProxyType({}),
+    MappingProxyType({"elevation_deg": 30.0, "distance": 0.40}),
+    MappingProxyType({"elevation_deg": 22.0, "distance": 0.36}),
+    MappingProxyType({"elevation_deg": 15.0, "distance": 0.33}),
+)
+VC_LEVEL = 3  # the level VC-R2R and VC-R2W are (Reacher2Camera: the same ids and data)
 
 
 def _camera_level(level: int) -> str:
     """The domain that sees Reacher2 through the viewpoint dial's camera ``level``."""
-    from xdio_bench.envs.reacher_camera import VC_LEVEL
-
     return "Reacher2Camera" if level == VC_LEVEL else f"Reacher2Camera-L{level}"
+
+
+def _camera_description(settings: Mapping[str, float]) -> str:
+    full = {"elevation_deg": 40.0, "roll_deg": 25.0, "distance": 0.45, **settings}  # PinholeCamera's defaults
+    return f"elevation {full['elevation_deg']:g} deg, roll {full['roll_deg']:g} deg, {full['distance']:g} m"
 
 # --- the legged bodies ----------------------------------------------------------------------
 # Each task starts the body on a 2-degree arc of the 5 m circle centred at its angle, facing the
@@ -202,10 +216,9 @@ DOMAINS: dict[str, Domain] = {
                "Reacher2 itself under another name (its datasets are other episodes)"),
         *(Domain(f"Reacher{n}", "reacher", _REACHER, {"xml_file": f"reacher{n}.xml"}, REACHER_TASKS,
                  f"planar {n}-link arm, links {0.3 / n:g} m x {n}") for n in (4, 5, 6)),
-        *(Domain(_camera_level(k), "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml", "camera": camera},
-                 REACHER_TASKS, f"Reacher2 through the viewpoint dial's camera {k} (elevation "
-                 f"{camera.elevation_deg:g} deg, roll {camera.roll_deg:g} deg, {camera.distance:g} m)")
-          for k, camera in enumerate(_camera_levels()) if _camera_level(k) != "Reacher2Camera"),
+        *(Domain(_camera_level(k), "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml", "camera": dict(camera)},
+                 REACHER_TASKS, f"Reacher2 through the viewpoint dial's camera {k} ({_camera_description(camera)})")
+          for k, camera in enumerate(CAMERA_LEVELS) if k != VC_LEVEL),
         Domain("Ant4", "locomotion", _ANT, {"xml_file": "ant4.xml"}, ANT_TASKS,
                "gymnasium's 4-legged ant"),
         Domain("Ant6", "locomotion", _ANT, {"xml_file": "ant4.xml", "n_legs": 6}, ANT_TASKS,
@@ -255,7 +268,7 @@ TASKS: dict[str, CrossDomainTask] = {
                           f"the viewpoint dial, level {k}: {what}", board=False)
           for name, inference, what in (("VC-R2R", _CORNERS, "reach the corners"),
                                         ("VC-R2W", {"write-C": "write-C"}, "write the letter C"))
-          for k in range(len(_camera_levels())) if _camera_level(k) != "Reacher2Camera"),
+          for k in range(len(CAMERA_LEVELS)) if k != VC_LEVEL),
         # The morphology dial's other levels: an expert arm of n links (n = 3 is M-R2R).
         *(CrossDomainTask(f"M-R2R-N{n}", expert, "Reacher2", _WALLS, _CORNERS,
                           f"the morphology dial, level {n} links: {what}", board=False)
@@ -269,8 +282,7 @@ TASKS: dict[str, CrossDomainTask] = {
 # The dials (docs/dials.md): each a tuple of task keys, easiest level first. A level that is a
 # board task (VC-R2R, VC-R2W) is that task: same id, same data.
 DIALS: dict[str, tuple[str, ...]] = {
-    f"viewpoint-{what}": tuple(name if _camera_level(k) == "Reacher2Camera" else f"{name}-L{k}"
-                               for k in range(len(_camera_levels())))
+    f"viewpoint-{what}": tuple(name if k == VC_LEVEL else f"{name}-L{k}" for k in range(len(CAMERA_LEVELS)))
     for what, name in (("reach", "VC-R2R"), ("letter", "VC-R2W"))
 }
 DIALS["morphology"] = ("M-R2R-N2", "M-R2R", "M-R2R-N4", "M-R2R-N5", "M-R2R-N6")

@@ -5,7 +5,7 @@ keypoints instead of joint angles (docs/camera_viewpoint.md gives the camera and
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Mapping
 
 import numpy as np
 from gymnasium import spaces
@@ -83,22 +83,6 @@ class PinholeCamera:
         return xy, np.linalg.solve(jac, duv[:, :, None])[:, :, 0]
 
 
-# The viewpoint dial (docs/dials.md): level k of VC-R2R and VC-R2W sees the arm through
-# CAMERA_LEVELS[k]. Level 0 looks straight down (the image is a similarity transform of the arm's
-# plane); level 3 is the VC tasks' own camera; beyond it the camera comes lower and nearer, so
-# the perspective grows (nearest to farthest keypoint depth: 1.02, 1.6, 2.2, 3.1, 4.7, 7.8, 15).
-CAMERA_LEVELS: tuple[PinholeCamera, ...] = (
-    PinholeCamera(elevation_deg=90.0, roll_deg=0.0),
-    PinholeCamera(elevation_deg=70.0, roll_deg=10.0),
-    PinholeCamera(elevation_deg=55.0, roll_deg=20.0),
-    PinholeCamera(),
-    PinholeCamera(elevation_deg=30.0, distance=0.40),
-    PinholeCamera(elevation_deg=22.0, distance=0.36),
-    PinholeCamera(elevation_deg=15.0, distance=0.33),
-)
-VC_LEVEL = 3  # CAMERA_LEVELS[VC_LEVEL] is PinholeCamera(): the level VC-R2R and VC-R2W are
-
-
 class ReacherCameraEnv(ReacherEnv):
     """
     ## Description
@@ -115,17 +99,18 @@ class ReacherCameraEnv(ReacherEnv):
     velocities, so the state is Markov.
 
     ## Arguments
-    ``camera``: a :class:`PinholeCamera` (default: the one of VC-R2R and VC-R2W; the viewpoint
-    dial's levels are ``CAMERA_LEVELS``); every other argument is :class:`ReacherEnv`'s.
+    ``camera``: a :class:`PinholeCamera`, or a mapping of its fields (default: the one of VC-R2R
+    and VC-R2W; the viewpoint dial's levels are ``xdio_bench.tasks.CAMERA_LEVELS``); every other
+    argument is :class:`ReacherEnv`'s.
 
     ## Version History
     * v0: initial release (the camera-viewpoint tasks; the viewpoint dial's cameras).
     """
 
-    def __init__(self, camera: PinholeCamera | None = None, **kwargs: Any) -> None:
+    def __init__(self, camera: PinholeCamera | Mapping[str, Any] | None = None, **kwargs: Any) -> None:
         if kwargs.get("base_angle_offset"):
             raise ValueError("ReacherCameraEnv sees the arm through its camera; base_angle_offset does not apply")
-        self.camera = camera or PinholeCamera()
+        self.camera = camera if isinstance(camera, PinholeCamera) else PinholeCamera(**(camera or {}))
         super().__init__(**kwargs)
         if self.n_links != 2:
             raise ValueError(f"ReacherCameraEnv is a 2-link arm; {kwargs.get('xml_file')} has {self.n_links}")

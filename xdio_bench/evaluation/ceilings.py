@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from xdio_bench.data.store import load_trajectories
-from xdio_bench.evaluation.bco import fit_regression
+from xdio_bench.regression import fit_regression
 from xdio_bench.methods import AlignmentProblem, MethodError, StateMap
 from xdio_bench.references import replay_map
 from xdio_bench.seeding import SALT_GROUND_TRUTH_FIT, stream

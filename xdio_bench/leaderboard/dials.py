@@ -100,35 +100,3 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
 
 def dial_tables(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, dict[str, Any]]:
     return {dial: dial_table(board, dial, protocol) for dial in DIALS}
-
-
-def dial_figure(table: dict[str, Any]) -> bytes | None:
-    """One line per method (mean score per level, IQM interval shaded), the ceiling and the best
-    learning-free map drawn: the web board's figure of a dial."""
-    import matplotlib.pyplot as plt
-
-    from xdio_bench.leaderboard.site import _svg
-
-    levels = [get_task(k).env_id for k in table["levels"]]
-    refs = table["references"]
-    if not table["curves"] and not any(refs.values()):
-        return None
-    x = np.arange(len(levels))
-    fig, ax = plt.subplots(figsize=(6.5, 3.6))
-    for label, key, style in (("ceiling (ground-truth)", "ceiling", "--"),
-                              ("best learning-free map", "best_no_learning_score", ":")):
-        ys = [refs[t][key] if refs[t] else np.nan for t in levels]
-        ax.plot(x, ys, style, color="#444", lw=1.2, label=label)
-    for name, curve in table["curves"].items():
-        rows = curve["levels"]
-        mean = [rows[t]["mean"] if t in rows else np.nan for t in levels]
-        low = [rows[t]["iqm_ci_low"] if t in rows else np.nan for t in levels]
-        high = [rows[t]["iqm_ci_high"] if t in rows else np.nan for t in levels]
-        (line,) = ax.plot(x, mean, "o-", lw=1.5, ms=3, label=name)
-        ax.fill_between(x, low, high, color=line.get_color(), alpha=0.15, lw=0)
-    ax.set_xticks(x, [f"{lab}\n{key}" for lab, key in zip(table["labels"], table["levels"])], fontsize=6)
-    ax.set_ylabel("normalised score (mean; IQM 95 % CI shaded)", fontsize=8)
-    ax.set_title(f"{table['dial']} ({table['protocol']} track)", fontsize=10)
-    ax.legend(fontsize=6, loc="lower left", ncol=2)
-    fig.tight_layout()
-    return _svg(fig)
