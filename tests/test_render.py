@@ -50,7 +50,9 @@ def test_set_body_state_inverts_the_observation(domain):
         env.set_body_state(state[body], state[env.state_structure.goal])
         np.testing.assert_allclose(env._get_obs(), state, atol=1e-6, rtol=0)
         if spec.family == "reacher":
-            np.testing.assert_allclose(env.fingertip, env.task_space_position(state[body])[0], atol=1e-9)
+            # 0.1 µm: a float32 image keypoint, unprojected through the nearest dial camera's
+            # perspective (depth 4 cm), is off by up to 7e-9 m; raw joint angles by under 1e-9
+            np.testing.assert_allclose(env.fingertip, env.task_space_position(state[body])[0], atol=1e-7)
     env.close()
 
 
