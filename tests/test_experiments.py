@@ -38,12 +38,16 @@ def _stored(store: Path) -> dict[str, bytes]:
     return {str(p.relative_to(store)): p.read_bytes() for p in sorted(store.glob("runs/*/*/*/seed-*.json"))}
 
 
-def _declares(units, path: Path, every_task: bool = True) -> None:
+def _declares(units, path: Path, every_task: bool = True, dials=()) -> None:
     shipped = json.loads(path.read_text())
     mine = [u for u in units if u.entry == path.stem]
     assert {(u.method, json.dumps(u.settings, sort_keys=True)) for u in mine} == \
         {(shipped["method_spec"], json.dumps(shipped["config"]["settings"], sort_keys=True))}, path.stem
+    levels = {u.task for u in dials} - {u.task for u in units}  # the dials' own levels
     held = {(r["task"].split("/")[1].removesuffix("-v0"), r["seed"]) for r in shipped["runs"]}
+    on_levels = {h for h in held if h[0] in levels}
+    assert on_levels <= {(u.task, u.seed) for u in dials if u.entry == path.stem}, path.stem
+    held -= on_levels
     declared = {(u.task, u.seed) for u in mine}
     assert held <= declared, path.stem
     if every_task:
@@ -58,14 +62,16 @@ def test_the_paper_suite_names_every_shipped_entry_with_its_method_and_settings(
     under way, so an anonymous entry may cover fewer tasks: docs/headroom.md)."""
     from xdio_bench.experiments.suites import in_protocol
 
+    # the dials suite declares the runs an entry holds on the dials' own levels (docs/dials.md)
     named = expand(in_protocol(load_suite("paper"), "named"))
     anonymous = expand(load_suite("paper"))
+    dials = expand(load_suite("dials"))
     board = {p.stem: p for p in BOARD.glob("*.json")}
     is_named = {n: "protocol" not in json.loads(p.read_text())["config"]["settings"] for n, p in board.items()}
     assert {u.entry for u in named} == {n for n, named_entry in is_named.items() if named_entry}
     for name, path in board.items():
         if is_named[name]:
-            _declares(named, path)
+            _declares(named, path, dials=dials)
         else:
             assert name in {u.entry for u in anonymous}, name
             _declares(anonymous, path, every_task=False)

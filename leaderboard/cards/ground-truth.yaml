@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/evaluation/ceilings.py
-commit: d2eb4282707e1446a7f4969f9efe80b719c1d2d4
+commit: ff5ca7935d7e4e9b153dc069856444622c9e4ea2
 licence: MIT
 data:
 - privileged-physics
@@ -16,5 +16,7 @@ description: 'Ceiling: the best state map known for each task, privileged (shown
   kinematics of the 3-link arm, inverse kinematics of the 2-link one, on the elbow side of the
   agent''s proxy demos; velocities through the damped Jacobian). The v0 legs (M-A2A, M-A2C): an MLP
   fitted on hidden time-aligned pairs of every inference task; the v1 legs: each expert demo''s
-  states looked up in a rank-paired hidden agent demo of the same task (docs/headroom.md).'
+  states looked up in a rank-paired hidden agent demo of the same task (docs/headroom.md). The
+  dials (docs/dials.md): the camera levels'' exact map (every keypoint unprojected), the arm
+  levels'' fingertip-preserving map for any number of links, the 2-link level''s identity.'
 protocol: named
