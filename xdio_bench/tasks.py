@@ -155,10 +155,6 @@ def _camera_level(level: int) -> str:
     return "Reacher2Camera" if level == VC_LEVEL else f"Reacher2Camera-L{level}"
 
 
-def _camera_description(settings: Mapping[str, float]) -> str:
-    full = {"elevation_deg": 40.0, "roll_deg": 25.0, "distance": 0.45, **settings}  # PinholeCamera's defaults
-    return f"elevation {full['elevation_deg']:g} deg, roll {full['roll_deg']:g} deg, {full['distance']:g} m"
-
 # --- the legged bodies ----------------------------------------------------------------------
 # Each task starts the body on a 2-degree arc of the 5 m circle centred at its angle, facing the
 # centre (the goal). HalfCheetah is planar: its track runs along the radius, so its tasks differ
@@ -217,7 +213,8 @@ DOMAINS: dict[str, Domain] = {
         *(Domain(f"Reacher{n}", "reacher", _REACHER, {"xml_file": f"reacher{n}.xml"}, REACHER_TASKS,
                  f"planar {n}-link arm, links {0.3 / n:g} m x {n}") for n in (4, 5, 6)),
         *(Domain(_camera_level(k), "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml", "camera": dict(camera)},
-                 REACHER_TASKS, f"Reacher2 through the viewpoint dial's camera {k} ({_camera_description(camera)})")
+                 REACHER_TASKS, f"Reacher2 through the viewpoint dial's camera {k}: Reacher2Camera's with "
+                 + ", ".join(f"{field} {value:g}" for field, value in camera.items()))
           for k, camera in enumerate(CAMERA_LEVELS) if k != VC_LEVEL),
         Domain("Ant4", "locomotion", _ANT, {"xml_file": "ant4.xml"}, ANT_TASKS,
                "gymnasium's 4-legged ant"),
