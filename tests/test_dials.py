@@ -122,8 +122,13 @@ def _morphology_board(levels_of_b: int | None = None):
     kept = [1.0, 1.0, 1.0, 0.6, 0.1]
     a = {t: [0.2 + 0.8 * r + d for d in (-0.01, 0.0, 0.01, 0.0, 0.0)] for r, t in zip(kept, levels)}
     b = {t: [0.2 + 0.8 * 0.55] * 5 for t in levels[:levels_of_b]}
+    # the learning-free maps the dials suite runs in this track: random everywhere, identity and
+    # moment matching on the 2-link level
+    lower = {levels[0]: [0.1] * 5}
     return Board({"ground-truth": _entry("ground-truth", "ground-truth", ceiling, oracle=True),
-                  "moment-matching": _entry("moment-matching", "moment-matching", free),
+                  "random": _entry("random", "random", free),
+                  "identity": _entry("identity", "identity", lower),
+                  "moment-matching": _entry("moment-matching", "moment-matching", lower),
                   "a": _entry("a", "a", a), "b": _entry("b", "b", b)}), levels
 
 
@@ -141,7 +146,7 @@ def test_retained_headroom_area_and_breaking_point_are_what_the_definitions_give
     assert a["area_ci"][0] <= a["area"] <= a["area_ci"][1] and a["area_ci"][1] - a["area_ci"][0] < 0.02
 
 
-def test_no_summaries_while_a_level_lacks_runs_or_a_ceiling():
+def test_no_summaries_while_a_level_lacks_runs_a_ceiling_or_a_learning_free_map():
     from xdio_bench.leaderboard.dials import dial_table
 
     board, levels = _morphology_board(levels_of_b=3)
@@ -151,6 +156,9 @@ def test_no_summaries_while_a_level_lacks_runs_or_a_ceiling():
     del board.entries["ground-truth"].summary[levels[4]]
     table = dial_table(board, "morphology")
     assert table["unreferenced_levels"] == ["N6"] and all(c["area"] is None for c in table["curves"].values())
+    board, _ = _morphology_board()
+    del board.entries["identity"]  # the suite runs identity on N2: without it, N2's axis is not drawn
+    assert dial_table(board, "morphology")["unreferenced_levels"] == ["N2"]
 
 
 def test_dials_command_prints_the_shipped_board_and_its_json():

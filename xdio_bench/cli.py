@@ -512,9 +512,9 @@ def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
     per level, its area and breaking point with 95 % intervals (docs/dials.md)."""
     from rich.table import Table
 
-    from xdio_bench.leaderboard import collect
+    from xdio_bench.leaderboard import HEADROOM_MARGIN, collect
     from xdio_bench.leaderboard.dials import dial_tables
-    from xdio_bench.tasks import dial_labels, get_task
+    from xdio_bench.tasks import get_task
 
     if protocol not in ("anonymous", "named"):
         raise typer.BadParameter(f"--protocol must be anonymous or named, got {protocol!r}")
@@ -525,10 +525,10 @@ def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
     num = lambda x: "—" if x is None else f"{x:.2f}"
     for dial, t in tables.items():
         levels = [get_task(k).env_id for k in t["levels"]]
-        head = Table(title=f"{dial} ({protocol} track): retained headroom per level; † a level a map that "
-                           "learns nothing solves (headroom < 0.3)", title_justify="left")
+        head = Table(title=f"{dial} ({protocol} track): retained headroom per level, ranked by area; † a level "
+                           f"a map that learns nothing solves (headroom < {HEADROOM_MARGIN})", title_justify="left")
         head.add_column("", no_wrap=True)
-        for label in dial_labels(dial):
+        for label in t["labels"]:
             head.add_column(label, justify="right")
         head.add_column("area [95 % CI]", justify="right")
         head.add_column(f"breaks (r < {t['break_at']})", justify="right")
@@ -543,7 +543,8 @@ def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
             head.add_row(name, *[num(c["retained"].get(x)) for x in levels], area, breaks)
         console.print(head)
         if t["unreferenced_levels"]:
-            console.print("  no summaries yet: no ceiling run on " + ", ".join(t["unreferenced_levels"]),
+            console.print("  no summaries yet: the ceiling or a learning-free map of the dials suite has no run on "
+                          + ", ".join(t["unreferenced_levels"]),
                           highlight=False, soft_wrap=True)
         missing = {n: c["missing"] for n, c in t["curves"].items() if c["missing"]}
         if missing and not t["unreferenced_levels"]:

@@ -19,7 +19,8 @@ axes, not the method's):
   method (it holds to the dial's end).
 
 A method without runs on every testing level has no summaries (``missing`` names the levels),
-and neither has any method while a level has no ceiling run yet.
+and neither has any method while a level lacks its ceiling or one of the learning-free maps the
+dials suite runs there (``unreferenced_levels``).
 """
 
 from __future__ import annotations
@@ -30,10 +31,22 @@ import numpy as np
 
 from xdio_bench.leaderboard.board import (HEADROOM_MARGIN, LEARNING_FREE, RANKED_PROTOCOL, Board,
                                           _headroom_rows)
+from xdio_bench.evaluation.anonymity import settings_protocol
 from xdio_bench.tasks import DIALS, dial_labels, get_task
 
 BREAK_AT = 0.5
 N_RESAMPLES = 2000
+
+
+def declared_free(protocol: str) -> dict[str, set[str]]:
+    """Per level (task id): the learning-free maps the dials suite runs there in ``protocol``."""
+    from xdio_bench.experiments.suites import expand, load_suite
+
+    out: dict[str, set[str]] = {}
+    for unit in expand(load_suite("dials")):
+        if unit.method in LEARNING_FREE[protocol] and settings_protocol(unit.settings) == protocol:
+            out.setdefault(get_task(unit.task).env_id, set()).add(unit.method)
+    return out
 
 
 def _level_scores(per_seed: dict[int, list[float]]) -> np.ndarray:
@@ -56,8 +69,12 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
     levels = [get_task(k).env_id for k in keys]
     label = dict(zip(levels, labels))
     refs = _headroom_rows(board, protocol, levels)
-    # A level without a ceiling yet leaves every summary open: the curve is not whole.
-    unreferenced = [t for t in levels if t not in refs]
+    # A level without its ceiling, or without a run of every learning-free map the dials suite
+    # declares there for this track, leaves every summary open: its axes are not drawn yet.
+    free_entries = {(e.method, t) for e in board.track(protocol).values() if e.method in LEARNING_FREE[protocol]
+                    for t in e.summary}
+    unreferenced = [t for t in levels if t not in refs
+                    or any((method, t) not in free_entries for method in declared_free(protocol).get(t, ()))]
     testing = [t for t in levels if t in refs and refs[t]["headroom"] >= HEADROOM_MARGIN]
     references = {t: {"ceiling": refs[t]["ceiling"], "best_no_learning": refs[t]["best_no_learning"],
                       "best_no_learning_score": refs[t]["best_no_learning_score"], "headroom": refs[t]["headroom"],
