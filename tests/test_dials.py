@@ -152,6 +152,7 @@ def test_no_summaries_while_a_level_lacks_runs_a_ceiling_or_a_learning_free_map(
     board, levels = _morphology_board(levels_of_b=3)
     table = dial_table(board, "morphology")
     assert table["curves"]["b"]["area"] is None and table["curves"]["b"]["missing"] == levels[3:]
+    assert list(table["curves"]) == ["a", "b"]  # a curve without summaries ranks after those with them
     del board.entries["ground-truth"].per_seed[levels[4]]
     del board.entries["ground-truth"].summary[levels[4]]
     table = dial_table(board, "morphology")

@@ -29,9 +29,9 @@ from typing import Any
 
 import numpy as np
 
+from xdio_bench.evaluation.anonymity import settings_protocol
 from xdio_bench.leaderboard.board import (HEADROOM_MARGIN, LEARNING_FREE, RANKED_PROTOCOL, Board,
                                           _headroom_rows)
-from xdio_bench.evaluation.anonymity import settings_protocol
 from xdio_bench.tasks import DIALS, dial_labels, get_task
 
 BREAK_AT = 0.5
@@ -73,8 +73,9 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
     # declares there for this track, leaves every summary open: its axes are not drawn yet.
     free_entries = {(e.method, t) for e in board.track(protocol).values() if e.method in LEARNING_FREE[protocol]
                     for t in e.summary}
+    declared = declared_free(protocol)
     unreferenced = [t for t in levels if t not in refs
-                    or any((method, t) not in free_entries for method in declared_free(protocol).get(t, ()))]
+                    or any((method, t) not in free_entries for method in declared.get(t, ()))]
     testing = [t for t in levels if t in refs and refs[t]["headroom"] >= HEADROOM_MARGIN]
     references = {t: {"ceiling": refs[t]["ceiling"], "best_no_learning": refs[t]["best_no_learning"],
                       "best_no_learning_score": refs[t]["best_no_learning_score"], "headroom": refs[t]["headroom"],
@@ -108,7 +109,8 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
                          breaking_point_ci=[level_of(np.percentile(breaking, q, method="lower" if q < 50 else "higher"))
                                             for q in (2.5, 97.5)])
         curves[name] = curve
-    ranked = sorted(curves, key=lambda n: -np.inf if curves[n]["area"] is None else -curves[n]["area"])
+    # by area, best first; a curve without summaries after every curve with them
+    ranked = sorted(curves, key=lambda n: np.inf if curves[n]["area"] is None else -curves[n]["area"])
     return {"dial": dial, "protocol": protocol, "levels": list(keys), "labels": list(labels),
             "testing_levels": [label[t] for t in testing], "unreferenced_levels": [label[t] for t in unreferenced],
             "references": references,
