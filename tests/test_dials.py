@@ -139,6 +139,7 @@ def test_retained_headroom_area_and_breaking_point_are_what_the_definitions_give
     table = dial_table(board, "morphology")
     a, b = table["curves"]["a"], table["curves"]["b"]
     assert list(table["curves"]) == ["a", "b"]  # ranked by area
+    assert (a["rank"], b["rank"]) == (1, 2) and table["level_ids"] == levels
     np.testing.assert_allclose([a["retained"][t] for t in levels], [1.0, 1.0, 1.0, 0.6, 0.1], atol=1e-12)
     assert a["area"] == pytest.approx(0.74) and b["area"] == pytest.approx(0.55)
     assert a["breaking_point"] == "N6"
@@ -153,6 +154,7 @@ def test_no_summaries_while_a_level_lacks_runs_a_ceiling_or_a_learning_free_map(
     table = dial_table(board, "morphology")
     assert table["curves"]["b"]["area"] is None and table["curves"]["b"]["missing"] == levels[3:]
     assert list(table["curves"]) == ["a", "b"]  # a curve without summaries ranks after those with them
+    assert table["curves"]["b"]["rank"] is None  # no area, no rank
     del board.entries["ground-truth"].per_seed[levels[4]]
     del board.entries["ground-truth"].summary[levels[4]]
     table = dial_table(board, "morphology")

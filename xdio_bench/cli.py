@@ -524,7 +524,7 @@ def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
         return
     num = lambda x: "—" if x is None else f"{x:.2f}"
     for dial, t in tables.items():
-        levels = [get_task(k).env_id for k in t["levels"]]
+        levels = t["level_ids"]
         head = Table(title=f"{dial} ({protocol} track): retained headroom per level, ranked by area; † a level "
                            f"a map that learns nothing solves (headroom < {HEADROOM_MARGIN})", title_justify="left")
         head.add_column("", no_wrap=True)

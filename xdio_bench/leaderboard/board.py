@@ -129,6 +129,14 @@ def legend(board: Board) -> list[tuple[str, str]]:
     return out + [(mark, meaning) for mark, meaning in MARKS.values() if mark in used]
 
 
+def competition_ranks(values: dict[str, float]) -> dict[str, int]:
+    """Name -> rank, highest value first (1 is best). Tied values share a rank and the next one
+    skips (1, 2, 2, 4: standard competition ranking). A tie is on the exact float, not on its
+    printed decimals: every viewer recomputes the same float, and values that print alike may
+    still rank apart."""
+    return {n: 1 + sum(other > v for other in values.values()) for n, v in values.items()}
+
+
 def task_ids() -> list[str]:
     """Every task the board has a column for, in TASKS order (new tasks appear without code
     changes; a dial's own levels are shown by `xdio-bench dials`, not as columns)."""

@@ -31,7 +31,7 @@ import numpy as np
 
 from xdio_bench.evaluation.anonymity import settings_protocol
 from xdio_bench.leaderboard.board import (HEADROOM_MARGIN, LEARNING_FREE, RANKED_PROTOCOL, Board,
-                                          _headroom_rows)
+                                          _headroom_rows, competition_ranks)
 from xdio_bench.tasks import DIALS, dial_labels, get_task
 
 BREAK_AT = 0.5
@@ -109,9 +109,13 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
                          breaking_point_ci=[level_of(np.percentile(breaking, q, method="lower" if q < 50 else "higher"))
                                             for q in (2.5, 97.5)])
         curves[name] = curve
-    # by area, best first; a curve without summaries after every curve with them
+    # Ranked by area like a task's cells by IQM (ties share a rank; no area, no rank), best
+    # first; a curve without summaries after every curve with them.
+    ranks = competition_ranks({n: c["area"] for n, c in curves.items() if c["area"] is not None})
+    for name, curve in curves.items():
+        curve["rank"] = ranks.get(name)
     ranked = sorted(curves, key=lambda n: np.inf if curves[n]["area"] is None else -curves[n]["area"])
-    return {"dial": dial, "protocol": protocol, "levels": list(keys), "labels": list(labels),
+    return {"dial": dial, "protocol": protocol, "levels": list(keys), "level_ids": levels, "labels": list(labels),
             "testing_levels": [label[t] for t in testing], "unreferenced_levels": [label[t] for t in unreferenced],
             "references": references,
             "curves": {n: curves[n] for n in ranked}, "break_at": BREAK_AT}

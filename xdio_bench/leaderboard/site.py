@@ -29,6 +29,7 @@ from xdio_bench.leaderboard.board import (
     UNRECORDED_PROFILE,
     UNTESTED_MARK,
     Board,
+    competition_ranks,
     headroom,
     legend,
     table_rows,
@@ -38,7 +39,6 @@ from xdio_bench.leaderboard.board import (
 )
 from xdio_bench.leaderboard.dials import BREAK_AT, dial_tables
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry
-from xdio_bench.tasks import get_task
 
 HERE = Path(__file__).parent
 MEDIA_SUFFIXES = (".mp4", ".gif", ".png", ".webm")
@@ -116,7 +116,7 @@ def dial_figure(table: dict[str, Any]) -> bytes | None:
     learning-free map drawn: the web board's figure of a dial."""
     import matplotlib.pyplot as plt
 
-    levels = [get_task(k).env_id for k in table["levels"]]
+    levels = table["level_ids"]
     refs = table["references"]
     if not table["curves"] and not any(refs.values()):
         return None
@@ -287,14 +287,12 @@ def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) 
 
 def ranks_of(board: Board) -> dict[tuple[str, str], int]:
     """(entry, task) -> rank by IQM among the ranked cells of that task in the entry's track (1
-    is best). Tied cells share a rank and the next one skips (1, 2, 2, 4: standard competition
-    ranking). A tie is on the exact recomputed IQM, not on its two shown decimals: every viewer
-    recomputes the same float, and cells that print alike may still rank apart."""
+    is best; ``competition_ranks``: ties on the exact recomputed IQM share a rank)."""
     ranks = {}
     for track in (board.main, board.named):  # each track ranks its own cells
         for task in task_ids():
             iqms = {n: e.summary[task]["iqm"] for n, e in track.items() if board.rank_status(e, task) is None}
-            ranks.update({(n, task): 1 + sum(other > iqm for other in iqms.values()) for n, iqm in iqms.items()})
+            ranks.update({(n, task): r for n, r in competition_ranks(iqms).items()})
     return ranks
 
 
@@ -347,12 +345,8 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
             svg, src = dial_figure(dial), f"figures/dial-{name}{file_suffix(protocol)}.svg"
             if svg:
                 atomic_write_bytes(out / src, svg)
-            # Ranked by area like a task's cells by IQM: ties share a rank; no area, no rank.
-            areas = {n: c["area"] for n, c in dial["curves"].items() if c["area"] is not None}
-            dials.append({"table": dial, "src": src if svg else None,
-                          "levels": [get_task(k).env_id for k in dial["levels"]],
-                          "ranks": {n: (1 + sum(o > a for o in areas.values())) if n in areas else None
-                                    for n in dial["curves"]}})
+            dials.append({"table": dial, "src": src if svg else None, "levels": dial["level_ids"],
+                          "ranks": {n: c["rank"] for n, c in dial["curves"].items()}})
 
     rows = table_rows(board)
     atomic_write_bytes(out / "leaderboard.json", (json.dumps(rows, indent=1) + "\n").encode())
