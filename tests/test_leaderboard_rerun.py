@@ -74,7 +74,9 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     result = runner.invoke(app, ["verify", "moment-matching-named", "--board", str(board), "--rerun", "1",
                                  "--task", "V-R2W"], env={"COLUMNS": "300"})
     assert result.exit_code == 1, result.output
-    assert f"drawn with --sample-seed 0 on a {here.host['cpu_capability']} host: V-R2W-v0 seed" in result.output
+    from xdio_bench.leaderboard.rerun import host_label
+
+    assert f"drawn with --sample-seed 0 on a {host_label(here.host)} host: V-R2W-v0 seed" in result.output
     assert re.search(r"differs max \|Δ return\| 0\.5 \(score recorded", result.output), result.output
     assert "a host of the run's own kind reproduces it bit for bit" in result.output
     assert "0/1 re-runs agree" in result.output
@@ -94,16 +96,23 @@ def test_the_verdicts_of_a_rerun():
     from xdio_bench.seeding import host
 
     here, other = host(), {**host(), "cpu_capability": "AVX2", "blas": "openblas 0.3.30 Haswell"}
-    limit = z_threshold(6 * 2)  # the six outcomes below, two splits each
-    assert 3.4 < limit < 3.6  # 0.005 over 12 comparisons, two-sided
+    vendor = "AuthenticAMD" if here["cpu_vendor"] == "GenuineIntel" else "GenuineIntel"
+    other_vendor = {**here, "cpu_vendor": vendor}  # one capability, another maker: MKL differs
+    no_vendor = {k: v for k, v in here.items() if k != "cpu_vendor"}  # recorded before the vendor was
+    limit = z_threshold(8 * 2)  # the eight outcomes below, two splits each
+    assert 3.5 < limit < 3.7  # 0.005 over 16 comparisons, two-sided
     cases = [(_outcome({"a": 0.1, "b": 0.2}, here, diff=0.0), SAME),
              (_outcome({"a": 0.1, "b": 0.2}, here), DIFFERS),               # own kind: must be exact
              (_outcome({"a": 0.1, "b": limit - 0.01}, other), NOISE),
              (_outcome({"a": 0.1, "b": 1.0}, None), NOISE),                 # kind not recorded
+             (_outcome({"a": 0.1, "b": 1.0}, other_vendor), NOISE),
+             (_outcome({"a": 0.1, "b": 1.0}, no_vendor), NOISE),            # its kind not known whole
              (_outcome({"a": 0.1, "b": limit + 0.01}, other), DIFFERS),     # beyond the seed-to-seed spread
              (_outcome({"a": float("nan"), "b": 0.0}, other), DIFFERS)]     # nothing to judge by
     outcomes = judge([o for o, _ in cases])
     assert [o.verdict for o in outcomes] == [v for _, v in cases], [(o.verdict, o.why) for o in outcomes]
+    assert outcomes[4].why.startswith(f"another host: cpu_vendor {vendor} → {here['cpu_vendor']}"), outcomes[4].why
+    assert outcomes[5].why.startswith("the run's host did not record its CPU vendor"), outcomes[5].why
     # each within the Bonferroni bound, but jointly far out: the χ² test calls them different
     many = judge([_outcome({"a": 2.5, "b": 2.5}, other) for _ in range(5)])
     assert all(o.verdict == DIFFERS and "together the 5 rerun(s) differ" in o.why for o in many), many[0].why

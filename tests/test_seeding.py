@@ -146,3 +146,21 @@ def test_seed_everything_runs_blas_and_torch_on_one_thread():
             "sorted({p['num_threads'] for p in threadpoolctl.threadpool_info()}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split(None, 1) == ["1", "[1]\n"]
+
+
+def test_a_run_s_host_records_the_cpu_vendor(tmp_path, monkeypatch):
+    """MKL dispatches by vendor as well as vector unit, so a host record names the vendor: read
+    from /proc/cpuinfo where there is one (x86 and ARM spell the field differently)."""
+    import builtins
+    import io
+
+    record = seeding.host()
+    assert set(record) >= {"cpu_capability", "cpu_vendor", "blas", "machine", "torch", "numpy", "mujoco"}
+    if Path("/proc/cpuinfo").exists():
+        assert record["cpu_vendor"] and record["cpu_vendor"] in Path("/proc/cpuinfo").read_text(errors="replace")
+    real_open = builtins.open
+    for text, vendor in (("processor\t: 0\nvendor_id\t: AuthenticAMD\n", "AuthenticAMD"),
+                         ("processor\t: 0\nCPU implementer\t: 0x41\n", "0x41")):
+        monkeypatch.setattr(builtins, "open", lambda path, *a, _t=text, **k: io.StringIO(_t)
+                            if path == "/proc/cpuinfo" else real_open(path, *a, **k))
+        assert seeding.cpu_vendor() == vendor

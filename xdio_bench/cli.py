@@ -565,8 +565,8 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
     import time
 
     from xdio_bench.leaderboard import collect, load_entry, shared_with, validate
-    from xdio_bench.leaderboard.rerun import DIFFERS, SAME, rerun as rerun_runs, sample_runs
-    from xdio_bench.seeding import cpu_capability
+    from xdio_bench.leaderboard.rerun import DIFFERS, SAME, host_label, rerun as rerun_runs, sample_runs
+    from xdio_bench.seeding import host
 
     path = Path(entry)
     board = board_folder(board)
@@ -585,7 +585,7 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
         return
     picks = sample_runs(found, rerun, sample_seed, task)
     console.print(f"re-running {len(picks)} run(s) drawn with --sample-seed {sample_seed} on a "
-                  f"{cpu_capability()} host: " + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks),
+                  f"{host_label(host())} host: " + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks),
                   highlight=False, soft_wrap=True)
     start = time.perf_counter()
     outcomes = rerun_runs(found, picks, lambda o: err_console.print(
@@ -595,7 +595,7 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
         rerun_score = "—" if o.rerun_score is None else f"{o.rerun_score:.6f}"
         console.print(f"  {o.task.split('/')[1]} seed {o.seed}: [{colour.get(o.verdict, 'yellow')}]{o.verdict}[/] "
                       f"max |Δ return| {o.max_abs_diff:.3g} (score recorded {o.recorded_score:.6f}, rerun "
-                      f"{rerun_score}; recorded on {o.recorded_cpu or 'a host not recorded'})"
+                      f"{rerun_score}; recorded on {host_label(o.recorded_host)})"
                       + (f": {o.why}" if o.why else ""), highlight=False, soft_wrap=True)
     bad = [o for o in outcomes if not o.ok]
     console.print(f"{len(outcomes) - len(bad)}/{len(outcomes)} re-runs agree with the entry "

@@ -112,8 +112,8 @@ def seed_everything(seed: int) -> np.random.Generator:
 
 def host() -> dict[str, str | None]:
     """What, besides the code, decides a run's last bits, recorded in every run: torch's CPU
-    capability, the BLAS kernel family numpy/scipy's OpenBLAS picked for this CPU, the machine,
-    and the versions of the numeric libraries (docs/specification.md §6)."""
+    capability, the CPU's vendor, the BLAS kernel family numpy/scipy's OpenBLAS picked for this
+    CPU, the machine, and the versions of the numeric libraries (docs/specification.md §6)."""
     import platform
 
     import mujoco
@@ -124,7 +124,7 @@ def host() -> dict[str, str | None]:
 
     blas = sorted({f"{i['internal_api']} {i.get('version') or '?'} {i.get('architecture') or '?'}"
                    for i in threadpool_info() if i.get("user_api") == "blas"})
-    return {"cpu_capability": cpu_capability(), "blas": "; ".join(blas) or None,
+    return {"cpu_capability": cpu_capability(), "cpu_vendor": cpu_vendor(), "blas": "; ".join(blas) or None,
             "machine": platform.machine(), "torch": torch.__version__, "numpy": numpy.__version__,
             "mujoco": mujoco.__version__}
 
@@ -135,3 +135,22 @@ def cpu_capability() -> str:
     import torch
 
     return torch.backends.cpu.get_cpu_capability()
+
+
+def cpu_vendor() -> str | None:
+    """The CPU's maker as the CPU names itself (``GenuineIntel``, ``AuthenticAMD``; None where
+    the system does not say). Torch's BLAS on x86 is MKL, which picks its kernels by vendor as
+    well as by vector unit (it runs its AVX2 paths on an AMD CPU with AVX-512), so two hosts of
+    one torch capability agree bit for bit only if their vendors agree too (measured:
+    docs/specification.md §6)."""
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as info:
+            for line in info:
+                key, _, value = line.partition(":")
+                if key.strip() in ("vendor_id", "CPU implementer"):
+                    return value.strip() or None
+    except OSError:
+        pass
+    import platform
+
+    return platform.processor() or None

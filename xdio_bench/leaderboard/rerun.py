@@ -6,10 +6,12 @@ compares every per-episode return. Each rerun gets one of three verdicts:
 
 * **reproduces bit for bit**: every return within :data:`RETURN_TOLERANCE` (relative to the return
   scale: last-bit differences of a reduction order, far below any change of a policy). On one
-  host kind (same CPU capability, BLAS kernels, torch, numpy, MuJoCo) a run is deterministic: every
+  host kind (same CPU capability and vendor, BLAS kernels, torch, numpy, MuJoCo) a run is deterministic: every
   network and stream is seeded and torch runs single-threaded.
 * **consistent within noise (other capability)**: not bit for bit, but the run was recorded on a
-  host of another kind (or one that did not record its kind), whose float kernels differ in the
+  host of another kind (or one that did not record its kind: runs made before the CPU's vendor
+  was recorded count as such, since MKL computes differently on two vendors' CPUs of one
+  capability), whose float kernels differ in the
   last bits; BCO amplifies those into another policy, so the rerun is another draw of the same
   method. It is judged against the entry's own seed-to-seed spread: per inference split,
   z = |rerun score − recorded score| / (√2 σ), σ the standard deviation of that split's score over
@@ -43,7 +45,7 @@ FAMILY_ALPHA = 0.01
 MIN_SPREAD_SEEDS = 3
 SAME, NOISE, DIFFERS = "reproduces bit for bit", "consistent within noise (other capability)", "differs"
 # what must agree for a run to reproduce bit for bit (seeding.host)
-HOST_KIND = ("cpu_capability", "blas", "machine", "torch", "numpy", "mujoco")
+HOST_KIND = ("cpu_capability", "cpu_vendor", "blas", "machine", "torch", "numpy", "mujoco")
 
 
 @dataclass
@@ -69,17 +71,34 @@ class RerunOutcome:
     def ok(self) -> bool:
         return self.verdict != DIFFERS
 
-    @property
-    def recorded_cpu(self) -> str | None:
-        return (self.recorded_host or {}).get("cpu_capability")
-
 
 def same_kind(a: dict[str, Any] | None, b: dict[str, Any] | None) -> bool | None:
-    """Whether two hosts are of one kind (None: the recording host did not say)."""
-    if not a or not b:
+    """Whether two hosts are of one kind (None: the recording host did not say). A record
+    without the CPU's vendor says too little: hosts of one torch capability and other vendors
+    compute differently (MKL's dispatch; docs/specification.md §6), so such a run is judged
+    against the spread, never called a difference on a host "of its own kind"."""
+    if not a or not b or not a.get("cpu_capability") or not a.get("cpu_vendor"):
         return None
     keys = [k for k in HOST_KIND if k in a and k in b]  # older provenance records lack blas, machine
-    return all(a[k] == b[k] for k in keys) if "cpu_capability" in keys else None
+    return all(a[k] == b[k] for k in keys)
+
+
+def kind_difference(recorded: dict[str, Any] | None, rerun: dict[str, Any] | None) -> str:
+    """Why two hosts are not known to be of one kind, in a few words."""
+    if not recorded or not recorded.get("cpu_capability"):
+        return "the run's host is not recorded"
+    differ = [f"{k} {recorded[k]} → {(rerun or {}).get(k)}" for k in HOST_KIND
+              if k in recorded and recorded[k] != (rerun or {}).get(k)]
+    if differ:
+        return "another host: " + ", ".join(differ)
+    return "the run's host did not record its CPU vendor"
+
+
+def host_label(host: dict[str, Any] | None) -> str:
+    """A host's kind in a few words: ``AVX512 AuthenticAMD``, ``AVX2 (vendor not recorded)``."""
+    if not host or not host.get("cpu_capability"):
+        return "a host not recorded"
+    return f"{host['cpu_capability']} {host.get('cpu_vendor') or '(vendor not recorded)'}"
 
 
 def z_threshold(n_comparisons: int, alpha: float = FAMILY_ALPHA / 2) -> float:
@@ -124,7 +143,7 @@ def judge(outcomes: list[RerunOutcome]) -> list[RerunOutcome]:
             worst = max(o.split_z, key=o.split_z.get)
             if o.split_z[worst] <= limit:
                 o.verdict = NOISE
-                o.why = (f"rerun on {(o.rerun_host or {}).get('cpu_capability')}; max z {o.split_z[worst]:.2f} ≤ "
+                o.why = (f"{kind_difference(o.recorded_host, o.rerun_host)}; max z {o.split_z[worst]:.2f} ≤ "
                          f"{limit:.2f} (the entry's seed-to-seed spread)")
             else:
                 o.verdict = DIFFERS
