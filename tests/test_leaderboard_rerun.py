@@ -98,7 +98,7 @@ def test_the_verdicts_of_a_rerun():
     here, other = host(), {**host(), "cpu_capability": "AVX2", "blas": "openblas 0.3.30 Haswell"}
     vendor = "AuthenticAMD" if here["cpu_vendor"] == "GenuineIntel" else "GenuineIntel"
     other_vendor = {**here, "cpu_vendor": vendor}  # one capability, another maker: MKL differs
-    no_vendor = {k: v for k, v in here.items() if k != "cpu_vendor"}  # recorded before the vendor was
+    no_vendor = {k: v for k, v in here.items() if k not in ("cpu_vendor", "cpu_model")}  # recorded before they were
     limit = z_threshold(8 * 2)  # the eight outcomes below, two splits each
     assert 3.5 < limit < 3.7  # 0.005 over 16 comparisons, two-sided
     cases = [(_outcome({"a": 0.1, "b": 0.2}, here, diff=0.0), SAME),

@@ -148,19 +148,21 @@ def test_seed_everything_runs_blas_and_torch_on_one_thread():
     assert out.stdout.split(None, 1) == ["1", "[1]\n"]
 
 
-def test_a_run_s_host_records_the_cpu_vendor(tmp_path, monkeypatch):
-    """MKL dispatches by vendor as well as vector unit, so a host record names the vendor: read
-    from /proc/cpuinfo where there is one (x86 and ARM spell the field differently)."""
+def test_a_run_s_host_records_the_cpu_vendor_and_model(monkeypatch):
+    """MKL dispatches by vendor and processor generation as well as vector unit, so a host
+    record names the CPU: read from /proc/cpuinfo where there is one (x86 and ARM spell the
+    fields differently), the first processor's block."""
     import builtins
     import io
 
     record = seeding.host()
-    assert set(record) >= {"cpu_capability", "cpu_vendor", "blas", "machine", "torch", "numpy", "mujoco"}
+    assert set(record) >= {"cpu_capability", "cpu_vendor", "cpu_model", "blas", "machine", "torch", "numpy", "mujoco"}
     if Path("/proc/cpuinfo").exists():
         assert record["cpu_vendor"] and record["cpu_vendor"] in Path("/proc/cpuinfo").read_text(errors="replace")
     real_open = builtins.open
-    for text, vendor in (("processor\t: 0\nvendor_id\t: AuthenticAMD\n", "AuthenticAMD"),
-                         ("processor\t: 0\nCPU implementer\t: 0x41\n", "0x41")):
+    for text, identity in (("processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel name\t: AMD EPYC\n\n"
+                            "processor\t: 1\nvendor_id\t: Other\n", ("AuthenticAMD", "AMD EPYC")),
+                           ("processor\t: 0\nCPU implementer\t: 0x41\nCPU part\t: 0xd0c\n", ("0x41", "0xd0c"))):
         monkeypatch.setattr(builtins, "open", lambda path, *a, _t=text, **k: io.StringIO(_t)
                             if path == "/proc/cpuinfo" else real_open(path, *a, **k))
-        assert seeding.cpu_vendor() == vendor
+        assert seeding.cpu_identity() == identity and seeding.cpu_vendor() == identity[0]

@@ -112,7 +112,7 @@ def seed_everything(seed: int) -> np.random.Generator:
 
 def host() -> dict[str, str | None]:
     """What, besides the code, decides a run's last bits, recorded in every run: torch's CPU
-    capability, the CPU's vendor, the BLAS kernel family numpy/scipy's OpenBLAS picked for this
+    capability, the CPU's vendor and model, the BLAS kernel family numpy/scipy's OpenBLAS picked for this
     CPU, the machine, and the versions of the numeric libraries (docs/specification.md §6)."""
     import platform
 
@@ -124,7 +124,9 @@ def host() -> dict[str, str | None]:
 
     blas = sorted({f"{i['internal_api']} {i.get('version') or '?'} {i.get('architecture') or '?'}"
                    for i in threadpool_info() if i.get("user_api") == "blas"})
-    return {"cpu_capability": cpu_capability(), "cpu_vendor": cpu_vendor(), "blas": "; ".join(blas) or None,
+    vendor, model = cpu_identity()
+    return {"cpu_capability": cpu_capability(), "cpu_vendor": vendor, "cpu_model": model,
+            "blas": "; ".join(blas) or None,
             "machine": platform.machine(), "torch": torch.__version__, "numpy": numpy.__version__,
             "mujoco": mujoco.__version__}
 
@@ -137,20 +139,30 @@ def cpu_capability() -> str:
     return torch.backends.cpu.get_cpu_capability()
 
 
-def cpu_vendor() -> str | None:
-    """The CPU's maker as the CPU names itself (``GenuineIntel``, ``AuthenticAMD``; None where
-    the system does not say). Torch's BLAS on x86 is MKL, which picks its kernels by vendor as
-    well as by vector unit (it runs its AVX2 paths on an AMD CPU with AVX-512), so two hosts of
-    one torch capability agree bit for bit only if their vendors agree too (measured:
-    docs/specification.md §6)."""
+def cpu_identity() -> tuple[str | None, str | None]:
+    """The CPU's maker and model as the CPU names them (``AuthenticAMD``, ``AMD EPYC``; None
+    where the system does not say). Torch's BLAS on x86 is MKL, which picks its kernels by
+    vendor and processor generation as well as by vector unit, so two hosts of one torch
+    capability may compute differently (measured: docs/specification.md §6)."""
+    fields: dict[str, str] = {}
     try:
         with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as info:
             for line in info:
                 key, _, value = line.partition(":")
-                if key.strip() in ("vendor_id", "CPU implementer"):
-                    return value.strip() or None
+                key = key.strip()
+                if key in ("vendor_id", "CPU implementer", "model name", "CPU part") and key not in fields:
+                    fields[key] = value.strip()
+                if not line.strip() and fields:
+                    break  # the first processor's block is enough
     except OSError:
         pass
     import platform
 
-    return platform.processor() or None
+    vendor = fields.get("vendor_id") or fields.get("CPU implementer") or platform.processor() or None
+    model = fields.get("model name") or fields.get("CPU part") or None
+    return vendor, model
+
+
+def cpu_vendor() -> str | None:
+    """The CPU's maker (``cpu_identity``)."""
+    return cpu_identity()[0]

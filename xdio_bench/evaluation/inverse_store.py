@@ -72,12 +72,12 @@ def _environment() -> dict[str, str]:
     import mujoco
     import torch
 
-    from xdio_bench.seeding import cpu_capability, cpu_vendor
+    from xdio_bench.seeding import cpu_capability, cpu_identity
 
     return {"torch": torch.__version__, "numpy": np.__version__, "mujoco": mujoco.__version__,
             "gymnasium": gymnasium.__version__, "python": platform.python_version(),
             "machine": platform.machine(), "byteorder": sys.byteorder,
-            "cpu_capability": cpu_capability(), "cpu_vendor": cpu_vendor()}
+            "cpu_capability": cpu_capability(), "cpu": list(cpu_identity())}
 
 
 def inverse_key(agent: str, explore_task: str, seed: int, config: Any) -> dict[str, Any]:

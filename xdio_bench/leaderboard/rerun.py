@@ -6,12 +6,12 @@ compares every per-episode return. Each rerun gets one of three verdicts:
 
 * **reproduces bit for bit**: every return within :data:`RETURN_TOLERANCE` (relative to the return
   scale: last-bit differences of a reduction order, far below any change of a policy). On one
-  host kind (same CPU capability and vendor, BLAS kernels, torch, numpy, MuJoCo) a run is deterministic: every
+  host kind (same CPU capability, vendor and model, BLAS kernels, torch, numpy, MuJoCo) a run is deterministic: every
   network and stream is seeded and torch runs single-threaded.
 * **consistent within noise (other capability)**: not bit for bit, but the run was recorded on a
   host of another kind (or one that did not record its kind: runs made before the CPU's vendor
-  was recorded count as such, since MKL computes differently on two vendors' CPUs of one
-  capability), whose float kernels differ in the
+  was recorded count as such, since MKL computes differently on two CPUs of one capability),
+  whose float kernels differ in the
   last bits; BCO amplifies those into another policy, so the rerun is another draw of the same
   method. It is judged against the entry's own seed-to-seed spread: per inference split,
   z = |rerun score − recorded score| / (√2 σ), σ the standard deviation of that split's score over
@@ -45,7 +45,7 @@ FAMILY_ALPHA = 0.01
 MIN_SPREAD_SEEDS = 3
 SAME, NOISE, DIFFERS = "reproduces bit for bit", "consistent within noise (other capability)", "differs"
 # what must agree for a run to reproduce bit for bit (seeding.host)
-HOST_KIND = ("cpu_capability", "cpu_vendor", "blas", "machine", "torch", "numpy", "mujoco")
+HOST_KIND = ("cpu_capability", "cpu_vendor", "cpu_model", "blas", "machine", "torch", "numpy", "mujoco")
 
 
 @dataclass
@@ -95,10 +95,11 @@ def kind_difference(recorded: dict[str, Any] | None, rerun: dict[str, Any] | Non
 
 
 def host_label(host: dict[str, Any] | None) -> str:
-    """A host's kind in a few words: ``AVX512 AuthenticAMD``, ``AVX2 (vendor not recorded)``."""
+    """A host's kind in a few words: ``AVX512 AuthenticAMD (AMD EPYC)``, ``AVX2 (vendor not recorded)``."""
     if not host or not host.get("cpu_capability"):
         return "a host not recorded"
-    return f"{host['cpu_capability']} {host.get('cpu_vendor') or '(vendor not recorded)'}"
+    model = f" ({host['cpu_model']})" if host.get("cpu_model") else ""
+    return f"{host['cpu_capability']} {host.get('cpu_vendor') or '(vendor not recorded)'}{model}"
 
 
 def z_threshold(n_comparisons: int, alpha: float = FAMILY_ALPHA / 2) -> float:

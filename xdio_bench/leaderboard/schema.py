@@ -74,9 +74,10 @@ class Split(_Model):
 
 class Host(_Model):
     """What decides a run's last bits besides the code: the CPU capability torch dispatches its
-    kernels by, the CPU's vendor, the BLAS kernel family, and the numeric libraries' versions (xdio_bench.seeding.host)."""
+    kernels by, the CPU's vendor and model, the BLAS kernel family, and the numeric libraries' versions (xdio_bench.seeding.host)."""
     cpu_capability: StrictStr = Field(max_length=40)
-    cpu_vendor: Optional[StrictStr] = Field(default=None, max_length=40)  # recorded since 2026-12-22
+    cpu_vendor: Optional[StrictStr] = Field(default=None, max_length=40)  # these two recorded since 2026-12-22
+    cpu_model: Optional[StrictStr] = Field(default=None, max_length=120)
     blas: Optional[StrictStr] = Field(default=None, max_length=80)
     machine: StrictStr = Field(max_length=40)
     torch: StrictStr = Field(max_length=40)
