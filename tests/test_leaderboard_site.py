@@ -304,3 +304,17 @@ def test_one_mark_per_reason_with_its_legend_on_the_web(edited):
     legend = html.split('<ul id="legend">')[1].split("</ul>")[0]
     assert [li[0] for li in legend.split("<li>")[1:]] == ["†", "‡", "¶"]
     assert html.count("‡") == 1 + 2 and html.count("¶") == 1 + 2  # the legend, then cca's cells
+
+
+def test_the_web_board_s_dagger_notes_follow_the_table_s_columns(site):
+    """The notes under the table name its † columns in the table's order, not alphabetically."""
+    from xdio_bench.leaderboard import task_ids
+
+    board, index = site
+    html = index.read_text()
+    for protocol in ("anonymous", "named"):
+        noted = [line.split("&dagger; ", 1)[1].split(":", 1)[0] for line in html.splitlines()
+                 if line.startswith('<p class="note">&dagger;') and f"in the {protocol} track" in line]
+        assert len(noted) >= 2, protocol
+        columns = [t.split("/", 1)[1] for t in task_ids()]
+        assert noted == sorted(noted, key=columns.index), (protocol, noted)
