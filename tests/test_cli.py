@@ -46,7 +46,7 @@ def test_data_build_check_reproduces_a_domain():
 def test_data_build_check_names_a_differing_file_and_the_hosts(tmp_data_root):
     """A manifest whose recorded sha256 the regeneration does not give back: one line naming the
     file, the recorded build host's CPU capability and this one's, exit 2, nothing rewritten."""
-    from xdio_bench.seeding import cpu_capability
+    from xdio_bench.seeding import host, host_label
 
     manifest_path = tmp_data_root / "manifest.json"
     manifest = json.loads(manifest_path.read_text())
@@ -58,7 +58,8 @@ def test_data_build_check_names_a_differing_file_and_the_hosts(tmp_data_root):
                            env={"COLUMNS": "400"})
     assert result.exit_code == 2 and "Traceback" not in result.output
     assert "differs from the manifest: Reacher3/wall-N.npz" in result.output
-    assert "of the build: AVX512" in result.output and f"of this machine: {cpu_capability()}" in result.output
+    assert "of the build: AVX512 (vendor not recorded)" in result.output
+    assert f"of this machine: {host_label(host())}" in result.output
     assert {p: p.read_bytes() for p in tmp_data_root.rglob("*") if p.is_file()} == before
     # a malformed capability (not a string) is shown as it is, still in one line
     manifest["files"][file_key("Reacher3", "wall-N")]["cpu_capability"] = ["AVX", 2]

@@ -17,7 +17,7 @@ from xdio_bench.data.store import (
     load_trajectories,
     verify_all,
 )
-from xdio_bench.seeding import cpu_capability, dataset_seed
+from xdio_bench.seeding import cpu_capability, cpu_identity, dataset_seed
 from xdio_bench.tasks import TASKS, get_domain
 
 
@@ -101,7 +101,8 @@ def test_regenerating_from_the_recorded_seed_reproduces_the_bytes(tmp_data_root)
     rebuilt = load_manifest()["files"][key]
     # the shipped arm files were built before the manifest recorded the build host's capability
     assert rebuilt.pop("cpu_capability") == cpu_capability()
-    assert rebuilt == {k: v for k, v in recorded.items() if k != "cpu_capability"}
+    assert (rebuilt.pop("cpu_vendor"), rebuilt.pop("cpu_model")) == cpu_identity()
+    assert rebuilt == {k: v for k, v in recorded.items() if k not in ("cpu_capability", "cpu_vendor", "cpu_model")}
 
 
 def test_a_larger_file_keeps_the_smaller_ones_demos_first():

@@ -74,7 +74,7 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     result = runner.invoke(app, ["verify", "moment-matching-named", "--board", str(board), "--rerun", "1",
                                  "--task", "V-R2W"], env={"COLUMNS": "300"})
     assert result.exit_code == 1, result.output
-    from xdio_bench.leaderboard.rerun import host_label
+    from xdio_bench.seeding import host_label
 
     assert f"drawn with --sample-seed 0 on a {host_label(here.host)} host: V-R2W-v0 seed" in result.output
     assert re.search(r"differs max \|Δ return\| 0\.5 \(score recorded", result.output), result.output

@@ -147,12 +147,12 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
         if check:
             mismatched = builder.check_files(pairs, progress=advance)
             if mismatched:
-                from xdio_bench.seeding import cpu_capability
+                from xdio_bench.seeding import host, host_label
 
                 built = sorted(set(mismatched.values()))
-                raise UserError(f"regenerated data differs from the manifest: {', '.join(mismatched)} (CPU "
-                                f"capability of the build: {', '.join(built)}; of this machine: {cpu_capability()}; "
-                                "a PPO expert's episodes agree only between hosts of one, docs/specification.md §6)")
+                raise UserError(f"regenerated data differs from the manifest: {', '.join(mismatched)} (host "
+                                f"of the build: {', '.join(built)}; of this machine: {host_label(host())}; "
+                                "a PPO expert's episodes agree only between hosts of one kind, docs/specification.md §6)")
             console.print(f"{len(pairs)} files of {domain} reproduce their manifest sha256 exactly")
             return
         builder.build_domain(domain, progress=advance, tasks=task)
@@ -565,8 +565,8 @@ def verify_entry(entry: str = typer.Argument(..., help="entry name on the board,
     import time
 
     from xdio_bench.leaderboard import collect, load_entry, shared_with, validate
-    from xdio_bench.leaderboard.rerun import DIFFERS, SAME, host_label, rerun as rerun_runs, sample_runs
-    from xdio_bench.seeding import host
+    from xdio_bench.leaderboard.rerun import DIFFERS, SAME, rerun as rerun_runs, sample_runs
+    from xdio_bench.seeding import host, host_label
 
     path = Path(entry)
     board = board_folder(board)

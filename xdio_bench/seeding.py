@@ -166,3 +166,11 @@ def cpu_identity() -> tuple[str | None, str | None]:
 def cpu_vendor() -> str | None:
     """The CPU's maker (``cpu_identity``)."""
     return cpu_identity()[0]
+
+
+def host_label(host: dict | None) -> str:
+    """A host's kind in a few words: ``AVX512 AuthenticAMD (AMD EPYC)``, ``AVX2 (vendor not recorded)``."""
+    if not host or not host.get("cpu_capability"):
+        return "a host not recorded"
+    model = f" ({host['cpu_model']})" if host.get("cpu_model") else ""
+    return f"{host['cpu_capability']} {host.get('cpu_vendor') or '(vendor not recorded)'}{model}"

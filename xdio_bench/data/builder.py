@@ -18,7 +18,7 @@ from xdio_bench._io import atomic_write_bytes, atomic_write_json, npz_bytes, rea
 from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key, load_manifest, required_files
 from xdio_bench.experts import get_expert
 from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, run_episode
-from xdio_bench.seeding import REFERENCE_SEED, cpu_capability, dataset_seed, reference_seeds
+from xdio_bench.seeding import REFERENCE_SEED, cpu_capability, cpu_identity, dataset_seed, host_label, reference_seeds
 from xdio_bench.tasks import DETOURS, TASKS, get_domain
 
 N_TRAJECTORIES = 200
@@ -78,9 +78,11 @@ def generate(domain: str, task: str, seed: int, n_trajectories: int = N_TRAJECTO
         "seed": int(seed),
         "expert_id": expert.expert_id,
         "package_version": xdio_bench.__version__,
-        # a PPO expert's episodes differ between vector units (docs/specification.md §6): what
-        # `data build --check` names when a file does not come back
+        # a PPO expert's episodes differ between hosts (vector unit, CPU; docs/specification.md
+        # §6): what `data build --check` names when a file does not come back
         "cpu_capability": cpu_capability(),
+        "cpu_vendor": cpu_identity()[0],
+        "cpu_model": cpu_identity()[1],
         "n_trajectories": len(kept),
         "attempts": attempts,
         "length_mean": float(lengths.mean()),
@@ -135,16 +137,16 @@ def build_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
 def check_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
                 progress: Progress | None = None) -> dict[str, str]:
     """Regenerate the given (domain, task) files in memory from their recorded seeds; return the
-    keys whose sha256 differs from the manifest's, each with the CPU capability its entry records
-    for the build ("not recorded" for files built before entries held it; empty: they reproduce
-    byte for byte)."""
+    keys whose sha256 differs from the manifest's, each with the build host its entry records
+    (``seeding.host_label``: "a host not recorded" for files built before entries held it; empty:
+    they reproduce byte for byte)."""
     manifest = load_manifest(root)
     mismatched = {}
     for domain, task in pairs:
         recorded = manifest["files"][file_key(domain, task)]
         _, entry = generate(domain, task, recorded["seed"], recorded["n_trajectories"], progress=progress)
         if entry["sha256"] != recorded["sha256"]:
-            mismatched[file_key(domain, task)] = str(recorded.get("cpu_capability", "not recorded"))  # shown as is
+            mismatched[file_key(domain, task)] = host_label(recorded)  # a malformed field shown as is
     return mismatched
 
 

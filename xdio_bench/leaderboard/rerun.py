@@ -39,6 +39,7 @@ from typing import Any, Callable
 import numpy as np
 
 from xdio_bench.leaderboard.validate import Entry
+from xdio_bench.seeding import host_label
 
 RETURN_TOLERANCE = 1e-6
 FAMILY_ALPHA = 0.01
@@ -92,14 +93,6 @@ def kind_difference(recorded: dict[str, Any] | None, rerun: dict[str, Any] | Non
     if differ:
         return "another host: " + ", ".join(differ)
     return "the run's host did not record its CPU vendor"
-
-
-def host_label(host: dict[str, Any] | None) -> str:
-    """A host's kind in a few words: ``AVX512 AuthenticAMD (AMD EPYC)``, ``AVX2 (vendor not recorded)``."""
-    if not host or not host.get("cpu_capability"):
-        return "a host not recorded"
-    model = f" ({host['cpu_model']})" if host.get("cpu_model") else ""
-    return f"{host['cpu_capability']} {host.get('cpu_vendor') or '(vendor not recorded)'}{model}"
 
 
 def z_threshold(n_comparisons: int, alpha: float = FAMILY_ALPHA / 2) -> float:
