@@ -162,7 +162,8 @@ def test_a_run_s_host_records_the_cpu_vendor_and_model(monkeypatch):
     real_open = builtins.open
     for text, identity in (("processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel name\t: AMD EPYC\n\n"
                             "processor\t: 1\nvendor_id\t: Other\n", ("AuthenticAMD", "AMD EPYC")),
-                           ("processor\t: 0\nCPU implementer\t: 0x41\nCPU part\t: 0xd0c\n", ("0x41", "0xd0c"))):
+                           ("processor\t: 0\nCPU implementer\t: 0x41\nCPU part\t: 0xd0c\n", ("0x41", "0xd0c")),
+                           ("vendor_id\t: " + "V" * 50 + "\nmodel name\t: " + "M" * 200 + "\n", ("V" * 40, "M" * 120))):
         monkeypatch.setattr(builtins, "open", lambda path, *a, _t=text, **k: io.StringIO(_t)
                             if path == "/proc/cpuinfo" else real_open(path, *a, **k))
-        assert seeding.cpu_identity() == identity and seeding.cpu_vendor() == identity[0]
+        assert seeding.cpu_identity() == identity

@@ -160,12 +160,8 @@ def cpu_identity() -> tuple[str | None, str | None]:
 
     vendor = fields.get("vendor_id") or fields.get("CPU implementer") or platform.processor() or None
     model = fields.get("model name") or fields.get("CPU part") or None
-    return vendor, model
-
-
-def cpu_vendor() -> str | None:
-    """The CPU's maker (``cpu_identity``)."""
-    return cpu_identity()[0]
+    # the lengths a results file's schema admits (leaderboard/schema.py, Host)
+    return (vendor[:40] if vendor else None), (model[:120] if model else None)
 
 
 def host_label(host: dict | None) -> str:

@@ -81,8 +81,7 @@ def generate(domain: str, task: str, seed: int, n_trajectories: int = N_TRAJECTO
         # a PPO expert's episodes differ between hosts (vector unit, CPU; docs/specification.md
         # §6): what `data build --check` names when a file does not come back
         "cpu_capability": cpu_capability(),
-        "cpu_vendor": cpu_identity()[0],
-        "cpu_model": cpu_identity()[1],
+        **dict(zip(("cpu_vendor", "cpu_model"), cpu_identity())),
         "n_trajectories": len(kept),
         "attempts": attempts,
         "length_mean": float(lengths.mean()),
