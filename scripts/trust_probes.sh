@@ -7,41 +7,14 @@
 set -u
 P=$(mktemp -d); W=$P/work; mkdir -p $W
 export PYTHONPATH=$P COLUMNS=200
-cat > $P/strict_input_methods.py <<'PY'
-import numpy as np
-
-class Exits:
-    name = "exits"
-    def fit(self, problem, *, seed):
-        raise SystemExit(3)
-
-class Complex:
-    name = "complex"
-    def fit(self, problem, *, seed):
-        d = problem.agent_structure.body_dim
-        return lambda s: s[:, :d] + 0.5j
-
-class NumberName:
-    name = 42
-    def fit(self, problem, *, seed):
-        return lambda s: s
-
-class EmptyName:
-    name = ""
-    def fit(self, problem, *, seed):
-        return lambda s: s
-
-class SameA:
-    name = "same"
-    def fit(self, problem, *, seed):
-        return lambda s: s
-
-class SameB:
-    name = "same"
-    def fit(self, problem, *, seed):
-        return lambda s: 2 * s
+# the strict-input tests' own methods and small BCO budgets (tests/test_inputs.py)
+python - "$P" <<'PY'
+import sys, textwrap
+sys.path.insert(0, "tests")
+from test_inputs import METHODS, TINY_YAML
+open(f"{sys.argv[1]}/strict_input_methods.py", "w").write(textwrap.dedent(METHODS))
+open(f"{sys.argv[1]}/tiny.yaml", "w").write(TINY_YAML)
 PY
-printf 'exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\neval_episodes: 2\n' > $P/tiny.yaml
 printf 'policy_steps: "lots"\n' > $P/lots.yaml; printf 'policy_steps: 1.5\n' > $P/frac.yaml
 printf 'policy_steps: -5\n' > $P/neg.yaml; printf 'policy_steps: [1, 2\n  bad: : yaml\n' > $P/bad.yaml
 probe() { echo; echo "\$ $*"; "$@" > $P/out.txt 2>&1; rc=$?; tail -n 4 $P/out.txt | cut -c1-400; echo "[exit $rc]"; }
