@@ -97,3 +97,24 @@ def test_the_named_protocol_still_hands_the_task_table():
     problem, _ = build_problem("V-R2R", seed=0, num_demos=1)
     state_map = fit_map(ReachesForHiddenData(lambda p: get_task(p.task)), problem, 0, "named")
     assert state_map(np.zeros((3, 4))).shape == (3, 4)
+
+
+def test_xdio_bench_problem_prints_what_each_protocol_hands_a_method():
+    from typer.testing import CliRunner
+
+    from xdio_bench.cli import app
+
+    runner = CliRunner()
+    args = ["problem", "VC-R2R", "--seed", "0", "--num-demos", "2"]
+    anonymous = runner.invoke(app, args, env={"COLUMNS": "300"})
+    named = runner.invoke(app, [*args, "--protocol", "named"], env={"COLUMNS": "300"})
+    assert anonymous.exit_code == 0 and named.exit_code == 0
+    assert "task              None" in anonymous.output and "xDIO/VC-R2R-v0" not in anonymous.output
+    assert "body-0 … body-7 | goal goal-0 goal-1" in anonymous.output
+    assert "u_elbow" not in anonymous.output and "theta1" not in anonymous.output
+    order = anonymise(build_problem("VC-R2R", seed=0, num_demos=2)[0], 0)[1].expert_order.tolist()
+    assert f"expert order {order}" in anonymous.output
+    assert "task              xDIO/VC-R2R-v0" in named.output and "u_elbow v_elbow" in named.output
+    assert "kept from the method" not in named.output
+    bad = runner.invoke(app, ["problem", "VC-R2R", "--protocol", "peeking"], env={"COLUMNS": "300"})
+    assert bad.exit_code == 2 and "--protocol must be one of" in bad.output

@@ -328,6 +328,25 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
     return len(failed)
 
 
+@app.command("problem")
+@user_errors
+def show_problem(
+    task: str = typer.Argument(..., help="task, e.g. VC-R2R"),
+    seed: int = typer.Option(0, help="run seed (it draws the proxy tasks, the demos and the anonymous order)"),
+    protocol: str = typer.Option("anonymous", help=PROTOCOL_HELP),
+    num_demos: Optional[int] = typer.Option(None, help="inference demos K (default all)"),
+    num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M (default all)"),
+) -> None:
+    """Print what a method is handed for one (task, seed) in a protocol (docs/specification.md §5)."""
+    from xdio_bench.evaluation.anonymity import check_protocol, describe, handed_problem
+    from xdio_bench.evaluation.problem import build_problem
+
+    named, _hidden = build_problem(task, seed=seed, num_proxy=num_proxy, num_demos=num_demos)
+    problem, relabelling = handed_problem(named, check_protocol(protocol), seed, privileged=False)
+    for line in describe(problem, relabelling):
+        console.print(line, highlight=False, soft_wrap=True, markup=False)
+
+
 @app.command("render")
 @user_errors
 def render_run(

@@ -109,3 +109,42 @@ def handed_problem(problem: AlignmentProblem, protocol: str, seed: int,
     if check_protocol(protocol) == "named" or privileged:
         return problem, None
     return anonymise(problem, seed)
+
+
+def describe(problem: AlignmentProblem, relabelling: Relabelling | None = None) -> list[str]:
+    """What a method is handed, as lines of text (``xdio-bench problem``): every field of the
+    problem, the data's shapes and one state, and, for an anonymous problem, the orders the
+    benchmark keeps from the method."""
+
+    def layout(structure: StateStructure) -> str:
+        body, goal = structure.names[structure.body], structure.names[structure.goal]
+        if body == _neutral(structure).names[structure.body] and len(body) > 2:
+            body = (body[0], "…", body[-1])
+        invariant = f"; invariant {[structure.names[i] for i in structure.invariant]}" if structure.invariant else ""
+        return f"{structure.dim} columns: body {' '.join(body)} | goal {' '.join(goal)}{invariant}"
+
+    def splits(data: dict[str, list[np.ndarray]]) -> str:
+        def one(name: str, ts: list[np.ndarray]) -> str:
+            lengths = sorted({len(t) for t in ts})
+            steps = str(lengths[0]) if len(lengths) == 1 else f"{lengths[0]}-{lengths[-1]}"
+            return f"{name} {len(ts)}×({steps}, {ts[0].shape[1]}) {ts[0].dtype}"
+        return ", ".join(one(name, ts) for name, ts in data.items())
+
+    first = next(iter(problem.expert_proxy.values()))[0][0]
+    lines = [
+        f"protocol          {problem.protocol} (protocol version {PROTOCOL_VERSION})",
+        f"task              {problem.task}",
+        f"family            {problem.family}",
+        f"num_proxy         {problem.num_proxy}",
+        f"num_demos         {problem.num_demos}",
+        f"expert_structure  {layout(problem.expert_structure)}",
+        f"agent_structure   {layout(problem.agent_structure)}",
+        f"expert_proxy      {splits(problem.expert_proxy)}",
+        f"agent_proxy       {splits(problem.agent_proxy)}",
+        f"expert_inference  {splits(problem.expert_inference)}",
+        f"first expert state of {problem.proxy_splits[0]}: {np.array2string(first, precision=3, max_line_width=10_000)}",
+    ]
+    if relabelling is not None:
+        lines.append("kept from the method: anonymous body column j is documented column order[j]; "
+                     f"expert order {relabelling.expert_order.tolist()}, agent order {relabelling.agent_order.tolist()}")
+    return lines
