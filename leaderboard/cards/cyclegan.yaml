@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cyclegan.py
-commit: 4ccae9e603af95902b179370416ef04890afe07d
+commit: 0077897c17f320b6d8804993a91275fe518ad0a3
 licence: MIT
 data:
 - proxy-tasks

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/invariant_features.py
-commit: 44884a6e740b75db47123526fd8d1bd2c19829da
+commit: 0077897c17f320b6d8804993a91275fe518ad0a3
 licence: MIT
 data:
 - proxy-tasks

@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 234cf8d47f3e454876fa7f18e66130b005a0f9d6
+commit: 0077897c17f320b6d8804993a91275fe518ad0a3
 licence: MIT
 data:
 - proxy-tasks
