@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/invariant_features.py
-commit: 0077897c17f320b6d8804993a91275fe518ad0a3
+commit: 75e90b3ed7714db35eebff50eda80d22ea825b2e
 licence: MIT
 data:
 - proxy-tasks

@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 0077897c17f320b6d8804993a91275fe518ad0a3
+commit: 75e90b3ed7714db35eebff50eda80d22ea825b2e
 licence: MIT
 data:
 - proxy-tasks
