@@ -8,7 +8,7 @@ compares every per-episode return. Each rerun gets one of three verdicts:
   scale: last-bit differences of a reduction order, far below any change of a policy). On one
   host kind (same CPU capability, vendor and model, BLAS kernels, torch, numpy, MuJoCo) a run is deterministic: every
   network and stream is seeded and torch runs single-threaded.
-* **consistent within noise (other capability)**: not bit for bit, but the run was recorded on a
+* **consistent within noise (another host kind)**: not bit for bit, but the run was recorded on a
   host of another kind (or one that did not record its kind: runs made before the CPU's vendor
   was recorded count as such, since MKL computes differently on two CPUs of one capability),
   whose float kernels differ in the
@@ -44,7 +44,7 @@ from xdio_bench.seeding import host_label
 RETURN_TOLERANCE = 1e-6
 FAMILY_ALPHA = 0.01
 MIN_SPREAD_SEEDS = 3
-SAME, NOISE, DIFFERS = "reproduces bit for bit", "consistent within noise (other capability)", "differs"
+SAME, NOISE, DIFFERS = "reproduces bit for bit", "consistent within noise (another host kind)", "differs"
 # what must agree for a run to reproduce bit for bit (seeding.host)
 HOST_KIND = ("cpu_capability", "cpu_vendor", "cpu_model", "blas", "machine", "torch", "numpy", "mujoco")
 
