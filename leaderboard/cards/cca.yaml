@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cca.py
-commit: 75e90b3ed7714db35eebff50eda80d22ea825b2e
+commit: 05dfaa16cd01ca8a7481317b750fd23354b68fdd
 licence: MIT
 data:
 - proxy-tasks

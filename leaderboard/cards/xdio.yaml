@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 75e90b3ed7714db35eebff50eda80d22ea825b2e
+commit: 05dfaa16cd01ca8a7481317b750fd23354b68fdd
 licence: MIT
 data:
 - proxy-tasks
