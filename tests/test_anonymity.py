@@ -116,5 +116,10 @@ def test_xdio_bench_problem_prints_what_each_protocol_hands_a_method():
     assert f"expert order {order}" in anonymous.output
     assert "task              xDIO/VC-R2R-v0" in named.output and "u_elbow v_elbow" in named.output
     assert "kept from the method" not in named.output
-    bad = runner.invoke(app, ["problem", "VC-R2R", "--protocol", "peeking"], env={"COLUMNS": "300"})
-    assert bad.exit_code == 2 and "--protocol must be one of" in bad.output
+    for bad_args, culprit in ((["VC-R2R", "--protocol", "peeking"], "--protocol must be one of"),
+                              (["VC-R2R", "--seed", "-1"], "--seed"),
+                              (["VC-R2R", "--num-demos", "0"], "--num-demos must be in 1..200"),
+                              (["VC-R9R"], "VC-R9R")):
+        bad = runner.invoke(app, ["problem", *bad_args], env={"COLUMNS": "300"})
+        assert bad.exit_code == 2 and culprit in bad.output and "Traceback" not in bad.output, bad.output
+        assert len(bad.output.strip().splitlines()) == 1, bad.output

@@ -341,8 +341,10 @@ def show_problem(
     from xdio_bench.evaluation.anonymity import check_protocol, describe, handed_problem
     from xdio_bench.evaluation.problem import build_problem
 
+    check_option("--seed", seed, 0)
+    check_protocol(protocol)  # before the data are read, like every command's options
     named, _hidden = build_problem(task, seed=seed, num_proxy=num_proxy, num_demos=num_demos)
-    problem, relabelling = handed_problem(named, check_protocol(protocol), seed, privileged=False)
+    problem, relabelling = handed_problem(named, protocol, seed, privileged=False)
     for line in describe(problem, relabelling):
         console.print(line, highlight=False, soft_wrap=True, markup=False)
 

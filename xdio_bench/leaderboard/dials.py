@@ -26,7 +26,8 @@ dials suite runs there (``unreferenced_levels``).
 from __future__ import annotations
 
 import functools
-from typing import Any
+from types import MappingProxyType
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -40,16 +41,17 @@ N_RESAMPLES = 2000
 
 
 @functools.lru_cache(maxsize=None)
-def declared_free(protocol: str) -> dict[str, frozenset[str]]:
+def declared_free(protocol: str) -> Mapping[str, frozenset[str]]:
     """Per level (task id): the learning-free maps the dials suite runs there in ``protocol``
-    (the shipped suite, expanded once per process: every dial table of a board reads it)."""
+    (the shipped suite, expanded once per process: every dial table of a board reads it; read-only,
+    so no caller can change what the next one reads)."""
     from xdio_bench.experiments.suites import expand, load_suite
 
     out: dict[str, set[str]] = {}
     for unit in expand(load_suite("dials")):
         if unit.method in LEARNING_FREE[protocol] and settings_protocol(unit.settings) == protocol:
             out.setdefault(get_task(unit.task).env_id, set()).add(unit.method)
-    return {level: frozenset(methods) for level, methods in out.items()}
+    return MappingProxyType({level: frozenset(methods) for level, methods in out.items()})
 
 
 def _level_scores(per_seed: dict[int, list[float]]) -> np.ndarray:
