@@ -179,3 +179,18 @@ def test_dials_command_prints_the_shipped_board_and_its_json():
     assert result.exit_code == 0 and "morphology (named track)" in result.output
     result = runner.invoke(app, ["dials", "--protocol", "anonymus"], env={"COLUMNS": "200"})
     assert result.exit_code == 2 and "anonymus" in result.output
+
+
+def test_the_results_doc_prints_each_curve_its_summaries_and_what_is_missing():
+    from xdio_bench.leaderboard.dials import dial_markdown, dial_table
+
+    board, levels = _morphology_board(levels_of_b=3)
+    text = dial_markdown(dial_table(board, "morphology"), "figures/dial-morphology.svg")
+    rows = {line.split(" | ")[0].lstrip("| "): line for line in text.splitlines() if line.startswith("| ")}
+    assert "![morphology](figures/dial-morphology.svg)" in text
+    assert rows["ceiling (ground-truth)"].count("1.00") == len(levels)
+    # a's retained-headroom row ends with its area and breaking point; b has none (no runs on N5, N6)
+    a_rows = [line for line in text.splitlines() if line.startswith("| a |")]
+    assert a_rows[1].endswith("| N6 [N6, N6] |") and "| 0.74 [" in a_rows[1]
+    assert [line for line in text.splitlines() if line.startswith("| b |")][1].endswith("| — | — |")
+    assert "No summaries yet for b (no runs on M-R2R-N5, M-R2R-N6)." in text

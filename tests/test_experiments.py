@@ -276,12 +276,11 @@ def test_a_killed_driver_loses_no_finished_run_and_its_restart_duplicates_none(t
 
 
 def test_report_rebuilds_docs_results_md_byte_for_byte_from_the_shipped_entries():
-    """docs/results.md is what the entries give (intro + generated tables + analysis); the
-    entries are read through load_results here (the leaderboard test validates them fully)."""
-    from xdio_bench.experiments.report import load_board, results_doc
+    """docs/results.md is what the entries give (intro + generated tables + the dials +
+    analysis), every entry validated as the board validates it."""
+    from xdio_bench.experiments.report import checked_board, results_doc
 
-    entries = load_board(BOARD, validate=False)
-    assert results_doc(entries, ROOT / "docs") == (ROOT / "docs" / "results.md").read_text()
+    assert results_doc(checked_board(BOARD), ROOT / "docs") == (ROOT / "docs" / "results.md").read_text()
 
 
 def test_report_puts_the_v1_tasks_in_their_own_tables_with_the_papers_v0_number_beside():

@@ -534,7 +534,7 @@ def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
     from rich.table import Table
 
     from xdio_bench.leaderboard import HEADROOM_MARGIN, collect
-    from xdio_bench.leaderboard.dials import dial_tables
+    from xdio_bench.leaderboard.dials import dial_tables, summary_texts
     from xdio_bench.tasks import get_task
 
     if protocol not in ("anonymous", "named"):
@@ -558,10 +558,7 @@ def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
         head.add_row("best learning-free", *[num(refs[x]["best_no_learning_score"]) + ("" if refs[x]["tests_correspondence"] else " †")
                                             if refs[x] else "—" for x in levels], "", "")
         for name, c in t["curves"].items():
-            area = "—" if c["area"] is None else f"{c['area']:.2f} [{c['area_ci'][0]:.2f}, {c['area_ci'][1]:.2f}]"
-            breaks = ("—" if c["area"] is None else (c["breaking_point"] or "none") + " ["
-                      + ", ".join(b or "none" for b in c["breaking_point_ci"]) + "]")
-            head.add_row(name, *[num(c["retained"].get(x)) for x in levels], area, breaks)
+            head.add_row(name, *[num(c["retained"].get(x)) for x in levels], *summary_texts(c))
         console.print(head)
         if t["unreferenced_levels"]:
             console.print("  no summaries yet: the ceiling or a learning-free map of the dials suite has no run on "

@@ -223,7 +223,7 @@ def report(ctx: typer.Context,
     """Rebuild docs/results.md (byte for byte from the entries), the K and M figures and
     leaderboard/README.md, every entry checked as `submit` checks it."""
     from xdio_bench.evaluation.results import ResultsError
-    from xdio_bench.experiments.report import leaderboard_table, load_board, results_doc, write_report
+    from xdio_bench.experiments.report import checked_board, leaderboard_table, results_doc, write_report
 
     if ctx.invoked_subcommand is not None:
         return
@@ -236,8 +236,7 @@ def report(ctx: typer.Context,
             raise UserError(f"{docs / name}: no such file (--docs is the folder holding it)")
     try:
         if check:
-            entries = load_board(board)
-            stale = [str(p) for p, text in ((docs / "results.md", results_doc(entries, docs)),
+            stale = [str(p) for p, text in ((docs / "results.md", results_doc(checked_board(board), docs)),
                                             (readme, leaderboard_table(board)))
                      if not p.exists() or p.read_text() != text]
             if stale:

@@ -10,9 +10,12 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import Any, Optional
+from typing import TYPE_CHECKING, Any, Optional
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from xdio_bench.leaderboard import Board
 
 TASKS = ["V-R2R", "V-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C"]
 # The legged tasks a correct map can solve (docs/headroom.md, "v1"); the paper never ran them.
@@ -30,20 +33,50 @@ MAIN_ENTRIES = ["self-demo", "identity", "moment-matching", "shared-parts", "ran
 Entries = dict[str, dict[str, Any]]
 
 
-def load_board(board: Path, validate: bool = True) -> Entries:
-    """Entry name -> results, for every ``*.json`` in ``board`` (``leaderboard/results``): checked
-    as ``submit`` checks them, with every summary the recomputed one (``validate``; an invalid
-    entry is an error), or only read through ``load_results`` (format checked)."""
-    from xdio_bench.evaluation.results import ResultsError, load_results
+def checked_board(board: Path) -> "Board":
+    """The board of ``board`` (``leaderboard/results``), every entry checked as ``submit`` checks
+    it (an invalid entry is an error)."""
+    from xdio_bench.evaluation.results import ResultsError
     from xdio_bench.leaderboard import collect
 
-    if not validate:
-        return {p.stem: load_results(p) for p in sorted(Path(board).glob("*.json"))}
     checked = collect(Path(board).parent)
     if checked.invalid:
         name, reason = sorted(checked.invalid.items())[0]
         raise ResultsError(f"entry {name} is not valid: {reason}")
+    return checked
+
+
+def board_entries(checked: "Board") -> Entries:
+    """Entry name -> results, with every summary the recomputed one."""
     return {name: {**e.results, "summary": e.summary} for name, e in sorted(checked.entries.items())}
+
+
+def load_board(board: Path, validate: bool = True) -> Entries:
+    """Entry name -> results, for every ``*.json`` in ``board`` (``leaderboard/results``): checked
+    as ``submit`` checks them, with every summary the recomputed one (``validate``; an invalid
+    entry is an error), or only read through ``load_results`` (format checked)."""
+    from xdio_bench.evaluation.results import load_results
+
+    if not validate:
+        return {p.stem: load_results(p) for p in sorted(Path(board).glob("*.json"))}
+    return board_entries(checked_board(board))
+
+
+def dial_figure_path(dial: str) -> str:
+    """Where ``report`` draws a dial's figure, relative to docs/."""
+    return f"figures/dial-{dial}.svg"
+
+
+def dials_section(checked: "Board") -> str:
+    """The generated dials part of docs/results.md: every dial in the ranked track."""
+    from xdio_bench.leaderboard.dials import dial_markdown, dial_tables
+
+    parts = ["## The dials (docs/dials.md)", "",
+             "Every level of every dial in the ranked (anonymous) track, recomputed from the entries' "
+             "runs on the dials' levels (`xdio-bench dials` prints the same; `--protocol named` the "
+             "named track).", ""]
+    parts += [dial_markdown(t, dial_figure_path(name)) for name, t in dial_tables(checked).items()]
+    return "\n".join(parts) + "\n"
 
 
 def named_track(entries: Entries) -> Entries:
@@ -171,12 +204,12 @@ def results_tables(entries: Entries) -> str:
     return "".join(p + "\n" for p in parts)
 
 
-def results_doc(entries: Entries, docs: Path) -> str:
-    """docs/results.md: the intro, a blank line, the tables, the analysis."""
-    entries = named_track(entries)
+def results_doc(checked: "Board", docs: Path) -> str:
+    """docs/results.md: the intro, a blank line, the tables, the dials, the analysis."""
+    entries = named_track(board_entries(checked))
     docs = Path(docs)
     return (docs / "results_intro.md").read_text() + "\n" + results_tables(entries) + \
-        (docs / "results_analysis.md").read_text()
+        dials_section(checked) + (docs / "results_analysis.md").read_text()
 
 
 def curves(entries: Entries, letter: str, full_value: int) -> dict[tuple[str, str], list[tuple[int, float, float, int]]]:
@@ -261,16 +294,34 @@ def write_report(board: Path, docs: Path, leaderboard_readme: Path | None, figur
     """Rewrite docs/results.md, the figures and the leaderboard table from the entries."""
     from xdio_bench._io import atomic_write_bytes
 
-    entries = load_board(board)
+    checked = checked_board(board)
+    entries = board_entries(checked)
     written = [Path(docs) / "results.md"]
-    atomic_write_bytes(written[0], results_doc(entries, docs).encode())
+    atomic_write_bytes(written[0], results_doc(checked, docs).encode())
     if figures:
         for letter, full, label, name in FIGURES:
             if (p := plot(entries, letter, full, label, Path(docs) / "figures" / name)) is not None:
                 written.append(p)
+        written += dial_figures(checked, Path(docs))
     if leaderboard_readme is not None:
         atomic_write_bytes(leaderboard_readme, leaderboard_table(board).encode())
         written.append(leaderboard_readme)
+    return written
+
+
+def dial_figures(checked: "Board", docs: Path) -> list[Path]:
+    """Every dial's figure (the web board's, ranked track) under docs/figures/."""
+    from xdio_bench._io import atomic_write_bytes
+    from xdio_bench.leaderboard.dials import dial_tables
+    from xdio_bench.leaderboard.site import dial_figure
+
+    written = []
+    for name, table in dial_tables(checked).items():
+        if (svg := dial_figure(table)) is not None:
+            path = Path(docs) / dial_figure_path(name)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            atomic_write_bytes(path, svg)
+            written.append(path)
     return written
 
 

@@ -128,3 +128,55 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
 
 def dial_tables(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, dict[str, Any]]:
     return {dial: dial_table(board, dial, protocol) for dial in DIALS}
+
+
+def _num(x: float | None) -> str:
+    return "—" if x is None else f"{x:.2f}"
+
+
+def summary_texts(curve: dict[str, Any]) -> tuple[str, str]:
+    """A curve's area and breaking point with their intervals, as the tables print them."""
+    if curve["area"] is None:
+        return "—", "—"
+    low, high = curve["area_ci"]
+    return (f"{curve['area']:.2f} [{low:.2f}, {high:.2f}]",
+            (curve["breaking_point"] or "none") + " [" + ", ".join(b or "none" for b in curve["breaking_point_ci"]) + "]")
+
+
+def dial_markdown(table: dict[str, Any], figure: str | None = None) -> str:
+    """One dial of docs/results.md: the references and every curve's IQM per level, then the
+    retained headroom per level with the two summaries (``xdio-bench dials`` prints the same)."""
+    levels, refs, curves = table["level_ids"], table["references"], table["curves"]
+    head = "| | " + " | ".join(f"{lab} ({key})" for lab, key in zip(table["labels"], table["levels"])) + " |"
+    rule = "|---|" + "---|" * len(levels)
+    out = [f"### {table['dial']} ({table['protocol']} track)", ""]
+    if figure:
+        out += [f"![{table['dial']}]({figure})", ""]
+    out += ["Normalised score, IQM [95 % CI] (the references: their mean).", "", head, rule,
+            "| ceiling (ground-truth) | " + " | ".join(_num(refs[t]["ceiling"]) if refs[t] else "—" for t in levels) + " |",
+            "| best learning-free | " + " | ".join(
+                f"{refs[t]['best_no_learning_score']:.2f} {refs[t]['best_no_learning']}" if refs[t] else "—"
+                for t in levels) + " |"]
+    for name, c in curves.items():
+        rows = c["levels"]
+        out.append(f"| {name} | " + " | ".join(
+            f"{rows[t]['iqm']:.2f} [{rows[t]['iqm_ci_low']:.2f}, {rows[t]['iqm_ci_high']:.2f}] ({rows[t]['n_seeds']})"
+            if t in rows else "—" for t in levels) + " |")
+    out += ["", f"Retained headroom r per level († a level a map that learns nothing solves: headroom "
+            f"< {HEADROOM_MARGIN}, not counted), its area and the breaking point (the first level with "
+            f"r < {table['break_at']}), 95 % bootstrap intervals; ranked by area.", "",
+            "| | " + " | ".join(table["labels"]) + " | area [95 % CI] | breaks [95 % CI] |",
+            "|---|" + "---|" * (len(levels) + 2),
+            "| headroom | " + " | ".join(
+                (_num(refs[t]["headroom"]) + ("" if refs[t]["tests_correspondence"] else " †")) if refs[t] else "—"
+                for t in levels) + " | | |"]
+    for name, c in curves.items():
+        area, breaks = summary_texts(c)
+        out.append(f"| {name} | " + " | ".join(_num(c["retained"].get(t)) for t in levels) + f" | {area} | {breaks} |")
+    if table["unreferenced_levels"]:
+        out += ["", "No summaries yet: the ceiling or a learning-free map of the dials suite has no run on "
+                + ", ".join(table["unreferenced_levels"]) + "."]
+    elif missing := {n: c["missing"] for n, c in curves.items() if c["missing"]}:
+        out += ["", "No summaries yet for " + "; ".join(
+            f"{n} (no runs on {', '.join(get_task(m).key for m in ms)})" for n, ms in missing.items()) + "."]
+    return "\n".join(out) + "\n"
