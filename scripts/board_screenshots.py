@@ -1,6 +1,7 @@
-"""The README's two screenshots of the web board (docs/figures/leaderboard-main.png and
-leaderboard-entry.png), retaken from the shipped entries: the board sorted by its first column
-that tests correspondence (VC-R2R), then xDIO's entry page. Needs the test extras (playwright) and
+"""The screenshots of the web board, retaken from the shipped entries: the board sorted by its
+first column that tests correspondence (VC-R2R, docs/figures/leaderboard-main.png), the morphology dial
+in the ranked track (leaderboard-dials.png, docs/dials.md), then xDIO's entry page
+(leaderboard-entry.png). Needs the test extras (playwright) and
 Debian's chromium (scripts/setup.sh); about 20 s: `python scripts/board_screenshots.py`."""
 import shutil
 import tempfile
@@ -13,6 +14,7 @@ from xdio_bench.leaderboard.site import write_site
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ROOT / "docs" / "figures"
+DIAL = "morphology"  # the dial the screenshot shows
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
         "--disable-component-update", "--no-first-run", "--disable-sync"]
@@ -28,9 +30,14 @@ with tempfile.TemporaryDirectory() as tmp:
             column = next(i for i, h in enumerate(headers) if h.startswith("VC-R2R"))
             page.click(f"#board thead th:nth-child({column + 1})")
             page.screenshot(path=str(FIGURES / "leaderboard-main.png"))
+            dial = page.locator("h3", has_text=f"{DIAL} (anonymous track)").first
+            dial.scroll_into_view_if_needed()
+            page.evaluate("y => window.scrollTo(0, y)", dial.bounding_box()["y"] + page.evaluate("window.scrollY") - 10)
+            page.screenshot(path=str(FIGURES / "leaderboard-dials.png"))
+            page.evaluate("window.scrollTo(0, 0)")
             page.click("a[href='entries/xdio.html']")
             page.wait_for_load_state()
             page.screenshot(path=str(FIGURES / "leaderboard-entry.png"))
         finally:
             browser.close()
-print(f"wrote {FIGURES / 'leaderboard-main.png'} and {FIGURES / 'leaderboard-entry.png'}")
+print("wrote " + ", ".join(str(FIGURES / f"leaderboard-{n}.png") for n in ("main", "dials", "entry")))
