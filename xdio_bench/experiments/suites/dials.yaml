@@ -3,7 +3,7 @@
 # `sweep --suite dials --method M` runs a new method on every level (its curves); the reference
 # groups (the ceiling, the learning-free maps) are left out then. Seeds: 10 where a run takes
 # under two minutes here (docs/dials.md gives the costs), 5 where it does not (CycleGAN and xDIO
-# on the camera levels).
+# on the camera levels, xDIO on the morphology levels).
 name: dials
 description: "Every level of the viewpoint and morphology dials — the ceiling, random, the learning-free maps of each track, the paper's four methods"
 groups:
@@ -47,9 +47,13 @@ groups:
             VC-R2W-L0, VC-R2W-L1, VC-R2W-L2, VC-R2W, VC-R2W-L4, VC-R2W-L5, VC-R2W-L6,
             M-R2R-N2, M-R2R, M-R2R-N4, M-R2R-N5, M-R2R-N6]
     seeds: 10
-  - methods: [xdio, cyclegan]
+  - methods: [cyclegan]
     tasks: [M-R2R-N2, M-R2R, M-R2R-N4, M-R2R-N5, M-R2R-N6]
     seeds: 10
+  - description: "xDIO on the morphology levels (4-5 minutes a run here; M-R2R's 10 seeds are the board's)"
+    methods: [xdio]
+    tasks: [M-R2R-N2, M-R2R-N4, M-R2R-N5, M-R2R-N6]
+    seeds: 5
   - description: xDIO and CycleGAN on the camera levels (3-4 minutes a run here)
     methods: [xdio, cyclegan]
     tasks: [VC-R2R-L0, VC-R2R-L1, VC-R2R-L2, VC-R2R, VC-R2R-L4, VC-R2R-L5, VC-R2R-L6,
