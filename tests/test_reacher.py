@@ -14,6 +14,8 @@ from xdio_bench.experts import evaluate_expert, get_expert
 from xdio_bench.tasks import CORNER_GOALS, DOMAINS, WALL_GOALS, get_domain
 
 ARMS = ["Reacher2", "Reacher3", "Reacher2Friction", "Reacher2ThirdPerson", "Reacher2Camera"]
+# the morphology dial's arms (docs/dials.md); the camera levels' expert is Reacher2Camera's physics
+DIAL_ARMS = ["Reacher2Twin", "Reacher4", "Reacher5", "Reacher6"]
 
 
 @pytest.mark.parametrize("domain,dims", [("Reacher2", 6), ("Reacher3", 8), ("Reacher2Friction", 6),
@@ -130,7 +132,7 @@ def test_unknown_domain_or_task_lists_the_valid_ones(bad):
         gymnasium.make("xDIO/M-R2R-v0", **bad)
 
 
-@pytest.mark.parametrize("domain", ARMS)
+@pytest.mark.parametrize("domain", ARMS + DIAL_ARMS)
 def test_arm_expert_meets_the_bar(domain):
     """docs/specification.md §4: ≥ 98 % success on every task over 100 seeded episodes, as demonstrator too."""
     for noise in (0.0, 0.1):
