@@ -129,7 +129,9 @@ def _morphology_board(levels_of_b: int | None = None):
                   "random": _entry("random", "random", free),
                   "identity": _entry("identity", "identity", lower),
                   "moment-matching": _entry("moment-matching", "moment-matching", lower),
-                  "a": _entry("a", "a", a), "b": _entry("b", "b", b)}), levels
+                  "a": _entry("a", "a", a), "b": _entry("b", "b", b),
+                  # runs on M-R2R (N3), the board's task, alone: a board cell, not a curve
+                  "a-ablation": _entry("a-ablation", "a-ablation", {levels[1]: [0.9] * 5})}), levels
 
 
 def test_retained_headroom_area_and_breaking_point_are_what_the_definitions_give():

@@ -74,7 +74,7 @@ def test_the_paper_suite_names_every_shipped_entry_with_its_method_and_settings(
             _declares(named, path, dials=dials)
         else:
             assert name in {u.entry for u in anonymous}, name
-            _declares(anonymous, path, every_task=False)
+            _declares(anonymous, path, every_task=False, dials=dials)
 
 
 def test_method_replaces_a_suites_methods_and_leaves_out_its_reference_groups():

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cca.py
-commit: 05dfaa16cd01ca8a7481317b750fd23354b68fdd
+commit: c59294ac21bc454daa29ea1fe817a4da4495cb18
 licence: MIT
 data:
 - proxy-tasks

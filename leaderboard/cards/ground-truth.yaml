@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/evaluation/ceilings.py
-commit: ff5ca7935d7e4e9b153dc069856444622c9e4ea2
+commit: c59294ac21bc454daa29ea1fe817a4da4495cb18
 licence: MIT
 data:
 - privileged-physics

@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 05dfaa16cd01ca8a7481317b750fd23354b68fdd
+commit: c59294ac21bc454daa29ea1fe817a4da4495cb18
 licence: MIT
 data:
 - proxy-tasks

@@ -3,8 +3,9 @@ per-seed scores like every other figure it shows.
 
 Per dial (``xdio_bench.tasks.DIALS``), per track, and per level: the ceiling (``ground-truth``)
 and the best learning-free map of that track (the headroom rule's, ``board._headroom_rows``).
-Per method entry of the track (default settings; the learning-free maps are the reference, not
-curves): its mean score per level, IQM with 95 % interval, and its *retained headroom*
+Per method entry of the track with runs on the dial's own levels (default settings; the
+learning-free maps are the reference, not curves; an entry on the board's task alone is not a
+curve): its mean score per level, IQM with 95 % interval, and its *retained headroom*
 
     r = (score − best learning-free) / (ceiling − best learning-free),
 
@@ -34,7 +35,7 @@ import numpy as np
 from xdio_bench.evaluation.anonymity import settings_protocol
 from xdio_bench.leaderboard.board import (HEADROOM_MARGIN, LEARNING_FREE, RANKED_PROTOCOL, Board,
                                           _headroom_rows, competition_ranks)
-from xdio_bench.tasks import DIALS, dial_labels, get_task
+from xdio_bench.tasks import DIALS, board_tasks, dial_labels, get_task
 
 BREAK_AT = 0.5
 N_RESAMPLES = 2000
@@ -85,9 +86,12 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
     references = {t: {"ceiling": refs[t]["ceiling"], "best_no_learning": refs[t]["best_no_learning"],
                       "best_no_learning_score": refs[t]["best_no_learning_score"], "headroom": refs[t]["headroom"],
                       "tests_correspondence": t in testing} if t in refs else None for t in levels}
+    # A curve is an entry with runs on the dial's own levels: one on the board's task alone (an
+    # ablation on M-R2R, say) is a cell of the board, not a curve.
+    own = [t for t in levels if t not in {task.env_id for task in board_tasks()}]
     curves = {}
     for name, entry in board.track(protocol).items():
-        if entry.method in LEARNING_FREE[protocol] or not any(t in entry.per_seed for t in levels):
+        if entry.method in LEARNING_FREE[protocol] or not any(t in entry.per_seed for t in own):
             continue
         per_level = {t: {k: entry.summary[t][k] for k in ("mean", "iqm", "iqm_ci_low", "iqm_ci_high", "n_seeds")}
                      for t in levels if "mean" in entry.summary.get(t, {})}
