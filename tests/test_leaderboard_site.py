@@ -61,6 +61,11 @@ def test_the_site_has_every_page_figure_and_download(site):
     assert (out / "media" / "xdio-named" / "render.png").exists() and not (out / "media" / "xdio-named" / "notes.txt").exists()
     html = index.read_text()
     assert "http://" not in html.replace('href="http', "") and "<script src=\"board.js\">" in html
+    # an entry's page shows its runs on the dials' own levels too, after the board's tasks, unranked
+    page = (out / "entries" / "xdio.html").read_text()
+    assert page.index("<td>M-A2C-v1</td>") < page.index("<td>M-R2R-N4-v0</td>") < page.index("<h3>M-R2R-N4-v0</h3>")
+    assert "no: a dial level" in page and page.count("no: a dial level") == len(
+        [t for t in board.entries["xdio"].summary if "-N" in t or "-L" in t])
 
 
 def test_probability_of_improvement():

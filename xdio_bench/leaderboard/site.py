@@ -39,6 +39,7 @@ from xdio_bench.leaderboard.board import (
 )
 from xdio_bench.leaderboard.dials import BREAK_AT, dial_tables
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry
+from xdio_bench.tasks import DIALS, get_task
 
 HERE = Path(__file__).parent
 MEDIA_SUFFIXES = (".mp4", ".gif", ".png", ".webm")
@@ -285,6 +286,14 @@ def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) 
             "marks": board.marks(e, task)}
 
 
+def _level_cell(e: Entry, level: str) -> dict[str, Any]:
+    """An entry's row on a dial level (not a board column: shown on its page, never ranked)."""
+    row = e.summary[level]
+    if "mean" not in row:
+        return {"na": True}
+    return {"na": False, "row": row, "rank": None, "why": "a dial level (the board's Dials section)", "marks": []}
+
+
 def ranks_of(board: Board) -> dict[tuple[str, str], int]:
     """(entry, task) -> rank by IQM among the ranked cells of that task in the entry's track (1
     is best; ``competition_ranks``: ties on the exact recomputed IQM share a rank)."""
@@ -380,13 +389,16 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     atomic_write_bytes(out / "index.html", index.encode())
 
     page = env.get_template("entry.html.j2")
+    # an entry's page shows its runs on the dials' own levels after the board's tasks
+    levels = [t for t in dict.fromkeys(get_task(k).env_id for keys in DIALS.values() for k in keys) if t not in tasks]
     for name, e in board.entries.items():
-        seeds = {t: sorted(e.per_seed[t].items()) for t in tasks if t in e.per_seed}
+        shown = [t for t in tasks + levels if t in e.summary]
+        seeds = {t: sorted(e.per_seed[t].items()) for t in shown if t in e.per_seed}
         splits = {t: list(next(r["inference"] for r in e.results["runs"] if r["task"] == t and r["status"] == "ok"))
                   for t in seeds}
         failed = [r for r in e.results["runs"] if r["status"] != "ok"]
-        html = page.render(e=e, name=name, tasks=[t for t in tasks if t in e.summary], seeds=seeds, splits=splits,
-                           cells={t: _cell(board, e, t, ranks) for t in tasks}, failed=failed,
+        cells = {t: _cell(board, e, t, ranks) for t in tasks} | {t: _level_cell(e, t) for t in shown if t in levels}
+        html = page.render(e=e, name=name, tasks=shown, seeds=seeds, splits=splits, cells=cells, failed=failed,
                            media=_media(name, media, out), provenance=e.results["provenance"])
         atomic_write_bytes(out / "entries" / f"{name}.html", html.encode())
     return out / "index.html"
