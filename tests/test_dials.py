@@ -196,3 +196,12 @@ def test_the_results_doc_prints_each_curve_its_summaries_and_what_is_missing():
     assert a_rows[1].endswith("| N6 [N6, N6] |") and "| 0.74 [" in a_rows[1]
     assert [line for line in text.splitlines() if line.startswith("| b |")][1].endswith("| — | — |")
     assert "No summaries yet for b (no runs on M-R2R-N5, M-R2R-N6)." in text
+
+
+def test_a_dial_figure_is_the_same_bytes_each_time():
+    from xdio_bench.leaderboard.dials import dial_table
+    from xdio_bench.leaderboard.site import dial_figure
+
+    board, _ = _morphology_board()
+    table = dial_table(board, "morphology")
+    assert dial_figure(table) == dial_figure(table)

@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/evaluation/ceilings.py
-commit: c59294ac21bc454daa29ea1fe817a4da4495cb18
+commit: 4db73d5b2f45757f8eea9700c330d8ff5ee6e18d
 licence: MIT
 data:
 - privileged-physics

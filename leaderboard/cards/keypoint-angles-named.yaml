@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:xdio_bench/references.py
-commit: 44884a6e740b75db47123526fd8d1bd2c19829da
+commit: 4db73d5b2f45757f8eea9700c330d8ff5ee6e18d
 licence: MIT
 data:
 - proxy-tasks

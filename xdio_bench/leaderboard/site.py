@@ -83,7 +83,9 @@ def _svg(fig) -> bytes:
     import matplotlib.pyplot as plt
 
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
+    # a fixed salt for the element ids (random by default): the same figure, the same bytes
+    with plt.rc_context({"svg.hashsalt": "xdio_bench"}):
+        fig.savefig(buffer, format="svg", bbox_inches="tight", metadata={"Date": None})
     plt.close(fig)
     return buffer.getvalue()
 
