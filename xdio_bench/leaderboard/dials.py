@@ -88,7 +88,8 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
                       "tests_correspondence": t in testing} if t in refs else None for t in levels}
     # A curve is an entry with runs on the dial's own levels: one on the board's task alone (an
     # ablation on M-R2R, say) is a cell of the board, not a curve.
-    own = [t for t in levels if t not in {task.env_id for task in board_tasks()}]
+    board_ids = {task.env_id for task in board_tasks()}
+    own = [t for t in levels if t not in board_ids]
     curves = {}
     for name, entry in board.track(protocol).items():
         if entry.method in LEARNING_FREE[protocol] or not any(t in entry.per_seed for t in own):
