@@ -31,12 +31,13 @@ class CCAConfig:
     the largest embedding both domains can span)."""
 
     n_components: int | None = None
-    max_iter: int = 2000        # sklearn's NIPALS iterations per component (its default, 500, can stop short)
+    max_iter: int = 2000  # sklearn's NIPALS iterations per component (its default, 500, can stop short)
     tol: float = 1e-6
 
 
-def pair_by_normalised_time(expert: list[np.ndarray], agent: list[np.ndarray],
-                            rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+def pair_by_normalised_time(
+    expert: list[np.ndarray], agent: list[np.ndarray], rng: np.random.Generator
+) -> tuple[np.ndarray, np.ndarray]:
     """Randomly match trajectories of one proxy task and pair their states at equal normalised
     time. Returns (n, body_E) and (n, body_A) arrays of paired states."""
     n = min(len(expert), len(agent))
@@ -81,5 +82,5 @@ class CCA:
         # project with the expert's rotations (body_E, k), reconstruct with the pseudo-inverse
         # of the agent's (body_A, k) -> (k, body_A).
         mixing = cca.x_rotations_ @ np.linalg.pinv(cca.y_rotations_)
-        offset = ys.mean(0) - xs.mean(0) @ mixing          # in the agent's standardised units
+        offset = ys.mean(0) - xs.mean(0) @ mixing  # in the agent's standardised units
         return AffineMap(mean_e, std_e, mean_a + offset * std_a, std_a, mixing)

@@ -44,10 +44,10 @@ from xdio_bench.seeding import SALT_GW, stream
 
 @dataclass
 class GWConfig:
-    epsilon: float = 5e-3            # entropic regularisation, on distance matrices scaled to max 1
-    pairs_per_task: int = 10         # trajectory pairs coupled per proxy task
-    max_states: int = 100            # states kept per trajectory (evenly spaced in time)
-    max_iter: int = 200              # GW outer iterations (POT's PGD solver)
+    epsilon: float = 5e-3  # entropic regularisation, on distance matrices scaled to max 1
+    pairs_per_task: int = 10  # trajectory pairs coupled per proxy task
+    max_states: int = 100  # states kept per trajectory (evenly spaced in time)
+    max_iter: int = 200  # GW outer iterations (POT's PGD solver)
     tol: float = 1e-7
     sinkhorn_iterations: int = 5000  # per outer iteration (POT's default, 1000, can stop short at this epsilon)
     hidden: tuple[int, ...] = (256, 256)  # ψ's regression (the benchmark's MLP)
@@ -69,9 +69,17 @@ def gw_pairs(expert: np.ndarray, agent: np.ndarray, cfg: GWConfig) -> np.ndarray
     c_e, c_a = cdist(expert, expert), cdist(agent, agent)
     c_e, c_a = c_e / max(c_e.max(), 1e-12), c_a / max(c_a.max(), 1e-12)
     p, q = ot.unif(len(expert)), ot.unif(len(agent))
-    coupling = ot.gromov.entropic_gromov_wasserstein(c_e, c_a, p, q, loss_fun="square_loss", epsilon=cfg.epsilon,
-                                                     max_iter=cfg.max_iter, tol=cfg.tol,
-                                                     numItermax=cfg.sinkhorn_iterations)
+    coupling = ot.gromov.entropic_gromov_wasserstein(
+        c_e,
+        c_a,
+        p,
+        q,
+        loss_fun="square_loss",
+        epsilon=cfg.epsilon,
+        max_iter=cfg.max_iter,
+        tol=cfg.tol,
+        numItermax=cfg.sinkhorn_iterations,
+    )
     coupling = np.nan_to_num(np.asarray(coupling, np.float64))
     # A row with no mass (Sinkhorn underflowed there) keeps no pair: marked NaN, dropped by fit.
     mass = coupling.sum(1, keepdims=True)
@@ -102,5 +110,6 @@ class GW:
                 ys.append(gw_pairs(e, a, cfg) * std_a + mean_a)
         x, y = np.concatenate(xs), np.concatenate(ys)
         kept = np.isfinite(y).all(1)
-        return fit_pair_map(x[kept], y[kept], mean_a, std_a, cfg.hidden, cfg.steps, cfg.learning_rate,
-                            cfg.batch_size, rng)
+        return fit_pair_map(
+            x[kept], y[kept], mean_a, std_a, cfg.hidden, cfg.steps, cfg.learning_rate, cfg.batch_size, rng
+        )

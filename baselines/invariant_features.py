@@ -32,9 +32,9 @@ from xdio_bench.seeding import SALT_INVARIANT_FEATURES, stream
 
 @dataclass
 class IFConfig:
-    hidden: tuple[int, ...] = (128, 64)   # encoders; decoders mirror it; leaky ReLU (Gupta et al.)
-    feature_dim: int | None = None        # None: the smaller body dimension
-    rounds: int = 3                       # round 0 pairs by time step, rounds 1.. by DTW in feature space
+    hidden: tuple[int, ...] = (128, 64)  # encoders; decoders mirror it; leaky ReLU (Gupta et al.)
+    feature_dim: int | None = None  # None: the smaller body dimension
+    rounds: int = 3  # round 0 pairs by time step, rounds 1.. by DTW in feature space
     steps_per_round: int = 1000
     batch_size: int = 256
     learning_rate: float = 1e-3

@@ -55,10 +55,10 @@ from xdio_bench.seeding import SALT_TCC, stream
 class TCCConfig:
     embedding_dim: int = 32
     hidden: tuple[int, ...] = (128, 128)  # each encoder (leaky ReLU)
-    temperature: float = 0.1              # τ (TCC)
-    variance_lambda: float = 0.001        # λ (TCC)
-    lambda_order: float = 1.0            # the order term, across domains (a departure: module doc)
-    frames: int = 32                      # frames sampled per trajectory and step
+    temperature: float = 0.1  # τ (TCC)
+    variance_lambda: float = 0.001  # λ (TCC)
+    lambda_order: float = 1.0  # the order term, across domains (a departure: module doc)
+    frames: int = 32  # frames sampled per trajectory and step
     steps: int = 2000
     learning_rate: float = 1e-3
     map_hidden: tuple[int, ...] = (256, 256)  # ψ's regression (the benchmark's MLP)
@@ -67,15 +67,16 @@ class TCCConfig:
     map_batch_size: int = 256
 
 
-def cycle_back_regression(u: torch.Tensor, t_u: torch.Tensor, v: torch.Tensor, t_v: torch.Tensor,
-                          temperature: float, variance_lambda: float) -> tuple[torch.Tensor, torch.Tensor]:
+def cycle_back_regression(
+    u: torch.Tensor, t_u: torch.Tensor, v: torch.Tensor, t_v: torch.Tensor, temperature: float, variance_lambda: float
+) -> tuple[torch.Tensor, torch.Tensor]:
     """TCC's cycle-back regression loss from trajectory u (n, d) at times t_u (n,) through v (m, d)
     at times t_v (m,), and the order term: how far the soft nearest neighbour's time in v is from
     t_u (see the module doc)."""
     d = u.shape[1]
-    alpha = torch.softmax(-torch.cdist(u, v) ** 2 / (d * temperature), dim=1)
+    alpha = torch.softmax(-(torch.cdist(u, v) ** 2) / (d * temperature), dim=1)
     soft_neighbours = alpha @ v
-    beta = torch.softmax(-torch.cdist(soft_neighbours, u) ** 2 / (d * temperature), dim=1)
+    beta = torch.softmax(-(torch.cdist(soft_neighbours, u) ** 2) / (d * temperature), dim=1)
     mu = beta @ t_u
     variance = (beta * (t_u[None, :] - mu[:, None]) ** 2).sum(1).clamp_min(1e-8)
     cycle = ((t_u - mu) ** 2 / variance + variance_lambda * 0.5 * torch.log(variance)).mean()
@@ -96,7 +97,7 @@ def soft_nearest_neighbours(z_e: np.ndarray, z_a: np.ndarray, agent: np.ndarray,
     α = softmax(−‖z_e − z_a‖² / (d τ)) (τ = 0: the nearest one)."""
     out = []
     for i in range(0, len(z_e), 512):  # in row blocks: a legged task holds tens of thousands of states
-        d2 = cdist(z_e[i:i + 512], z_a, "sqeuclidean")
+        d2 = cdist(z_e[i : i + 512], z_a, "sqeuclidean")
         if temperature == 0.0:
             out.append(agent[d2.argmin(1)])
             continue
@@ -120,11 +121,17 @@ class TCC:
         torch.manual_seed(int(rng.integers(2**62)))
         mean_e, std_e = proxy_moments(problem.expert_proxy, problem.expert_structure.body)
         mean_a, std_a = proxy_moments(problem.agent_proxy, problem.agent_structure.body)
-        data = {split: ([((t - mean_e) / std_e).astype(np.float32) for t in problem.expert_body(problem.expert_proxy[split])],
-                        [((t - mean_a) / std_a).astype(np.float32) for t in problem.agent_body(problem.agent_proxy[split])])
-                for split in problem.proxy_splits}
-        encoders = (mlp(problem.expert_structure.body_dim, cfg.embedding_dim, cfg.hidden),
-                    mlp(problem.agent_structure.body_dim, cfg.embedding_dim, cfg.hidden))
+        data = {
+            split: (
+                [((t - mean_e) / std_e).astype(np.float32) for t in problem.expert_body(problem.expert_proxy[split])],
+                [((t - mean_a) / std_a).astype(np.float32) for t in problem.agent_body(problem.agent_proxy[split])],
+            )
+            for split in problem.proxy_splits
+        }
+        encoders = (
+            mlp(problem.expert_structure.body_dim, cfg.embedding_dim, cfg.hidden),
+            mlp(problem.agent_structure.body_dim, cfg.embedding_dim, cfg.hidden),
+        )
         params = [p for encoder in encoders for p in encoder.parameters()]
         opt = torch.optim.Adam(params, lr=cfg.learning_rate, foreach=True)
         # Within the expert domain, within the agent's, and across (both directions).
@@ -138,9 +145,14 @@ class TCC:
                 b = data[split][second][rng.integers(len(data[split][second]))]
                 (x_u, t_u), (x_v, t_v) = sample_frames(a, cfg.frames, rng), sample_frames(b, cfg.frames, rng)
                 u, v = encoders[first](torch.from_numpy(x_u)), encoders[second](torch.from_numpy(x_v))
-                cycle, order = cycle_back_regression(u, torch.as_tensor(t_u, dtype=torch.float32), v,
-                                                     torch.as_tensor(t_v, dtype=torch.float32),
-                                                     cfg.temperature, cfg.variance_lambda)
+                cycle, order = cycle_back_regression(
+                    u,
+                    torch.as_tensor(t_u, dtype=torch.float32),
+                    v,
+                    torch.as_tensor(t_v, dtype=torch.float32),
+                    cfg.temperature,
+                    cfg.variance_lambda,
+                )
                 loss = loss + cycle + (cfg.lambda_order * order if first != second else 0.0)
             opt.zero_grad(set_to_none=True)
             (loss / len(kinds)).backward()
@@ -148,11 +160,20 @@ class TCC:
 
         xs, ys = [], []
         with torch.no_grad():
-            for split, (experts, agents) in data.items():
+            for experts, agents in data.values():
                 x, y = np.concatenate(experts), np.concatenate(agents)
                 z_e = encoders[0](torch.from_numpy(x)).double().numpy()
                 z_a = encoders[1](torch.from_numpy(y)).double().numpy()
                 xs.append(x * std_e + mean_e)
                 ys.append(soft_nearest_neighbours(z_e, z_a, y, cfg.temperature) * std_a + mean_a)
-        return fit_pair_map(np.concatenate(xs), np.concatenate(ys), mean_a, std_a, cfg.map_hidden, cfg.map_steps,
-                            cfg.map_learning_rate, cfg.map_batch_size, rng)
+        return fit_pair_map(
+            np.concatenate(xs),
+            np.concatenate(ys),
+            mean_a,
+            std_a,
+            cfg.map_hidden,
+            cfg.map_steps,
+            cfg.map_learning_rate,
+            cfg.map_batch_size,
+            rng,
+        )

@@ -39,8 +39,8 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 import torch
@@ -52,18 +52,18 @@ from xdio_bench.methods import AlignmentProblem, StateMap
 from xdio_bench.references import proxy_moments
 from xdio_bench.seeding import SALT_XDIO, stream
 
-
 # ---------------------------------------------------------------------------------------------
 # Configuration
 # ---------------------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class FamilySizes:
     """The paper's per-family network widths (hidden layers)."""
 
-    encoder: tuple[int, ...]          # Enc_E, Enc_A, and (mirrored) Dec_E, Dec_A
-    discriminator: tuple[int, ...]    # D_A^j, D_E^j; the MI classifiers q^j use the same widths
-    position: tuple[int, ...] = (200, 128)      # P_E^j, P_A^j, P_E^T
+    encoder: tuple[int, ...]  # Enc_E, Enc_A, and (mirrored) Dec_E, Dec_A
+    discriminator: tuple[int, ...]  # D_A^j, D_E^j; the MI classifiers q^j use the same widths
+    position: tuple[int, ...] = (200, 128)  # P_E^j, P_A^j, P_E^T
     latent_position: tuple[int, ...] = (64, 64)  # P_z^T
 
 
@@ -86,9 +86,9 @@ class XDIOConfig:
     """
 
     steps: int = 2000
-    batch_size: int = 64                  # transitions per domain per proxy task
-    learning_rate: float = 1e-3           # paper: 1e-4 (see the docstring)
-    lr_drop_at: float = 0.7               # fraction of ``steps`` after which lr ×= lr_drop_factor
+    batch_size: int = 64  # transitions per domain per proxy task
+    learning_rate: float = 1e-3  # paper: 1e-4 (see the docstring)
+    lr_drop_at: float = 0.7  # fraction of ``steps`` after which lr ×= lr_drop_factor
     lr_drop_factor: float = 0.1
     # β1 = 0.5, the usual GAN setting (the paper does not say; docs/baselines.md)
     adam_betas: tuple[float, float] = (0.5, 0.999)
@@ -106,11 +106,11 @@ class XDIOConfig:
     # (goal-reaching) state is 1 and a state k steps before it γ^k. With γ = 0.95 the reacher
     # trajectories (13–31 steps) span ≈ 0.2..1, a well-conditioned regression target.
     gamma: float = 0.95
-    position_pretrain_steps: int = 500   # per estimator group; a regression of a smooth target
+    position_pretrain_steps: int = 500  # per estimator group; a regression of a smooth target
     position_batch_size: int = 256
-    latent_dim: int | None = None         # None: the larger body dimension (so Enc_E can be injective)
-    family: str | None = None             # None: the problem's family picks the layer sizes
-    log_every: int = 0                    # >0: print the losses every so many steps
+    latent_dim: int | None = None  # None: the larger body dimension (so Enc_E can be injective)
+    family: str | None = None  # None: the problem's family picks the layer sizes
+    log_every: int = 0  # >0: print the losses every so many steps
 
 
 # Adam updates all of an optimiser's tensors with one call per operation instead of a Python loop
@@ -126,19 +126,21 @@ ONLY_UPDATED_GRADIENTS = True
 # Data: standardised body states as transitions (s, s′) with their temporal position
 # ---------------------------------------------------------------------------------------------
 
+
 @dataclass
 class TemporalPairs:
     """All (s_t, s_{t+1}) of one (domain, task) as a (n, 2, d) tensor, and γ^(H−t) of s_t, s_{t+1}."""
 
-    pairs: torch.Tensor       # (n, 2, d), standardised body states
-    position: torch.Tensor    # (n, 2)
+    pairs: torch.Tensor  # (n, 2, d), standardised body states
+    position: torch.Tensor  # (n, 2)
     # The frozen position estimator's output on these states, once it is trained: P(s) of the
     # data never changes, so it is computed once instead of in every step.
     estimate: torch.Tensor | None = None
 
     @classmethod
-    def from_trajectories(cls, trajectories: list[np.ndarray], mean: np.ndarray, std: np.ndarray,
-                          gamma: float) -> "TemporalPairs":
+    def from_trajectories(
+        cls, trajectories: list[np.ndarray], mean: np.ndarray, std: np.ndarray, gamma: float
+    ) -> TemporalPairs:
         pairs, position = [], []
         for traj in trajectories:
             s = (traj.astype(np.float64) - mean) / std
@@ -146,8 +148,10 @@ class TemporalPairs:
             p = gamma ** (h - np.arange(len(s)))
             pairs.append(np.stack([s[:-1], s[1:]], axis=1))
             position.append(np.stack([p[:-1], p[1:]], axis=1))
-        return cls(torch.as_tensor(np.concatenate(pairs), dtype=torch.float32),
-                   torch.as_tensor(np.concatenate(position), dtype=torch.float32))
+        return cls(
+            torch.as_tensor(np.concatenate(pairs), dtype=torch.float32),
+            torch.as_tensor(np.concatenate(position), dtype=torch.float32),
+        )
 
     def sample(self, rng: np.random.Generator, n: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
         idx = torch.as_tensor(rng.integers(0, len(self.pairs), n))
@@ -157,6 +161,7 @@ class TemporalPairs:
 # ---------------------------------------------------------------------------------------------
 # Networks
 # ---------------------------------------------------------------------------------------------
+
 
 class GroupedLinear(nn.Module):
     """``groups`` independent linear layers applied at once: input (G, B, n_in) -> (G, B, n_out).
@@ -193,8 +198,7 @@ class GroupedLinear(nn.Module):
         return torch.baddbmm(self.bias, x, self.effective_weight())
 
 
-def grouped_mlp(groups: int, n_in: int, n_out: int, hidden: Sequence[int], *,
-                spectral: bool = False) -> nn.Sequential:
+def grouped_mlp(groups: int, n_in: int, n_out: int, hidden: Sequence[int], *, spectral: bool = False) -> nn.Sequential:
     """``groups`` independent MLPs (one per task); ``spectral`` for the discriminators, where a
     Lipschitz critic keeps the adversarial game from exploding (the paper's spectral norm)."""
     layers: list[nn.Module] = []
@@ -225,8 +229,9 @@ def flat(pairs: torch.Tensor) -> torch.Tensor:
     return pairs.flatten(-2)
 
 
-def sample(transitions: list[TemporalPairs], rng: np.random.Generator,
-           n: int) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
+def sample(
+    transitions: list[TemporalPairs], rng: np.random.Generator, n: int
+) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None]:
     """A batch of ``n`` transitions from each of G (domain, task) sets: states (G, n, 2, d),
     true positions (G, n, 2) and, once estimators are trained, their estimates (G, n, 2, 1)."""
     batches = [t.sample(rng, n) for t in transitions]
@@ -234,8 +239,9 @@ def sample(transitions: list[TemporalPairs], rng: np.random.Generator,
     return torch.stack([b[0] for b in batches]), torch.stack([b[1] for b in batches]), estimate
 
 
-def fit_position_estimators(transitions: list[TemporalPairs], hidden: Sequence[int], config: XDIOConfig,
-                            rng: np.random.Generator) -> nn.Module:
+def fit_position_estimators(
+    transitions: list[TemporalPairs], hidden: Sequence[int], config: XDIOConfig, rng: np.random.Generator
+) -> nn.Module:
     """Pre-train P for each of G (domain, task) sets at once: regress γ^(H−t) from the state
     (a state and its successor both count). Frozen afterwards."""
     dim = transitions[0].pairs.shape[-1]
@@ -272,18 +278,19 @@ class PerPair(nn.Module):
 # The trainer: losses, and one iteration of Algorithm 1
 # ---------------------------------------------------------------------------------------------
 
+
 @dataclass
 class ProxyBatch:
-    s_e: torch.Tensor                 # (J, B, 2, d_E) expert transitions of every proxy task
-    s_a: torch.Tensor                 # (J, B, 2, d_A) agent transitions (unpaired with s_e)
-    p_e: torch.Tensor | None = None   # P_E^j(s_e), (J, B, 2, 1), when temporal preservation is on
-    p_a: torch.Tensor | None = None   # P_A^j(s_a)
+    s_e: torch.Tensor  # (J, B, 2, d_E) expert transitions of every proxy task
+    s_a: torch.Tensor  # (J, B, 2, d_A) agent transitions (unpaired with s_e)
+    p_e: torch.Tensor | None = None  # P_E^j(s_e), (J, B, 2, 1), when temporal preservation is on
+    p_a: torch.Tensor | None = None  # P_A^j(s_a)
 
 
 @dataclass
 class InferenceBatch:
-    s_e: torch.Tensor                 # (T, B, 2, d_E) expert transitions of every inference task
-    p_e: torch.Tensor | None = None   # P_E^T(s_e), (T, B, 2, 1)
+    s_e: torch.Tensor  # (T, B, 2, d_E) expert transitions of every inference task
+    p_e: torch.Tensor | None = None  # P_E^T(s_e), (T, B, 2, 1)
 
 
 class XDIOTrainer:
@@ -310,14 +317,25 @@ class XDIOTrainer:
         self.mean_e, self.std_e = proxy_moments(problem.expert_proxy, e_struct.body)
         self.mean_a, self.std_a = proxy_moments(problem.agent_proxy, a_struct.body)
         self.tasks = list(problem.proxy_splits)
-        self.expert = [TemporalPairs.from_trajectories(problem.expert_body(problem.expert_proxy[j]),
-                                                     self.mean_e, self.std_e, cfg.gamma) for j in self.tasks]
-        self.agent = [TemporalPairs.from_trajectories(problem.agent_body(problem.agent_proxy[j]),
-                                                    self.mean_a, self.std_a, cfg.gamma) for j in self.tasks]
+        self.expert = [
+            TemporalPairs.from_trajectories(
+                problem.expert_body(problem.expert_proxy[j]), self.mean_e, self.std_e, cfg.gamma
+            )
+            for j in self.tasks
+        ]
+        self.agent = [
+            TemporalPairs.from_trajectories(
+                problem.agent_body(problem.agent_proxy[j]), self.mean_a, self.std_a, cfg.gamma
+            )
+            for j in self.tasks
+        ]
         self.inference_tasks = list(problem.expert_inference)
-        self.inference = [TemporalPairs.from_trajectories(problem.expert_body(problem.expert_inference[t]),
-                                                        self.mean_e, self.std_e, cfg.gamma)
-                          for t in self.inference_tasks]
+        self.inference = [
+            TemporalPairs.from_trajectories(
+                problem.expert_body(problem.expert_inference[t]), self.mean_e, self.std_e, cfg.gamma
+            )
+            for t in self.inference_tasks
+        ]
         n_tasks, n_inference = len(self.tasks), len(self.inference_tasks)
 
         self.nets = StateMapNets(self.dim_e, self.dim_a, latent, sizes.encoder)
@@ -326,15 +344,17 @@ class XDIOTrainer:
         self.disc_e = grouped_mlp(n_tasks, 2 * self.dim_e, 1, sizes.discriminator, spectral=True)
         betas = cfg.adam_betas
         self.opt_g = torch.optim.Adam(self.nets.parameters(), lr=cfg.learning_rate, betas=betas, foreach=FOREACH)
-        self.opt_d = torch.optim.Adam([*self.disc_a.parameters(), *self.disc_e.parameters()],
-                                      lr=cfg.learning_rate, betas=betas, foreach=FOREACH)
+        self.opt_d = torch.optim.Adam(
+            [*self.disc_a.parameters(), *self.disc_e.parameters()], lr=cfg.learning_rate, betas=betas, foreach=FOREACH
+        )
         self.optimisers = [self.opt_g, self.opt_d]
 
         if cfg.mutual_information:
             # q^j: logit of "this latent transition came from the agent domain".
             self.classifier = grouped_mlp(n_tasks, 2 * latent, 1, sizes.discriminator)
-            self.opt_q = torch.optim.Adam(self.classifier.parameters(), lr=cfg.learning_rate, betas=betas,
-                                          foreach=FOREACH)
+            self.opt_q = torch.optim.Adam(
+                self.classifier.parameters(), lr=cfg.learning_rate, betas=betas, foreach=FOREACH
+            )
             self.optimisers.append(self.opt_q)
         if cfg.temporal_preservation:
             self.pos_e = fit_position_estimators(self.expert, sizes.position, cfg, self.rng)
@@ -342,37 +362,42 @@ class XDIOTrainer:
         if cfg.inference_adaptation:
             self.pos_inference = fit_position_estimators(self.inference, sizes.position, cfg, self.rng)
             self.latent_pos = PerPair(grouped_mlp(n_inference, latent, 1, sizes.latent_position))
-            self.opt_pz = torch.optim.Adam(self.latent_pos.parameters(), lr=cfg.learning_rate, betas=betas,
-                                           foreach=FOREACH)
+            self.opt_pz = torch.optim.Adam(
+                self.latent_pos.parameters(), lr=cfg.learning_rate, betas=betas, foreach=FOREACH
+            )
             self.optimisers.append(self.opt_pz)
         self.iteration = 0
 
     # -- batches ------------------------------------------------------------------------------
 
-    def proxy_batch(self) -> "ProxyBatch":
+    def proxy_batch(self) -> ProxyBatch:
         """(J, B, 2, d_E) expert and (J, B, 2, d_A) agent transitions, B per proxy task (unpaired)."""
         n = self.config.batch_size
         s_e, _, p_e = sample(self.expert, self.rng, n)
         s_a, _, p_a = sample(self.agent, self.rng, n)
         return ProxyBatch(s_e, s_a, p_e, p_a)
 
-    def inference_batch(self) -> "InferenceBatch":
+    def inference_batch(self) -> InferenceBatch:
         """(T, B, 2, d_E) expert transitions, B per inference task."""
         s_e, _, p_e = sample(self.inference, self.rng, self.config.batch_size)
         return InferenceBatch(s_e, p_e)
 
     # -- losses -------------------------------------------------------------------------------
 
-    def discriminator_loss(self, batch: "ProxyBatch") -> torch.Tensor:
+    def discriminator_loss(self, batch: ProxyBatch) -> torch.Tensor:
         """LSGAN: real transitions -> 1, mapped ones -> 0 (every task's D^j on its own group)."""
         s_e, s_a = batch.s_e, batch.s_a
         with torch.no_grad():
             fake_a, fake_e = self.nets.psi(s_e), self.nets.phi(s_a)
         d_a, d_e = self.disc_a, self.disc_e
-        return (((d_a(flat(s_a)) - 1) ** 2).mean() + (d_a(flat(fake_a)) ** 2).mean()
-                + ((d_e(flat(s_e)) - 1) ** 2).mean() + (d_e(flat(fake_e)) ** 2).mean())
+        return (
+            ((d_a(flat(s_a)) - 1) ** 2).mean()
+            + (d_a(flat(fake_a)) ** 2).mean()
+            + ((d_e(flat(s_e)) - 1) ** 2).mean()
+            + (d_e(flat(fake_e)) ** 2).mean()
+        )
 
-    def classifier_loss(self, batch: "ProxyBatch") -> torch.Tensor:
+    def classifier_loss(self, batch: ProxyBatch) -> torch.Tensor:
         """q^j learns the domain of latent transitions (expert 0, agent 1)."""
         with torch.no_grad():
             z_e, z_a = self.nets.enc_e(batch.s_e), self.nets.enc_a(batch.s_a)
@@ -380,20 +405,21 @@ class XDIOTrainer:
 
     def _domain_cross_entropy(self, z_e: torch.Tensor, z_a: torch.Tensor) -> torch.Tensor:
         logit_e, logit_a = self.classifier(flat(z_e)), self.classifier(flat(z_a))
-        return (F.binary_cross_entropy_with_logits(logit_e, torch.zeros_like(logit_e))
-                + F.binary_cross_entropy_with_logits(logit_a, torch.ones_like(logit_a)))
+        return F.binary_cross_entropy_with_logits(
+            logit_e, torch.zeros_like(logit_e)
+        ) + F.binary_cross_entropy_with_logits(logit_a, torch.ones_like(logit_a))
 
-    def generator_losses(self, batch: "ProxyBatch") -> dict[str, torch.Tensor]:
+    def generator_losses(self, batch: ProxyBatch) -> dict[str, torch.Tensor]:
         """The named, unweighted loss terms of ψ, φ on a proxy batch (only the switched-on ones)."""
         cfg, nets = self.config, self.nets
         s_e, s_a = batch.s_e, batch.s_a
         z_e, z_a = nets.enc_e(s_e), nets.enc_a(s_a)
-        fake_a, fake_e = nets.dec_a(z_e), nets.dec_e(z_a)            # ψ(s_E), φ(s_A)
+        fake_a, fake_e = nets.dec_a(z_e), nets.dec_e(z_a)  # ψ(s_E), φ(s_A)
         z_fake_a, z_fake_e = nets.enc_a(fake_a), nets.enc_e(fake_e)  # Enc_A(ψ(s_E)), Enc_E(φ(s_A))
         losses = {
             # The generators want their mapped transitions judged real (LSGAN target 1).
             "adversarial": ((self.disc_a(flat(fake_a)) - 1) ** 2).mean()
-                           + ((self.disc_e(flat(fake_e)) - 1) ** 2).mean(),
+            + ((self.disc_e(flat(fake_e)) - 1) ** 2).mean(),
             # φ(ψ(s_E)) = Dec_E(Enc_A(ψ(s_E))): reuse the latent of the mapped state.
             "cycle": F.mse_loss(nets.dec_e(z_fake_a), s_e) + F.mse_loss(nets.dec_a(z_fake_e), s_a),
             "latent": F.mse_loss(z_fake_a, z_e) + F.mse_loss(z_fake_e, z_a),
@@ -403,17 +429,16 @@ class XDIOTrainer:
             losses["mi"] = -self._domain_cross_entropy(z_e, z_a)
         if cfg.temporal_preservation:
             # P_E^j(s_E), P_A^j(s_A) of the data are precomputed (batch.p_e, batch.p_a).
-            losses["position"] = (F.mse_loss(self.pos_a(fake_a), batch.p_e)
-                                  + F.mse_loss(self.pos_e(fake_e), batch.p_a))
+            losses["position"] = F.mse_loss(self.pos_a(fake_a), batch.p_e) + F.mse_loss(self.pos_e(fake_e), batch.p_a)
         return losses
 
-    def latent_position_loss(self, batch: "InferenceBatch") -> torch.Tensor:
+    def latent_position_loss(self, batch: InferenceBatch) -> torch.Tensor:
         """P_z^T learns the inference task's temporal position P_E^T(s_E) from the expert's latent."""
         with torch.no_grad():
             z = self.nets.enc_e(batch.s_e)
         return F.mse_loss(self.latent_pos(z), batch.p_e)
 
-    def adaptation_losses(self, batch: "InferenceBatch") -> dict[str, torch.Tensor]:
+    def adaptation_losses(self, batch: InferenceBatch) -> dict[str, torch.Tensor]:
         """Inference tasks: the expert's inference states must survive the cycle, and their
         image in the agent domain must keep its temporal position (read through Z by P_z^T)."""
         fake_a = self.nets.psi(batch.s_e)
@@ -425,9 +450,15 @@ class XDIOTrainer:
 
     def weighted(self, losses: dict[str, torch.Tensor]) -> torch.Tensor:
         cfg = self.config
-        weights = {"adversarial": 1.0, "cycle": cfg.lambda_cycle, "latent": cfg.lambda_latent,
-                   "mi": cfg.lambda_mi, "position": cfg.lambda_position,
-                   "inference_cycle": cfg.lambda_adaptation, "inference_position": cfg.lambda_adaptation}
+        weights = {
+            "adversarial": 1.0,
+            "cycle": cfg.lambda_cycle,
+            "latent": cfg.lambda_latent,
+            "mi": cfg.lambda_mi,
+            "position": cfg.lambda_position,
+            "inference_cycle": cfg.lambda_adaptation,
+            "inference_position": cfg.lambda_adaptation,
+        }
         return sum(weights[name] * value for name, value in losses.items())
 
     # -- Algorithm 1 --------------------------------------------------------------------------
@@ -472,13 +503,14 @@ class XDIOTrainer:
         self.iteration += 1
         return {k: v.detach() for k, v in losses.items()}
 
-    def state_map(self) -> "LearnedMap":
+    def state_map(self) -> LearnedMap:
         return LearnedMap(self.nets.enc_e, self.nets.dec_a, self.mean_e, self.std_e, self.mean_a, self.std_a)
 
 
 # ---------------------------------------------------------------------------------------------
 # The method
 # ---------------------------------------------------------------------------------------------
+
 
 class XDIO:
     name = "xdio"
@@ -503,14 +535,18 @@ class XDIO:
 # Table 2's ablations, as entries of their own (`xdio-bench eval xdio-no-mi`, ...)
 # ---------------------------------------------------------------------------------------------
 
+
 def _ablation(entry_name: str, switch: str, doc: str) -> type[XDIO]:
     config_class = dataclasses.make_dataclass(
-        f"XDIOConfig_{switch}", [(switch, bool, dataclasses.field(default=False))], bases=(XDIOConfig,))
+        f"XDIOConfig_{switch}", [(switch, bool, dataclasses.field(default=False))], bases=(XDIOConfig,)
+    )
     return type(f"XDIO_{switch}", (XDIO,), {"name": entry_name, "config_class": config_class, "__doc__": doc})
 
 
-XDIOWithoutAdaptation = _ablation("xdio-no-adaptation", "inference_adaptation",
-                                  "xDIO without inference-task adaptation (Table 2).")
+XDIOWithoutAdaptation = _ablation(
+    "xdio-no-adaptation", "inference_adaptation", "xDIO without inference-task adaptation (Table 2)."
+)
 XDIOWithoutMI = _ablation("xdio-no-mi", "mutual_information", "xDIO without the L_MI term (Table 2).")
-XDIOWithoutTemporal = _ablation("xdio-no-temporal", "temporal_preservation",
-                                "xDIO without temporal position preservation (Table 2).")
+XDIOWithoutTemporal = _ablation(
+    "xdio-no-temporal", "temporal_preservation", "xDIO without temporal position preservation (Table 2)."
+)

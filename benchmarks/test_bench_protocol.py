@@ -1,6 +1,6 @@
 """pytest-benchmark figures for the imitation step, at the protocol's real step budgets (slow):
 
-    python -m pytest benchmarks/test_bench_protocol.py --benchmark-enable -m ""
+python -m pytest benchmarks/test_bench_protocol.py --benchmark-enable -m ""
 """
 
 from __future__ import annotations
@@ -41,8 +41,9 @@ def test_bench_inverse_model_fit(benchmark, setting):
 
 def test_bench_behavioural_cloning(benchmark, setting):
     env, body, _, inverse, demos = setting
-    benchmark.pedantic(behavioural_cloning, args=(demos, inverse, body, CONFIG, np.random.default_rng(0)),
-                       rounds=1, iterations=1)
+    benchmark.pedantic(
+        behavioural_cloning, args=(demos, inverse, body, CONFIG, np.random.default_rng(0)), rounds=1, iterations=1
+    )
 
 
 def test_bench_evaluation_episodes(benchmark, setting):

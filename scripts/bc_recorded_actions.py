@@ -7,6 +7,7 @@ CPU-minutes a seed: `python scripts/bc_recorded_actions.py 0 1 … 9`; each seed
 to docs/measurements/bc-recorded-actions-M-A2A-v1/seed-N.json, and a seed already there is skipped.
 The seeds recorded there were run on the 200-demo detour files that v1 shipped before its 400-demo
 ones (each seed file names their sha256; `git log -- xdio_bench/data/files/Ant4/detour-45.npz`)."""
+
 import sys
 import time
 from pathlib import Path
@@ -41,14 +42,21 @@ for seed in map(int, sys.argv[1:]):
         env = task.make(domain="agent", task=split)
         low, high = env.action_space.low, env.action_space.high
         actions = np.clip(np.concatenate(demos.actions).astype(np.float64), low, high)
-        model = fit_regression(states, actions, config.policy_hidden, config.policy_steps,
-                               config.learning_rate, config.batch_size, rng)
+        model = fit_regression(
+            states, actions, config.policy_hidden, config.policy_steps, config.learning_rate, config.batch_size, rng
+        )
         episodes = evaluate_policy(env, Policy(model, low, high), config.eval_episodes, seed)
         inference[split] = inference_record(env, episodes, references[split])  # as a board run records it
         env.close()
-    doc = {"task": task.env_id, "seed": seed, "labels": "recorded actions", "config": config.to_dict(),
-           "dataset_hashes": dataset_hashes,
-           "score": float(np.mean([r["score"] for r in inference.values()])), "inference": inference,
-           "seconds": time.time() - start}
+    doc = {
+        "task": task.env_id,
+        "seed": seed,
+        "labels": "recorded actions",
+        "config": config.to_dict(),
+        "dataset_hashes": dataset_hashes,
+        "score": float(np.mean([r["score"] for r in inference.values()])),
+        "inference": inference,
+        "seconds": time.time() - start,
+    }
     atomic_write_json(out, doc, strict=True)
     print(seed, round(doc["score"], 3), flush=True)

@@ -3,6 +3,7 @@ first column that tests correspondence (VC-R2R, docs/figures/leaderboard-main.pn
 in the ranked track (leaderboard-dials.png, docs/dials.md), then xDIO's entry page
 (leaderboard-entry.png). Needs the test extras (playwright) and
 Debian's chromium (scripts/setup.sh); about 20 s: `python scripts/board_screenshots.py`."""
+
 import shutil
 import tempfile
 from pathlib import Path
@@ -16,8 +17,15 @@ ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ROOT / "docs" / "figures"
 DIAL = "morphology"  # the dial the screenshot shows
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--no-first-run", "--disable-sync"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--no-first-run",
+    "--disable-sync",
+]
 
 with tempfile.TemporaryDirectory() as tmp:
     index = write_site(collect(ROOT / "leaderboard"), Path(tmp) / "site")

@@ -5,6 +5,7 @@ affine map is fitted on those pairs and scored on the expert's inference demos. 
 is the RMS error over the agent's body dimensions (each standardised by its own spread), as a
 fraction of that spread: 0 means a linear map is the correct map. Seed 0's problem (named
 protocol); a few seconds a level: `python scripts/dial_linearity.py`."""
+
 import numpy as np
 
 from xdio_bench.evaluation.ceilings import GroundTruthMap

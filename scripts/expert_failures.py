@@ -28,8 +28,11 @@ def main() -> None:
     parser.add_argument("--noise", type=float, default=DEMO_NOISE_STD)
     parser.add_argument("--weights", type=Path, default=None, help="a candidate instead of the shipped expert")
     args = parser.parse_args()
-    expert = (load_expert(args.weights, args.domain, args.noise) if args.weights
-              else get_locomotion_expert(args.domain, args.noise))
+    expert = (
+        load_expert(args.weights, args.domain, args.noise)
+        if args.weights
+        else get_locomotion_expert(args.domain, args.noise)
+    )
     spec = get_domain(args.domain)
     kinds: Counter[str] = Counter()
     for task in args.task or list(spec.tasks):
@@ -45,10 +48,12 @@ def main() -> None:
             if info["is_success"]:
                 continue
             z = float(ant.data.qpos[2])
-            kind = ("timeout" if not info["fallen"] else "above" if z > 1.0 else "below" if z < 0.2 else "flip")
+            kind = "timeout" if not info["fallen"] else "above" if z > 1.0 else "below" if z < 0.2 else "flip"
             kinds[kind] += 1
-            print(f"{task} episode {i}: {kind} at step {ant._elapsed_steps}, z {z:.2f}, "
-                  f"{info['distance']:.2f} m from the goal")
+            print(
+                f"{task} episode {i}: {kind} at step {ant._elapsed_steps}, z {z:.2f}, "
+                f"{info['distance']:.2f} m from the goal"
+            )
         env.close()
     print(dict(kinds))
 

@@ -39,7 +39,7 @@ def batched_fit(xs, ys, hidden, steps, lr, b, rng):
     """G regressions as one model: weights (G, in, out), one baddbmm per layer per step."""
     g = len(xs)
     dims = [xs[0].shape[1], *hidden, ys[0].shape[1]]
-    ws = [torch.nn.Parameter(torch.randn(g, i, o) / i ** 0.5) for i, o in zip(dims[:-1], dims[1:])]
+    ws = [torch.nn.Parameter(torch.randn(g, i, o) / i**0.5) for i, o in zip(dims[:-1], dims[1:])]
     bs = [torch.nn.Parameter(torch.zeros(g, 1, o)) for o in dims[1:]]
     opt = torch.optim.Adam(ws + bs, lr=lr, foreach=True)
     xt = torch.stack([torch.as_tensor(x, dtype=torch.float32) for x in xs])
@@ -58,9 +58,11 @@ def batched_fit(xs, ys, hidden, steps, lr, b, rng):
         opt.step()
 
 
-CASES = {"reacher policy 64x64": (2000, 11, 2, (64, 64), 1000),
-         "reacher inverse 100x100": (50000, 10, 2, (100, 100), 1000),
-         "locomotion 256x256": (80000, 57, 8, (256, 256), 300)}
+CASES = {
+    "reacher policy 64x64": (2000, 11, 2, (64, 64), 1000),
+    "reacher inverse 100x100": (50000, 10, 2, (100, 100), 1000),
+    "locomotion 256x256": (80000, 57, 8, (256, 256), 300),
+}
 
 
 def main() -> None:
@@ -79,9 +81,12 @@ def main() -> None:
             batched_fit([x] * 4, [y] * 4, hidden, steps, 1e-3, 256, np.random.default_rng(0))
             times["batched4"].append((time.perf_counter() - start) / 4)
         old, shipped = min(times["old"]), min(times["shipped"])
-        print(f"{name}: old loop {old / steps * 1e3:.3f} ms/step, shipped x{shipped / old:.2f} of it; "
-              f"of the shipped: fused Adam x{min(times['fused']) / shipped:.2f}, "
-              f"4 fits batched x{min(times['batched4']) / shipped:.2f} per fit", flush=True)
+        print(
+            f"{name}: old loop {old / steps * 1e3:.3f} ms/step, shipped x{shipped / old:.2f} of it; "
+            f"of the shipped: fused Adam x{min(times['fused']) / shipped:.2f}, "
+            f"4 fits batched x{min(times['batched4']) / shipped:.2f} per fit",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ LEVELS replaces the board's, its card's commit set to the file's collecting comm
 would lose a run or gain one elsewhere is named and left alone. Then rebuild what the board
 shows: `xdio-bench leaderboard --out leaderboard/README.md && xdio-bench report`.
 """
+
 import json
 import re
 import shutil
@@ -38,14 +39,39 @@ def collect_levels(store: Path, levels: list[str], work: Path) -> list[Path]:
     for folder in (work / "store" / "runs").glob("*/*"):
         if folder.name not in keep:
             shutil.rmtree(folder)
-    subprocess.run(["xdio-bench", "store-import", *map(str, sorted(BOARD.glob("*.json"))),
-                    "--store", str(work / "store"), "--overwrite"], check=True)
+    subprocess.run(
+        [
+            "xdio-bench",
+            "store-import",
+            *map(str, sorted(BOARD.glob("*.json"))),
+            "--store",
+            str(work / "store"),
+            "--overwrite",
+        ],
+        check=True,
+    )
     suite = work / "land.yaml"
-    suite.write_text(yaml.safe_dump({"name": "land", "description": "paper and the dials",
-                                     "include": ["paper", "dials"], "groups": []}))
+    suite.write_text(
+        yaml.safe_dump(
+            {"name": "land", "description": "paper and the dials", "include": ["paper", "dials"], "groups": []}
+        )
+    )
     for protocol in ("anonymous", "named"):
-        subprocess.run(["xdio-bench", "collect", str(work / "store"), "--suite", str(suite),
-                        "--protocol", protocol, "--out", str(work / protocol)], check=True, stdout=subprocess.DEVNULL)
+        subprocess.run(
+            [
+                "xdio-bench",
+                "collect",
+                str(work / "store"),
+                "--suite",
+                str(suite),
+                "--protocol",
+                protocol,
+                "--out",
+                str(work / protocol),
+            ],
+            check=True,
+            stdout=subprocess.DEVNULL,
+        )
     return sorted((work / "anonymous").glob("*.json")) + sorted((work / "named").glob("*.json"))
 
 
@@ -55,15 +81,20 @@ def missing_runs(store: Path, levels: list[str]) -> list[str]:
     from xdio_bench.experiments.suites import expand, load_suite
 
     runs = RunStore(store)
-    return [f"{u.method} {u.task} seed {u.seed}" for u in expand(load_suite("dials"), tasks=levels)
-            if runs.get(u) is None and u.task not in {t.key for t in board_tasks()}]
+    return [
+        f"{u.method} {u.task} seed {u.seed}"
+        for u in expand(load_suite("dials"), tasks=levels)
+        if runs.get(u) is None and u.task not in {t.key for t in board_tasks()}
+    ]
 
 
 def main(store: Path, levels: list[str]) -> None:
     level_ids = {get_task(level).env_id for level in levels}
     if missing := missing_runs(store, levels):
-        sys.exit(f"{len(missing)} run(s) of the dials suite on these levels are not in {store}, "
-                 f"e.g. {missing[0]}: land a level when it is complete")
+        sys.exit(
+            f"{len(missing)} run(s) of the dials suite on these levels are not in {store}, "
+            f"e.g. {missing[0]}: land a level when it is complete"
+        )
     with tempfile.TemporaryDirectory() as tmp:
         for new in collect_levels(store, [get_task(level).key for level in levels], Path(tmp)):
             old = BOARD / new.name
@@ -74,7 +105,10 @@ def main(store: Path, levels: list[str]) -> None:
             before, after = {_key(r) for r in shipped["runs"]}, {_key(r) for r in built["runs"]}
             added = [r for r in built["runs"] if _key(r) not in before]
             if lost := [r for r in shipped["runs"] if _key(r) not in after]:
-                print(f"{new.stem}: left alone, it would lose {len(lost)} run(s), e.g. {lost[0]['task']} seed {lost[0]['seed']}")
+                print(
+                    f"{new.stem}: left alone, it would lose {len(lost)} run(s), "
+                    f"e.g. {lost[0]['task']} seed {lost[0]['seed']}"
+                )
                 continue
             if elsewhere := [r for r in added if r["task"] not in level_ids]:
                 print(f"{new.stem}: left alone, it would gain runs off these levels, e.g. {elsewhere[0]['task']}")

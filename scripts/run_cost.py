@@ -25,7 +25,8 @@ import pstats
 import sys
 import time
 from collections import defaultdict
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 TIMES: dict[str, float] = defaultdict(float)
 
@@ -37,17 +38,20 @@ def _timed(name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
             return fn(*args, **kwargs)
         finally:
             TIMES[name] += time.perf_counter() - start
+
     return wrapper
 
 
-def measure(method_spec: str, task: str, seed: int, profile: str | None,
-            inverse_store: str | None = None) -> dict[str, Any]:
+def measure(
+    method_spec: str, task: str, seed: int, profile: str | None, inverse_store: str | None = None
+) -> dict[str, Any]:
     t0 = time.perf_counter()
     import torch  # noqa: F401  (imports are a phase of their own)
 
     import xdio_bench.evaluation.bco as bco
     import xdio_bench.evaluation.protocol as protocol
     from xdio_bench.methods import resolve_method
+
     TIMES["imports"] = time.perf_counter() - t0
 
     protocol.fit_map = _timed("method fit", protocol.fit_map)
@@ -76,9 +80,19 @@ def measure(method_spec: str, task: str, seed: int, profile: str | None,
     inner = sum(v for k, v in TIMES.items() if k != "imports")
     TIMES["rest of run()"] = total - inner
     import xdio_bench
-    return {"method": method_spec, "package": xdio_bench.__file__, "task": task, "seed": seed, "status": result.status,
-            "error": result.error, "run_seconds": total, "phases": dict(TIMES),
-            "returns": {s: r["returns"] for s, r in result.inference.items()}, "score": result.score}
+
+    return {
+        "method": method_spec,
+        "package": xdio_bench.__file__,
+        "task": task,
+        "seed": seed,
+        "status": result.status,
+        "error": result.error,
+        "run_seconds": total,
+        "phases": dict(TIMES),
+        "returns": {s: r["returns"] for s, r in result.inference.items()},
+        "score": result.score,
+    }
 
 
 def compare(a: str, b: str) -> int:
@@ -100,9 +114,13 @@ def use_tree(tree: str) -> None:
     (links / "xdio_bench").symlink_to(root / "xdio_bench")
     (links / "xdio_baselines").symlink_to(root / "baselines")
     # an editable install's finder sits before sys.path's own; drop it for these two packages
-    sys.meta_path[:] = [f for f in sys.meta_path if "editable" not in getattr(f, "__module__", "")
-                        and "editable" not in type(f).__name__.lower()
-                        or f is importlib.machinery.PathFinder]
+    sys.meta_path[:] = [
+        f
+        for f in sys.meta_path
+        if "editable" not in getattr(f, "__module__", "")
+        and "editable" not in type(f).__name__.lower()
+        or f is importlib.machinery.PathFinder
+    ]
     sys.path.insert(0, str(links))
 
 

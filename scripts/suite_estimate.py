@@ -45,7 +45,9 @@ def main() -> None:
     for path in sorted(Path(args.board).glob("*.json")):
         results = json.loads(path.read_text())
         method = results["method"]
-        base = next((m for m in sorted(methods, key=len, reverse=True) if method == m or method.startswith(m + "-")), None)
+        base = next(
+            (m for m in sorted(methods, key=len, reverse=True) if method == m or method.startswith(m + "-")), None
+        )
         b = a = 0.0
         for run in results["runs"]:
             total, own = run.get("total_seconds") or 0.0, run.get("fit_seconds") or 0.0
@@ -58,8 +60,10 @@ def main() -> None:
     after += once
     print(f"| inverse models, fitted once each | {SEEDS_PER_AGENT * sum(AGENTS.values())} | | {once / 3600:.2f} |")
     print(f"| all | | {before / 3600:.2f} | {after / 3600:.2f} |")
-    print(f"\nratio after/before {after / before:.2f}; on 2 workers (x1.08 for two runs side by side, "
-          f"docs/sweeps.md): {before / 3600 / 2 * 1.08:.1f} h -> {after / 3600 / 2 * 1.08:.1f} h wall")
+    print(
+        f"\nratio after/before {after / before:.2f}; on 2 workers (x1.08 for two runs side by side, "
+        f"docs/sweeps.md): {before / 3600 / 2 * 1.08:.1f} h -> {after / 3600 / 2 * 1.08:.1f} h wall"
+    )
 
 
 if __name__ == "__main__":

@@ -20,8 +20,10 @@ from xdio_bench.evaluation.problem import build_problem
 
 def main(task: str) -> None:
     problem, hidden = build_problem(task, seed=0)
-    sides = {"expert": (problem.expert_proxy, problem.expert_inference, problem.expert_structure),
-             "agent": (problem.agent_proxy, hidden.agent_inference, problem.agent_structure)}
+    sides = {
+        "expert": (problem.expert_proxy, problem.expert_inference, problem.expert_structure),
+        "agent": (problem.agent_proxy, hidden.agent_inference, problem.agent_structure),
+    }
     print(f"{problem.task}: distance (m) from an inference state's torso (x, y) to the nearest proxy state's")
     print("| domain side | states | p10 | median | p90 | max | share > 0.5 m |")
     print("|---|---|---|---|---|---|---|")

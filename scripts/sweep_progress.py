@@ -3,6 +3,7 @@
     python scripts/sweep_progress.py STORE [SUITE]      (SUITE: a shipped suite, default dials)
 
 A unit counts as done when the store holds a run of it (current or stale alike)."""
+
 import collections
 import sys
 
@@ -20,5 +21,7 @@ for unit in units:
         missing[unit.task][unit.method] += 1
 for task, n in total.items():
     left = missing[task]
-    print(f"{task:12s} {sum(left.values()):4d} of {n:4d} left  " + ", ".join(f"{m} {k}" for m, k in sorted(left.items())))
+    print(
+        f"{task:12s} {sum(left.values()):4d} of {n:4d} left  " + ", ".join(f"{m} {k}" for m, k in sorted(left.items()))
+    )
 print(f"{sum(sum(c.values()) for c in missing.values())} of {len(units)} runs left")

@@ -7,13 +7,12 @@ import numpy as np
 import pytest
 
 from xdio_bench.evaluation.anonymity import anonymise, handed_problem
+from xdio_bench.evaluation.bco import BCOConfig
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.evaluation.protocol import fit_map, run
 from xdio_bench.methods import resolve_method
 from xdio_bench.sealing import SealedError
 from xdio_bench.tasks import get_task
-
-from xdio_bench.evaluation.bco import BCOConfig
 
 TINY = BCOConfig(exploration_steps=1_000, inverse_steps=50, policy_steps=50, eval_episodes=2)
 
@@ -37,8 +36,8 @@ def test_the_anonymous_problem_carries_no_name_no_task_id_and_no_fixed_order(nam
         # the columns are the documented ones, permuted; the goal passes through in place
         e = named.expert_structure
         for a, b in zip(anonymous.expert_proxy["proxy-0"], named.expert_proxy["proxy-0"]):
-            assert np.array_equal(a[:, :e.body_dim], b[:, e.body][:, relabelling.expert_order])
-            assert np.array_equal(a[:, e.body_dim:], b[:, e.goal]) and a.dtype == b.dtype
+            assert np.array_equal(a[:, : e.body_dim], b[:, e.body][:, relabelling.expert_order])
+            assert np.array_equal(a[:, e.body_dim :], b[:, e.goal]) and a.dtype == b.dtype
         orders.append((tuple(relabelling.expert_order), tuple(relabelling.agent_order)))
     assert orders[0] != orders[1], "two seeds, two orders"
     assert anonymise(named, 0)[1].expert_order.tolist() == list(orders[0][0]), "seeded"
@@ -76,15 +75,20 @@ class ReachesForHiddenData:
 
     def fit(self, problem, *, seed):
         self.reach(problem)
-        return lambda s: s[:, :problem.agent_structure.body_dim]
+        return lambda s: s[:, : problem.agent_structure.body_dim]
 
 
-@pytest.mark.parametrize("reach, what", [
-    (lambda p: __import__("xdio_bench.data.store", fromlist=["x"]).load_trajectories("Reacher2", "corner-NE"),
-     "the dataset Reacher2/corner-NE.npz"),
-    (lambda p: __import__("xdio_bench.data.store", fromlist=["x"]).load_references(), "the reference returns"),
-    (lambda p: get_task("V-R2R"), "the task table"),
-])
+@pytest.mark.parametrize(
+    "reach, what",
+    [
+        (
+            lambda p: __import__("xdio_bench.data.store", fromlist=["x"]).load_trajectories("Reacher2", "corner-NE"),
+            "the dataset Reacher2/corner-NE.npz",
+        ),
+        (lambda p: __import__("xdio_bench.data.store", fromlist=["x"]).load_references(), "the reference returns"),
+        (lambda p: get_task("V-R2R"), "the task table"),
+    ],
+)
 def test_a_method_that_reaches_for_the_benchmarks_data_fails_in_one_line(reach, what):
     result = run(ReachesForHiddenData(reach), "V-R2R", 0, config=TINY, protocol="anonymous")
     assert result.status == "failed" and what in result.error and "\n" not in result.error
@@ -116,10 +120,12 @@ def test_xdio_bench_problem_prints_what_each_protocol_hands_a_method():
     assert f"expert order {order}" in anonymous.output
     assert "task              xDIO/VC-R2R-v0" in named.output and "u_elbow v_elbow" in named.output
     assert "kept from the method" not in named.output
-    for bad_args, culprit in ((["VC-R2R", "--protocol", "peeking"], "--protocol must be one of"),
-                              (["VC-R2R", "--seed", "-1"], "--seed"),
-                              (["VC-R2R", "--num-demos", "0"], "--num-demos must be in 1..200"),
-                              (["VC-R9R"], "VC-R9R")):
+    for bad_args, culprit in (
+        (["VC-R2R", "--protocol", "peeking"], "--protocol must be one of"),
+        (["VC-R2R", "--seed", "-1"], "--seed"),
+        (["VC-R2R", "--num-demos", "0"], "--num-demos must be in 1..200"),
+        (["VC-R9R"], "VC-R9R"),
+    ):
         bad = runner.invoke(app, ["problem", *bad_args], env={"COLUMNS": "300"})
         assert bad.exit_code == 2 and culprit in bad.output and "Traceback" not in bad.output, bad.output
         assert len(bad.output.strip().splitlines()) == 1, bad.output

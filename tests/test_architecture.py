@@ -15,13 +15,22 @@ PACKAGES = {"xdio_bench": ROOT / "xdio_bench", "xdio_baselines": ROOT / "baselin
 
 # Lowest first; a module may import its own layer and the layers below it, never above.
 LAYERS: list[tuple[str, tuple[str, ...]]] = [
-    ("foundation", ("xdio_bench._io", "xdio_bench.seeding", "xdio_bench.rollout", "xdio_bench.families",
-                    "xdio_bench.regression",
-                    "xdio_bench.paths", "xdio_bench.sealing")),
+    (
+        "foundation",
+        (
+            "xdio_bench._io",
+            "xdio_bench.seeding",
+            "xdio_bench.rollout",
+            "xdio_bench.families",
+            "xdio_bench.entries",
+            "xdio_bench.regression",
+            "xdio_bench.paths",
+            "xdio_bench.sealing",
+        ),
+    ),
     ("envs", ("xdio_bench.envs",)),
     ("tasks", ("xdio_bench.tasks", "xdio_bench")),
-    ("experts and methods", ("xdio_bench.experts", "xdio_bench.methods", "xdio_bench.references",
-                             "xdio_bench.pace")),
+    ("experts and methods", ("xdio_bench.experts", "xdio_bench.methods", "xdio_bench.references", "xdio_bench.pace")),
     ("baselines", ("xdio_baselines",)),
     ("data", ("xdio_bench.data",)),
     ("evaluation", ("xdio_bench.evaluation",)),
@@ -35,8 +44,7 @@ def module_name(package: str, root: Path, path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-MODULES: dict[str, Path] = {module_name(pkg, root, p): p
-                            for pkg, root in PACKAGES.items() for p in root.rglob("*.py")}
+MODULES: dict[str, Path] = {module_name(pkg, root, p): p for pkg, root in PACKAGES.items() for p in root.rglob("*.py")}
 
 
 def resolve(name: str) -> str | None:
@@ -90,8 +98,12 @@ def test_every_module_is_in_a_layer():
 
 
 def test_imports_point_down_the_layers():
-    upward = [f"{m} ({LAYERS[layer_of(m)][0]}) imports {t} ({LAYERS[layer_of(t)][0]})"
-              for m, targets in GRAPH.items() for t in targets if layer_of(t) > layer_of(m)]
+    upward = [
+        f"{m} ({LAYERS[layer_of(m)][0]}) imports {t} ({LAYERS[layer_of(t)][0]})"
+        for m, targets in GRAPH.items()
+        for t in targets
+        if layer_of(t) > layer_of(m)
+    ]
     assert not upward, "\n".join(sorted(upward))
 
 
@@ -105,7 +117,7 @@ def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
         path.append(node)
         for nxt in sorted(graph.get(node, ())):
             if state.get(nxt) == 1:
-                return path[path.index(nxt):] + [nxt]
+                return path[path.index(nxt) :] + [nxt]
             if nxt not in state and (cycle := visit(nxt)):
                 return cycle
         path.pop()
@@ -133,15 +145,17 @@ def test_the_graph_sees_lazy_and_relative_imports():
     assert "xdio_bench.cli_experiments" in GRAPH["xdio_bench.cli"]
 
 
-@pytest.mark.parametrize("module, forbidden", [
-    ("xdio_bench.envs.reacher", ("xdio_bench.experts", "xdio_bench.evaluation", "xdio_bench.cli")),
-    ("xdio_bench.envs.locomotion", ("xdio_bench.experts", "xdio_bench.evaluation", "xdio_bench.cli")),
-    ("xdio_bench.evaluation.protocol", ("xdio_bench.cli", "xdio_bench.leaderboard", "xdio_bench.experiments")),
-])
+@pytest.mark.parametrize(
+    "module, forbidden",
+    [
+        ("xdio_bench.envs.reacher", ("xdio_bench.experts", "xdio_bench.evaluation", "xdio_bench.cli")),
+        ("xdio_bench.envs.locomotion", ("xdio_bench.experts", "xdio_bench.evaluation", "xdio_bench.cli")),
+        ("xdio_bench.evaluation.protocol", ("xdio_bench.cli", "xdio_bench.leaderboard", "xdio_bench.experiments")),
+    ],
+)
 def test_importing_a_layer_loads_nothing_above_it(module, forbidden):
     """At run time too: importing the module (and running ``import xdio_bench``) loads none of them."""
-    code = (f"import sys, {module}; "
-            f"print(sorted(m for m in sys.modules if m.startswith({forbidden!r})))")
+    code = f"import sys, {module}; print(sorted(m for m in sys.modules if m.startswith({forbidden!r})))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert out.stdout.strip() == "[]"
 

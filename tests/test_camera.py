@@ -11,9 +11,8 @@ import pytest
 import xdio_bench  # noqa: F401
 from xdio_bench.data.store import load_trajectories
 from xdio_bench.envs.reacher_camera import PinholeCamera
-from xdio_bench.evaluation.problem import build_problem
-from xdio_bench.methods import MethodError
 from xdio_bench.evaluation.ceilings import GroundTruthMap
+from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.tasks import get_domain, get_task
 
 
@@ -50,8 +49,9 @@ def test_state_is_mujocos_elbow_and_fingertip_through_the_camera():
 def test_the_state_determines_the_joint_state_exactly():
     env = get_domain("Reacher2Camera").make()
     rng = np.random.default_rng(0)
-    joints = np.column_stack([rng.uniform(-np.pi + 1e-3, np.pi, 500), rng.uniform(-3, 3, 500),
-                              rng.normal(0, 5, 500), rng.normal(0, 5, 500)])
+    joints = np.column_stack(
+        [rng.uniform(-np.pi + 1e-3, np.pi, 500), rng.uniform(-3, 3, 500), rng.normal(0, 5, 500), rng.normal(0, 5, 500)]
+    )
     np.testing.assert_allclose(env.joint_states(env.observe_joints(joints)), joints, atol=1e-9)
 
 
@@ -60,8 +60,12 @@ def test_no_affine_map_of_the_camera_state_recovers_the_arm():
     centimetres (measured 3.2 cm on these corner demos), more than the reach tasks' 2 cm goal radius:
     the projection and the angles behind it are not linear."""
     camera_env, arm = get_domain("Reacher2Camera").make(), get_domain("Reacher2").make()
-    states = np.concatenate([np.concatenate(load_trajectories("Reacher2Camera", t).states[:50])
-                             for t in ("corner-NE", "corner-NW", "corner-SW", "corner-SE")])
+    states = np.concatenate(
+        [
+            np.concatenate(load_trajectories("Reacher2Camera", t).states[:50])
+            for t in ("corner-NE", "corner-NW", "corner-SW", "corner-SE")
+        ]
+    )
     joints = camera_env.joint_states(states[:, :8])
     design = np.column_stack([states[:, :8], np.ones(len(states))])
     weights, *_ = np.linalg.lstsq(design, joints, rcond=None)
@@ -75,10 +79,9 @@ def test_ground_truth_map_puts_the_fingertip_where_the_experts_is(task):
     state_map = GroundTruthMap().fit(problem, seed=0)
     expert, agent = get_task(task).domain("expert").make(), get_task(task).domain("agent").make()
     for demos in problem.expert_inference.values():
-        states = np.concatenate(demos)[:, :expert.state_structure.body_dim]
+        states = np.concatenate(demos)[:, : expert.state_structure.body_dim]
         mapped = state_map(states)
-        np.testing.assert_allclose(agent.task_space_position(mapped), expert.task_space_position(states),
-                                   atol=1e-5)
+        np.testing.assert_allclose(agent.task_space_position(mapped), expert.task_space_position(states), atol=1e-5)
 
 
 @pytest.mark.parametrize("env_id", ["xDIO/VC-R2R-v0", "xDIO/VC-R2W-v0"])

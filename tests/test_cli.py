@@ -13,11 +13,13 @@ from xdio_bench.data.store import file_key
 runner = CliRunner()
 
 
-def test_list_names_every_task():
+def test_list_names_every_task_and_domain():
+    from xdio_bench.tasks import DOMAINS, TASKS
+
     result = runner.invoke(app, ["list"], env={"COLUMNS": "200"})
     assert result.exit_code == 0
-    for name in ("xDIO/D-R2R-v0", "xDIO/V-R2R-v0", "xDIO/V-R2W-v0", "xDIO/M-R2R-v0", "xDIO/Reacher3-v0"):
-        assert name in result.output
+    for env_id in [t.env_id for t in TASKS.values()] + [d.env_id for d in DOMAINS.values()]:
+        assert env_id in result.output, env_id
 
 
 def test_data_verify_passes_on_shipped_data_and_fails_on_corruption(tmp_data_root):
@@ -54,8 +56,7 @@ def test_data_build_check_names_a_differing_file_and_the_hosts(tmp_data_root):
     manifest["files"][file_key("Reacher3", "wall-N")]["cpu_capability"] = "AVX512"
     manifest_path.write_text(json.dumps(manifest))
     before = {p: p.read_bytes() for p in tmp_data_root.rglob("*") if p.is_file()}
-    result = runner.invoke(app, ["data", "build", "Reacher3", "--task", "wall-N", "--check"],
-                           env={"COLUMNS": "400"})
+    result = runner.invoke(app, ["data", "build", "Reacher3", "--task", "wall-N", "--check"], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and "Traceback" not in result.output
     assert "differs from the manifest: Reacher3/wall-N.npz" in result.output
     assert "of the build: AVX512 (vendor not recorded)" in result.output
@@ -64,16 +65,24 @@ def test_data_build_check_names_a_differing_file_and_the_hosts(tmp_data_root):
     # a malformed capability (not a string) is shown as it is, still in one line
     manifest["files"][file_key("Reacher3", "wall-N")]["cpu_capability"] = ["AVX", 2]
     manifest_path.write_text(json.dumps(manifest))
-    result = runner.invoke(app, ["data", "build", "Reacher3", "--task", "wall-N", "--check"],
-                           env={"COLUMNS": "400"})
+    result = runner.invoke(app, ["data", "build", "Reacher3", "--task", "wall-N", "--check"], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and "Traceback" not in result.output and "of the build: ['AVX', 2]" in result.output
 
 
-def test_experts_evaluate_writes_a_table(tmp_path):
+def test_experts_evaluate_writes_the_table_evaluate_expert_computes(tmp_path):
+    """The file holds, per task of the domain, what the library function gives for the same
+    episodes (the analytic arm succeeds on every one)."""
+    from xdio_bench.experts import evaluate_expert
+    from xdio_bench.tasks import get_domain
+
     out = tmp_path / "t.json"
     result = runner.invoke(app, ["experts", "evaluate", "Reacher2", "--episodes", "5", "--out", str(out)])
     assert result.exit_code == 0, result.output
-    assert out.exists()
+    table = json.loads(out.read_text())
+    assert (table["domain"], table["noise_std"], table["policy"]) == ("Reacher2", 0.0, "expert")
+    assert table["tasks"] == evaluate_expert("Reacher2", 5)
+    assert set(table["tasks"]) == set(get_domain("Reacher2").tasks)
+    assert all(row["success_rate"] == 1.0 and row["n_episodes"] == 5 for row in table["tasks"].values())
 
 
 def test_a_task_no_one_uses_is_refused_by_name_and_nothing_is_built(tmp_path):
@@ -89,23 +98,38 @@ def test_a_task_no_one_uses_is_refused_by_name_and_nothing_is_built(tmp_path):
 
 def test_experts_evaluate_one_task(tmp_path):
     out = tmp_path / "t.json"
-    result = runner.invoke(app, ["experts", "evaluate", "Reacher2", "--task", "corner-NE", "--episodes", "3",
-                                 "--out", str(out)])
+    result = runner.invoke(
+        app, ["experts", "evaluate", "Reacher2", "--task", "corner-NE", "--episodes", "3", "--out", str(out)]
+    )
     assert result.exit_code == 0, result.output
     assert list(json.loads(out.read_text())["tasks"]) == ["corner-NE"]
 
 
 def _tiny_config(tmp_path) -> str:
     """A BCO override file small enough for a test's runs."""
-    (tmp_path / "tiny.yaml").write_text("exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\n"
-                                        "eval_episodes: 2\n")
+    (tmp_path / "tiny.yaml").write_text(
+        "exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\neval_episodes: 2\n"
+    )
     return str(tmp_path / "tiny.yaml")
 
 
 def _tiny_results(tmp_path):
     out = tmp_path / "mm.json"
-    result = runner.invoke(app, ["eval", "moment-matching", "--task", "V-R2R", "--seeds", "2",
-                                 "--config", _tiny_config(tmp_path), "--out", str(out)])
+    result = runner.invoke(
+        app,
+        [
+            "eval",
+            "moment-matching",
+            "--task",
+            "V-R2R",
+            "--seeds",
+            "2",
+            "--config",
+            _tiny_config(tmp_path),
+            "--out",
+            str(out),
+        ],
+    )
     assert result.exit_code == 0, result.output
     return out
 
@@ -113,9 +137,11 @@ def _tiny_results(tmp_path):
 def write_card(folder, name: str, method: str, data: str = "proxy-tasks", protocol: str = "anonymous") -> str:
     """A valid method card for entry ``name`` (leaderboard/SCHEMA.md)."""
     path = folder / f"{name}.card.yaml"
-    path.write_text(f"name: {name}\nmethod: {method}\nversion: '1.0'\nauthors: [Tester]\n"
-                    f"code_url: https://example.org/code\ncommit: '0123abc'\nlicence: MIT\ndata: [{data}]\n"
-                    f"protocol: {protocol}\n")
+    path.write_text(
+        f"name: {name}\nmethod: {method}\nversion: '1.0'\nauthors: [Tester]\n"
+        f"code_url: https://example.org/code\ncommit: '0123abc'\nlicence: MIT\ndata: [{data}]\n"
+        f"protocol: {protocol}\n"
+    )
     return str(path)
 
 
@@ -135,8 +161,9 @@ def test_submit_and_leaderboard(tmp_path):
 
 def _submit(out, tmp_path):
     card = write_card(tmp_path, "moment-matching", "moment-matching")
-    return runner.invoke(app, ["submit", str(out), "--card", card, "--board", str(tmp_path / "b")],
-                         env={"COLUMNS": "300"})
+    return runner.invoke(
+        app, ["submit", str(out), "--card", card, "--board", str(tmp_path / "b")], env={"COLUMNS": "300"}
+    )
 
 
 def test_submit_rejects_a_tampered_results_file(tmp_path):
@@ -213,12 +240,38 @@ def _entry(name, method, means, oracle=False, **settings):
     """A validated-looking entry with the given per-task means (one seed, one split)."""
     from xdio_bench.leaderboard import Entry
 
-    config = {"settings": {"num_demos": None, "num_proxy": None, "alpha_iterations": 0, "overrides": {},
-                           "protocol": "anonymous", **settings}}
-    summary = {task: {"mean": m, "std": 0.0, "iqm": m, "iqm_ci_low": m, "iqm_ci_high": m, "success_rate": 1.0,
-                      "n_seeds": 1, "n_failed": 0, "map_error": None} for task, m in means.items()}
-    return Entry(name, {"method": method, "config": config, "runs": []}, None, oracle, summary,
-                 {task: {0: [m]} for task, m in means.items()})
+    config = {
+        "settings": {
+            "num_demos": None,
+            "num_proxy": None,
+            "alpha_iterations": 0,
+            "overrides": {},
+            "protocol": "anonymous",
+            **settings,
+        }
+    }
+    summary = {
+        task: {
+            "mean": m,
+            "std": 0.0,
+            "iqm": m,
+            "iqm_ci_low": m,
+            "iqm_ci_high": m,
+            "success_rate": 1.0,
+            "n_seeds": 1,
+            "n_failed": 0,
+            "map_error": None,
+        }
+        for task, m in means.items()
+    }
+    return Entry(
+        name,
+        {"method": method, "config": config, "runs": []},
+        None,
+        oracle,
+        summary,
+        {task: {0: [m]} for task, m in means.items()},
+    )
 
 
 def test_the_headroom_rule_is_the_one_rule_of_what_the_board_ranks():
@@ -227,11 +280,14 @@ def test_the_headroom_rule_is_the_one_rule_of_what_the_board_ranks():
     from xdio_bench.leaderboard import Board, render_markdown, table_rows, untested_tasks
 
     v, vc, m = "xDIO/V-R2R-v0", "xDIO/VC-R2R-v0", "xDIO/M-R2R-v0"
-    board = Board({"ground-truth": _entry("ground-truth", "ground-truth", {v: 1.0, vc: 1.0}, True),
-                   "self-demo-k200": _entry("self-demo-k200", "self-demo", {v: 1.0, vc: 1.0, m: 1.0}, True,
-                                            num_demos=200),
-                   "moment-matching": _entry("moment-matching", "moment-matching", {v: 0.75, vc: 0.69, m: 0.2}),
-                   "cca": _entry("cca", "cca", {v: 0.9, vc: 0.8, m: 0.5})})
+    board = Board(
+        {
+            "ground-truth": _entry("ground-truth", "ground-truth", {v: 1.0, vc: 1.0}, True),
+            "self-demo-k200": _entry("self-demo-k200", "self-demo", {v: 1.0, vc: 1.0, m: 1.0}, True, num_demos=200),
+            "moment-matching": _entry("moment-matching", "moment-matching", {v: 0.75, vc: 0.69, m: 0.2}),
+            "cca": _entry("cca", "cca", {v: 0.9, vc: 0.8, m: 0.5}),
+        }
+    )
     assert set(untested_tasks(board)) == {v}  # 1.0 - 0.75 < 0.3; VC: 0.31 of room; M: no ceiling yet
     assert board.verdicts() == {v: False, vc: True, m: None}
     table = render_markdown(board)
@@ -247,9 +303,16 @@ def test_leaderboard_ranks_only_the_protocols_own_setting():
     from xdio_bench.leaderboard import Board, render_markdown
 
     m = {"xDIO/M-R2R-v0": 0.5}
-    table = render_markdown(Board({"cca": _entry("cca", "cca", m), "cca-m1": _entry("cca-m1", "cca", m, num_proxy=1),
-                                   "xdio-k5": _entry("xdio-k5", "xdio", m, num_demos=5),
-                                   "xdio-alpha2": _entry("xdio-alpha2", "xdio", m, alpha_iterations=2)}))
+    table = render_markdown(
+        Board(
+            {
+                "cca": _entry("cca", "cca", m),
+                "cca-m1": _entry("cca-m1", "cca", m, num_proxy=1),
+                "xdio-k5": _entry("xdio-k5", "xdio", m, num_demos=5),
+                "xdio-alpha2": _entry("xdio-alpha2", "xdio", m, alpha_iterations=2),
+            }
+        )
+    )
     main, other = table.split("Other settings")
     main = main.split("| entry |", 1)[1]
     assert "| cca |" in main and "M=1" not in main and "xdio" not in main
@@ -286,12 +349,21 @@ def test_the_board_is_the_repositorys_whatever_the_working_directory(tmp_path, m
     assert "Traceback" not in result.output
 
 
-@pytest.mark.parametrize("args, culprit", [
-    (["eval", "identity", "--task", "V-R2R", "--protocol", "peeking"], "--protocol must be one of anonymous, named"),
-    (["sweep", "--method", "identity", "--task", "V-R2R", "--protocol", "peeking"], "--protocol"),
-    (["collect", "STORE", "--out", "OUT", "--suite", "smoke", "--protocol", "peeking"], "--protocol must be one of"),
-    (["collect", "STORE", "--out", "OUT", "--protocol", "named"], "--protocol needs --suite"),
-])
+@pytest.mark.parametrize(
+    "args, culprit",
+    [
+        (
+            ["eval", "identity", "--task", "V-R2R", "--protocol", "peeking"],
+            "--protocol must be one of anonymous, named",
+        ),
+        (["sweep", "--method", "identity", "--task", "V-R2R", "--protocol", "peeking"], "--protocol"),
+        (
+            ["collect", "STORE", "--out", "OUT", "--suite", "smoke", "--protocol", "peeking"],
+            "--protocol must be one of",
+        ),
+        (["collect", "STORE", "--out", "OUT", "--protocol", "named"], "--protocol needs --suite"),
+    ],
+)
 def test_a_bad_protocol_is_one_line_and_writes_nothing(tmp_path, monkeypatch, args, culprit):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "STORE").mkdir()
@@ -306,8 +378,10 @@ def test_a_task_is_saturated_only_where_every_paper_method_is_near_its_ranked_ce
 
     vc, m = "xDIO/VC-R2R-v0", "xDIO/M-A2A-v0"
     near = {vc: 0.97, m: 0.02}
-    entries = {"ground-truth": _entry("ground-truth", "ground-truth", {vc: 1.0, m: 0.03}, True),
-               **{n: _entry(n, n, near) for n in ("xdio", "cca", "if")}}
+    entries = {
+        "ground-truth": _entry("ground-truth", "ground-truth", {vc: 1.0, m: 0.03}, True),
+        **{n: _entry(n, n, near) for n in ("xdio", "cca", "if")},
+    }
     assert not headroom(Board(dict(entries)))[vc]["saturated"]  # cyclegan not run yet: open
     entries["cyclegan"] = _entry("cyclegan", "cyclegan", near)
     room = headroom(Board(dict(entries)))

@@ -13,21 +13,21 @@ from typer.testing import CliRunner
 from xdio_bench.cli import app
 from xdio_bench.data.store import load_trajectories
 from xdio_bench.envs.base import closed_fraction
-from xdio_bench.evaluation.diagnose import (
-    DistortionError,
-    check_distortion,
-    distort,
-    own_proxy_demos,
-)
-from xdio_bench.pace import pace_ratio, rate_dims, retime
-from xdio_bench.evaluation.problem import build_problem
-from xdio_bench.evaluation.protocol import apply_map, map_error
 from xdio_bench.evaluation.ceilings import (
     GroundTruthMap,
     arm_fingertip_motion,
     time_aligned_pairs,
     two_link_inverse_kinematics,
 )
+from xdio_bench.evaluation.diagnose import (
+    DistortionError,
+    check_distortion,
+    distort,
+    own_proxy_demos,
+)
+from xdio_bench.evaluation.problem import build_problem
+from xdio_bench.evaluation.protocol import apply_map, map_error
+from xdio_bench.pace import pace_ratio, rate_dims, retime
 from xdio_bench.tasks import get_domain, get_task
 
 runner = CliRunner()
@@ -35,18 +35,19 @@ runner = CliRunner()
 
 # --- the graded measure -------------------------------------------------------------------
 
+
 def test_closed_fraction_is_the_share_of_the_way_to_the_goal_radius():
     assert closed_fraction(5.0, 5.0, 0.5) == 0.0
     assert closed_fraction(5.0, 2.75, 0.5) == pytest.approx(0.5)
-    assert closed_fraction(5.0, 0.4, 0.5) == 1.0      # inside the radius: done
-    assert closed_fraction(5.0, 7.0, 0.5) == 0.0      # walked away: nothing closed, never negative
+    assert closed_fraction(5.0, 0.4, 0.5) == 1.0  # inside the radius: done
+    assert closed_fraction(5.0, 7.0, 0.5) == 0.0  # walked away: nothing closed, never negative
 
 
 def test_progress_of_a_reach_follows_the_fingertip():
     env = get_domain("Reacher2").make("corner-NE")
     demo = load_trajectories("Reacher2", "corner-NE").states[0].astype(np.float64)
-    assert env.episode_progress(demo) == 1.0                    # an expert demo ends at the goal
-    assert env.episode_progress(demo[:1].repeat(5, 0)) == 0.0   # standing still closes nothing
+    assert env.episode_progress(demo) == 1.0  # an expert demo ends at the goal
+    assert env.episode_progress(demo[:1].repeat(5, 0)) == 0.0  # standing still closes nothing
     half = env.episode_progress(demo[: len(demo) // 3])
     assert 0.0 < half < 1.0
 
@@ -74,8 +75,21 @@ def test_eval_records_progress_beside_every_return(tmp_path):
     import json
 
     out = tmp_path / "mm.json"
-    result = runner.invoke(app, ["eval", "moment-matching", "--task", "V-R2R", "--seeds", "1", "--out", str(out),
-                                 "--config", str(_tiny_config(tmp_path))])
+    result = runner.invoke(
+        app,
+        [
+            "eval",
+            "moment-matching",
+            "--task",
+            "V-R2R",
+            "--seeds",
+            "1",
+            "--out",
+            str(out),
+            "--config",
+            str(_tiny_config(tmp_path)),
+        ],
+    )
     assert result.exit_code == 0, result.output
     run = json.loads(out.read_text())["runs"][0]
     for split in run["inference"].values():
@@ -92,21 +106,22 @@ def _tiny_config(tmp_path):
 
 # --- the ceilings -------------------------------------------------------------------------
 
+
 def test_two_link_inverse_kinematics_reaches_the_point_and_its_velocity():
     rng = np.random.default_rng(0)
     lengths = np.array([0.15, 0.15])
-    angles = rng.uniform([-np.pi, 0.3], [np.pi, 2.5], (200, 2))   # elbow up, away from straight
+    angles = rng.uniform([-np.pi, 0.3], [np.pi, 2.5], (200, 2))  # elbow up, away from straight
     rates = rng.normal(0.0, 2.0, (200, 2))
     tip, velocity = arm_fingertip_motion(angles, rates, lengths)
     joints = two_link_inverse_kinematics(tip, velocity, lengths, elbow=1.0)
     tip2, velocity2 = arm_fingertip_motion(joints[:, :2], joints[:, 2:], lengths)
     assert np.allclose(tip2, tip, atol=1e-9)
     assert np.allclose(velocity2, velocity, atol=1e-3)
-    assert np.allclose(joints[:, 1], angles[:, 1], atol=1e-9)      # the same elbow, so the same pose
+    assert np.allclose(joints[:, 1], angles[:, 1], atol=1e-9)  # the same elbow, so the same pose
 
 
 def test_inverse_kinematics_stays_finite_at_the_straight_arm():
-    tip = np.array([[0.3, 0.0], [0.31, 0.0], [0.0, 0.0]])           # at, beyond and inside full reach
+    tip = np.array([[0.3, 0.0], [0.31, 0.0], [0.0, 0.0]])  # at, beyond and inside full reach
     joints = two_link_inverse_kinematics(tip, np.array([[0.0, 0.1]] * 3), np.array([0.15, 0.15]), 1.0)
     assert np.all(np.isfinite(joints)) and np.abs(joints[:, 2:]).max() < 100
 
@@ -117,20 +132,25 @@ def test_the_m_r2r_ceiling_maps_fingertip_onto_fingertip():
     state_map = GroundTruthMap().fit(problem, seed=0)
     split = "inference-0"
     mapped = apply_map(state_map, problem, problem.expert_inference[split], "ground-truth")
-    error = map_error(task.domain("expert").make(), task.domain("agent").make(),
-                      np.concatenate(problem.expert_inference[split]), np.concatenate(mapped))
+    error = map_error(
+        task.domain("expert").make(),
+        task.domain("agent").make(),
+        np.concatenate(problem.expert_inference[split]),
+        np.concatenate(mapped),
+    )
     assert error < 1e-4  # metres: the 3-link arm's fingertip, reached by the 2-link arm
 
 
 def test_time_aligned_pairs_match_the_same_fraction_of_each_demo():
-    expert = np.linspace(0.0, 1.0, 11)[:, None]   # 10 steps
-    agent = np.zeros((6, 3))                       # 5 steps
+    expert = np.linspace(0.0, 1.0, 11)[:, None]  # 10 steps
+    agent = np.zeros((6, 3))  # 5 steps
     x, y = time_aligned_pairs(expert, agent)
     assert x.shape == (6, 1) and y is agent
     assert np.allclose(x[:, 0], np.linspace(0.0, 1.0, 6))
 
 
 # --- the tolerance profile's distortions --------------------------------------------------
+
 
 @pytest.mark.parametrize("name", ["tempo", "tempo-0", "noise-0", "noise--1", "tempo-1.5x", "shuffle", ""])
 def test_a_bad_distortion_is_refused(name):
@@ -143,7 +163,7 @@ def test_retime_keeps_the_path_and_rescales_the_rates():
     demo = load_trajectories("Reacher2", "corner-NE").states[0].astype(np.float64)
     slow = retime(demo, 1.5, structure)
     assert len(slow) == round(1.5 * (len(demo) - 1)) + 1
-    assert np.allclose(slow[[0, -1], :2], demo[[0, -1], :2])                 # same start and end pose
+    assert np.allclose(slow[[0, -1], :2], demo[[0, -1], :2])  # same start and end pose
     assert np.allclose(slow[0, rate_dims(structure)], demo[0, rate_dims(structure)] / 1.5)
     assert np.array_equal(slow[:, structure.goal], np.repeat(demo[:1, structure.goal], len(slow), 0))
 
@@ -176,7 +196,7 @@ def test_own_proxy_rotated_lands_on_the_inference_task():
         own = load_trajectories(domain, task.domain_task("inference-0")).states[0]
         if domain == "Reacher2":  # the wall-E goal turned by 45 degrees is the corner-NE goal
             assert np.allclose(demos[0][0, -2:], own[0, -2:], atol=1e-6)
-        else:                     # the start turned onto the arc at 45 degrees
+        else:  # the start turned onto the arc at 45 degrees
             angle = math.degrees(math.atan2(demos[0][0, 1], demos[0][0, 0]))
             assert abs(angle - 45.0) < 1.5 and abs(np.linalg.norm(demos[0][0, :2]) - 5.0) < 0.01
     write = get_task("V-R2W")
@@ -226,10 +246,16 @@ def test_as_is_is_self_demo_and_the_profile_file_recomputes(tmp_path):
 
 # --- the tolerance table on the board -----------------------------------------------------
 
+
 def _profile(task="xDIO/V-R2R-v0", returns=(-5.0, -4.0)):
     row = {"returns": list(returns), "successes": [True, False], "progress": [1.0, 0.5]}
-    return {"task": task, "seed": 0, "splits": ["inference-0"], "config": {"alpha_iterations": 0},
-            "distortions": {"as-is": {"inference-0": row}, "tempo-1.5": {"inference-0": dict(row)}}}
+    return {
+        "task": task,
+        "seed": 0,
+        "splits": ["inference-0"],
+        "config": {"alpha_iterations": 0},
+        "distortions": {"as-is": {"inference-0": row}, "tempo-1.5": {"inference-0": dict(row)}},
+    }
 
 
 def test_the_board_recomputes_a_tolerance_profile_and_lists_a_bad_one(tmp_path):
@@ -242,17 +268,19 @@ def test_the_board_recomputes_a_tolerance_profile_and_lists_a_bad_one(tmp_path):
     folder = tmp_path / "tolerance"
     folder.mkdir()
     (folder / "V-R2R.json").write_text(json.dumps(_profile()))
-    bad = {"unknown-task.json": _profile(task="xDIO/Q-R2R-v0"),
-           "bad-distortion.json": {**_profile(), "distortions": {"tempo-99": _profile()["distortions"]["as-is"]}},
-           "nan.json": "NaN"}
+    bad = {
+        "unknown-task.json": _profile(task="xDIO/Q-R2R-v0"),
+        "bad-distortion.json": {**_profile(), "distortions": {"tempo-99": _profile()["distortions"]["as-is"]}},
+        "nan.json": "NaN",
+    }
     for name, body in bad.items():
         (folder / name).write_text(body if isinstance(body, str) else json.dumps(body))
     found, invalid = tolerance(tmp_path)
     ref = load_references()["tasks"]["xDIO/V-R2R-v0"]["inference-0"]
     want = normalised_score(-4.5, ref["random"]["mean_return"], ref["expert"]["mean_return"])
-    assert found["V-R2R"]["rows"]["as-is"]["score"] == pytest.approx(want)   # from the returns, not a claim
+    assert found["V-R2R"]["rows"]["as-is"]["score"] == pytest.approx(want)  # from the returns, not a claim
     assert found["V-R2R"]["rows"]["tempo-1.5"]["progress"] == pytest.approx(0.75)
-    assert found["V-R2R"]["datasets_recorded"] is False   # a profile older than the field: shown, marked
+    assert found["V-R2R"]["datasets_recorded"] is False  # a profile older than the field: shown, marked
     assert set(invalid) == set(bad)
     assert "Q-R2R" in invalid["unknown-task.json"] and "tempo-99" in invalid["bad-distortion.json"]
 
@@ -275,11 +303,15 @@ def test_the_board_checks_the_datasets_a_profile_records(tmp_path):
 
     hashes = _shipped_profile_hashes()
     # the agent's (Reacher2's) inference and proxy files, not the expert's
-    assert set(hashes) == {f"Reacher2/{kind}-{d}.npz" for kind, ds in (("corner", ("NE", "NW", "SE", "SW")),
-                                                                        ("wall", "ENSW")) for d in ds}
+    assert set(hashes) == {
+        f"Reacher2/{kind}-{d}.npz" for kind, ds in (("corner", ("NE", "NW", "SE", "SW")), ("wall", "ENSW")) for d in ds
+    }
     key = sorted(hashes)[0]
-    cases = {"good.json": hashes, "rebuilt.json": {**hashes, key: "0" * 64},
-             "short.json": {k: v for k, v in hashes.items() if k != key}}
+    cases = {
+        "good.json": hashes,
+        "rebuilt.json": {**hashes, key: "0" * 64},
+        "short.json": {k: v for k, v in hashes.items() if k != key},
+    }
     folder = tmp_path / "tolerance"
     folder.mkdir()
     for name, recorded in cases.items():
@@ -290,7 +322,9 @@ def test_the_board_checks_the_datasets_a_profile_records(tmp_path):
     assert f"was made on a {key} that is not the one this benchmark ships" in invalid["rebuilt.json"]
     assert f"dataset_hashes lacks {key}, a file the profile reads" in invalid["short.json"]
     lines = _tolerance_lines(tmp_path)
-    assert any(line.startswith("| good | ") for line in lines) and any(line.startswith("| unrecorded ° | ") for line in lines)
+    assert any(line.startswith("| good | ") for line in lines) and any(
+        line.startswith("| unrecorded ° | ") for line in lines
+    )
     assert UNRECORDED_PROFILE in lines
 
 
@@ -300,7 +334,7 @@ def test_diagnose_refuses_to_resume_a_profile_of_another_setting(tmp_path):
     (tmp_path / "V-R2R.json").write_text(json.dumps({**_profile(), "seed": 3}))
     result = runner.invoke(app, ["diagnose", "V-R2R", "--distortion", "as-is", "--out", str(tmp_path)])
     assert result.exit_code == 2 and "another setting" in result.output, result.output
-    assert json.loads((tmp_path / "V-R2R.json").read_text())["seed"] == 3   # nothing lost
+    assert json.loads((tmp_path / "V-R2R.json").read_text())["seed"] == 3  # nothing lost
 
 
 def test_diagnose_refuses_to_resume_a_profile_of_other_datasets(tmp_path):
@@ -318,10 +352,11 @@ def test_diagnose_refuses_to_resume_a_profile_of_other_datasets(tmp_path):
             held["dataset_hashes"] = recorded
         body = json.dumps(held)
         (tmp_path / "V-R2R.json").write_text(body)
-        result = runner.invoke(app, ["diagnose", "V-R2R", "--split", "inference-0", "--distortion", "noise-0.1",
-                                     "--out", str(tmp_path)])
+        result = runner.invoke(
+            app, ["diagnose", "V-R2R", "--split", "inference-0", "--distortion", "noise-0.1", "--out", str(tmp_path)]
+        )
         assert result.exit_code == 2 and "was made on other datasets" in result.output, result.output
-        assert (tmp_path / "V-R2R.json").read_text() == body   # nothing lost
+        assert (tmp_path / "V-R2R.json").read_text() == body  # nothing lost
 
 
 @pytest.mark.parametrize("body", ["{not json", "[1, 2]", '{"task": "xDIO/V-R2R-v0", "distortions": 7}', "NaN"])
@@ -331,7 +366,7 @@ def test_diagnose_refuses_a_malformed_profile_to_resume_naming_it(tmp_path, body
     result = runner.invoke(app, ["diagnose", "V-R2R", "--distortion", "as-is", "--out", str(tmp_path)])
     assert result.exit_code == 2 and len(result.output.strip().splitlines()) == 1, result.output
     assert "V-R2R.json" in result.output and "Traceback" not in result.output
-    assert target.read_text() == body   # nothing overwritten
+    assert target.read_text() == body  # nothing overwritten
 
 
 def test_the_shipped_board_says_which_tasks_test_correspondence():
@@ -345,8 +380,18 @@ def test_the_shipped_board_says_which_tasks_test_correspondence():
     room = headroom(collect(Path(__file__).parent.parent / "leaderboard"), "named")
     verdict = {task.split("/")[1].removesuffix("-v0"): row["tests_correspondence"] for task, row in room.items()}
     # named track: the maps that read names close VC-R2R's and M-R2R's headroom (issue 30)
-    assert verdict == {"D-R2R": False, "V-R2R": False, "V-R2W": False, "VC-R2R": False, "VC-R2W": True,
-                       "M-R2R": False, "M-A2A": False, "M-A2C": False, "M-A2A-v1": True, "M-A2C-v1": True}
+    assert verdict == {
+        "D-R2R": False,
+        "V-R2R": False,
+        "V-R2W": False,
+        "VC-R2R": False,
+        "VC-R2W": True,
+        "M-R2R": False,
+        "M-A2A": False,
+        "M-A2C": False,
+        "M-A2A-v1": True,
+        "M-A2C-v1": True,
+    }
     assert all(room[t]["ceiling_from"] == "ground-truth" for t in room)
     assert room["xDIO/M-R2R-v0"]["best_no_learning"] == "joint-reading"
     # anonymous track: the relabelling tasks are let back in (identity, moment-matching shuffled)
@@ -374,11 +419,14 @@ def test_diagnose_resumes_a_profile_of_the_same_setting(tmp_path):
 
 # --- pace, the v1 legs' lookups ---------------------------------------------------------------
 
+
 def test_pace_ratio_is_the_agents_proxy_length_over_the_experts():
     problem, _ = build_problem("M-A2A-v1", seed=0)
     ratio = pace_ratio(problem.expert_proxy, problem.agent_proxy)
-    lengths = {side: np.mean([len(d) - 1 for ds in demos.values() for d in ds])
-               for side, demos in (("e", problem.expert_proxy), ("a", problem.agent_proxy))}
+    lengths = {
+        side: np.mean([len(d) - 1 for ds in demos.values() for d in ds])
+        for side, demos in (("e", problem.expert_proxy), ("a", problem.agent_proxy))
+    }
     assert ratio == pytest.approx(lengths["a"] / lengths["e"]) and 0.7 < ratio < 0.8  # Ant4 is faster
     with pytest.raises(ValueError, match="proxy task"):
         pace_ratio({"proxy-0": []}, {"proxy-1": []})
@@ -424,8 +472,9 @@ def test_the_imitation_step_walks_mapped_demos_at_the_agents_pace():
 
 def test_the_v1_ceiling_hands_bco_rank_paired_hidden_agent_demos():
     problem, _ = build_problem("M-A2A-v1", seed=0, num_demos=5)
-    mapped = apply_map(GroundTruthMap().fit(problem, seed=0), problem, problem.expert_inference["inference-0"],
-                       "ground-truth")
+    mapped = apply_map(
+        GroundTruthMap().fit(problem, seed=0), problem, problem.expert_inference["inference-0"], "ground-truth"
+    )
     hidden = load_trajectories("Ant4", "detour-45").states
     for demo, out in zip(problem.expert_inference["inference-0"], mapped):
         assert len(out) == len(demo)  # the expert's time course
@@ -443,7 +492,8 @@ def test_proxy_replay_turns_the_agents_proxy_demos_onto_each_expert_start():
     for demo, out in zip(demos, mapped):
         assert len(out) == len(demo)
         assert start_bearing(out[0], problem.agent_structure) == pytest.approx(
-            start_bearing(demo[0], problem.expert_structure), abs=1e-6)
+            start_bearing(demo[0], problem.expert_structure), abs=1e-6
+        )
         assert np.linalg.norm(out[-1, :2]) < 0.5  # a proxy walk to the centre, turned
     # on the arms: the agent's wall reaches turned about the base onto each corner goal, so the
     # replayed fingertip ends at the corner (a wall reach left unturned ends 45° off it)

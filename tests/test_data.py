@@ -20,7 +20,6 @@ from xdio_bench.data.store import (
 from xdio_bench.seeding import cpu_capability, cpu_identity, dataset_seed
 from xdio_bench.tasks import TASKS, get_domain
 
-
 # Domains whose files are not built yet (none now; a domain added without data goes here, and
 # `xdio-bench eval` leaves its tasks out meanwhile). Nothing else may be missing.
 PENDING_DOMAINS: set[str] = set()
@@ -56,7 +55,7 @@ def test_every_shipped_demonstration_ends_at_its_goal():
     its last state's fingertip (arms) or torso (ants) is within the goal radius of its goal."""
     for domain, task in BUILT:
         trajectories = load_trajectories(domain, task, root=SHIPPED_ROOT)
-        assert len(trajectories.states) == builder.trajectories_per_file(task)
+        assert len(trajectories.states) == builder.trajectories_per_file(domain, task)
         env = get_domain(domain).make(task)
         if not hasattr(env, "task_space_position"):  # the cheetah's track position has no (x, y)
             continue
@@ -115,8 +114,11 @@ def test_a_larger_file_keeps_the_smaller_ones_demos_first():
     assert np.array_equal(large["lengths"][:3], small["lengths"])
     n = int(small["lengths"].sum())
     assert np.array_equal(large["actions"][:n], small["actions"])
-    assert np.array_equal(large["states"][:n + 3], small["states"])
-    assert builder.trajectories_per_file("detour-45") == 400 and builder.trajectories_per_file("corner-NE") == 200
+    assert np.array_equal(large["states"][: n + 3], small["states"])
+    assert (
+        builder.trajectories_per_file("Ant6", "detour-45") == 400
+        and builder.trajectories_per_file("Ant6", "arc-0") == 200
+    )
 
 
 def test_expert_and_agent_domains_come_from_independent_seeds():
@@ -140,8 +142,9 @@ def _add_entries(path: str, prefix: str, n: int, go) -> None:
 
     go.wait()  # both workers start writing together
     for i in range(n):
-        builder._update_json(Path(path), lambda m, i=i: m["files"].__setitem__(f"{prefix}{i}", i),
-                             {"format": "test", "files": {}})
+        builder._update_json(
+            Path(path), lambda m, i=i: m["files"].__setitem__(f"{prefix}{i}", i), {"format": "test", "files": {}}
+        )
 
 
 def test_concurrent_builds_keep_each_others_manifest_entries(tmp_path):

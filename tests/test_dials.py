@@ -74,8 +74,9 @@ def test_the_straight_down_camera_sees_a_similarity_transform_of_the_plane():
 def test_each_camera_level_determines_the_arm_exactly(level):
     env = get_domain(CAMERA_DOMAINS[level]).make()
     rng = np.random.default_rng(level)
-    joints = np.column_stack([rng.uniform(-np.pi + 1e-3, np.pi, 300), rng.uniform(-3, 3, 300),
-                              rng.normal(0, 5, 300), rng.normal(0, 5, 300)])
+    joints = np.column_stack(
+        [rng.uniform(-np.pi + 1e-3, np.pi, 300), rng.uniform(-3, 3, 300), rng.normal(0, 5, 300), rng.normal(0, 5, 300)]
+    )
     np.testing.assert_allclose(env.joint_states(env.observe_joints(joints)), joints, atol=1e-7)
 
 
@@ -90,12 +91,13 @@ def test_the_board_and_evals_default_hold_the_board_tasks_only():
 
 def test_list_keeps_every_id_whole_in_80_columns():
     exe = str(Path(sys.executable).parent / "xdio-bench")
-    out = subprocess.run([exe, "list"], capture_output=True, text=True, check=True,
-                         env={**os.environ, "COLUMNS": "80"}).stdout
+    out = subprocess.run(
+        [exe, "list"], capture_output=True, text=True, check=True, env={**os.environ, "COLUMNS": "80"}
+    ).stdout
     assert max(len(line) for line in out.splitlines()) <= 80
     for env_id in [t.env_id for t in TASKS.values()] + [d.env_id for d in DOMAINS.values()]:
         assert env_id in out, env_id
-    for name, levels in DIALS.items():
+    for name, _levels in DIALS.items():
         assert name in out
 
 
@@ -104,12 +106,21 @@ def _entry(name, method, per_level, oracle=False, protocol="anonymous"):
     from xdio_bench.evaluation.stats import summarise
     from xdio_bench.leaderboard import Entry
 
-    config = {"settings": {"num_demos": None, "num_proxy": None, "alpha_iterations": 0, "overrides": {},
-                           "protocol": protocol}}
-    summary = {t: {**summarise(np.array(s, dtype=float)), "success_rate": 1.0, "n_failed": 0, "map_error": None}
-               for t, s in per_level.items()}
-    return Entry(name, {"method": method, "config": config, "runs": []}, None, oracle, summary,
-                 {t: {i: [x] for i, x in enumerate(s)} for t, s in per_level.items()})
+    config = {
+        "settings": {"num_demos": None, "num_proxy": None, "alpha_iterations": 0, "overrides": {}, "protocol": protocol}
+    }
+    summary = {
+        t: {**summarise(np.array(s, dtype=float)), "success_rate": 1.0, "n_failed": 0, "map_error": None}
+        for t, s in per_level.items()
+    }
+    return Entry(
+        name,
+        {"method": method, "config": config, "runs": []},
+        None,
+        oracle,
+        summary,
+        {t: {i: [x] for i, x in enumerate(s)} for t, s in per_level.items()},
+    )
 
 
 def _morphology_board(levels_of_b: int | None = None):
@@ -125,13 +136,18 @@ def _morphology_board(levels_of_b: int | None = None):
     # the learning-free maps the dials suite runs in this track: random everywhere, identity and
     # moment matching on the 2-link level
     lower = {levels[0]: [0.1] * 5}
-    return Board({"ground-truth": _entry("ground-truth", "ground-truth", ceiling, oracle=True),
-                  "random": _entry("random", "random", free),
-                  "identity": _entry("identity", "identity", lower),
-                  "moment-matching": _entry("moment-matching", "moment-matching", lower),
-                  "a": _entry("a", "a", a), "b": _entry("b", "b", b),
-                  # runs on M-R2R (N3), the board's task, alone: a board cell, not a curve
-                  "a-ablation": _entry("a-ablation", "a-ablation", {levels[1]: [0.9] * 5})}), levels
+    return Board(
+        {
+            "ground-truth": _entry("ground-truth", "ground-truth", ceiling, oracle=True),
+            "random": _entry("random", "random", free),
+            "identity": _entry("identity", "identity", lower),
+            "moment-matching": _entry("moment-matching", "moment-matching", lower),
+            "a": _entry("a", "a", a),
+            "b": _entry("b", "b", b),
+            # runs on M-R2R (N3), the board's task, alone: a board cell, not a curve
+            "a-ablation": _entry("a-ablation", "a-ablation", {levels[1]: [0.9] * 5}),
+        }
+    ), levels
 
 
 def test_retained_headroom_area_and_breaking_point_are_what_the_definitions_give():

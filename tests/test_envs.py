@@ -15,10 +15,22 @@ from tests.conftest import all_env_configs, config_id
 CONFIGS = all_env_configs()
 
 
-def test_every_task_and_domain_is_registered():
-    ids = {c[0] for c in CONFIGS}
-    assert ids <= set(gymnasium.registry)
-    assert {"xDIO/D-R2R-v0", "xDIO/V-R2R-v0", "xDIO/V-R2W-v0", "xDIO/M-R2R-v0"} <= ids
+def test_the_registry_holds_exactly_the_tables_ids_and_the_battery_builds_each():
+    from xdio_bench.tasks import DOMAINS, TASKS
+
+    registered = {i for i in gymnasium.registry if i.startswith("xDIO/")}
+    assert registered == {t.env_id for t in TASKS.values()} | {d.env_id for d in DOMAINS.values()}
+    assert {c[0] for c in CONFIGS} == registered
+    tasks = {t.env_id: t for t in TASKS.values()}
+    domains = {d.env_id: d for d in DOMAINS.values()}
+
+    def pair(env_id: str, kw: dict) -> tuple[str, str]:  # the (domain, domain task) a config builds
+        if env_id in tasks:
+            return tasks[env_id].domain(kw["domain"]).name, tasks[env_id].domain_task(kw["task"])
+        return domains[env_id].name, kw.get("task", next(iter(domains[env_id].tasks)))
+
+    built = [pair(*c) for c in CONFIGS]
+    assert len(built) == len(set(built)) == sum(len(d.tasks) for d in DOMAINS.values())  # each pair once
 
 
 @pytest.mark.parametrize("config", CONFIGS, ids=config_id)
@@ -88,7 +100,9 @@ def test_mujoco_warnings_write_no_log_file(tmp_path, monkeypatch):
     import xdio_bench.envs.base  # noqa: F401  (installs the handler)
 
     monkeypatch.chdir(tmp_path)
-    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><body><joint/><geom size='0.1'/></body></worldbody></mujoco>")
+    model = mujoco.MjModel.from_xml_string(
+        "<mujoco><worldbody><body><joint/><geom size='0.1'/></body></worldbody></mujoco>"
+    )
     data = mujoco.MjData(model)
     data.qpos[:] = float("nan")
     assert mujoco.get_mju_user_warning() is not None

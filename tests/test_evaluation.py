@@ -29,8 +29,18 @@ runner = CliRunner()
 def test_problem_exposes_only_what_the_spec_allows():
     problem, hidden = build_problem("V-R2R", seed=0)
     fields = {f.name for f in dataclasses.fields(AlignmentProblem)}
-    assert fields == {"task", "expert_structure", "agent_structure", "expert_proxy", "agent_proxy",
-                      "expert_inference", "num_proxy", "num_demos", "family", "protocol"}
+    assert fields == {
+        "task",
+        "expert_structure",
+        "agent_structure",
+        "expert_proxy",
+        "agent_proxy",
+        "expert_inference",
+        "num_proxy",
+        "num_demos",
+        "family",
+        "protocol",
+    }
     assert set(problem.expert_proxy) == set(problem.agent_proxy) == {f"proxy-{j}" for j in range(4)}
     assert set(problem.expert_inference) == {f"inference-{j}" for j in range(4)}
     for trajectories in problem.expert_proxy.values():
@@ -123,8 +133,9 @@ def test_a_non_finite_return_fails_the_run_with_the_split_named(monkeypatch):
     monkeypatch.setattr(protocol, "evaluate_policy", nan_rewards)
     result = run(resolve_method("identity"), "D-R2R", 0, config=TINY)
     assert result.status == "failed" and result.inference == {} and result.score is None
-    assert result.error == ("identity on xDIO/D-R2R-v0: the imitation of the mapped demos gave a "
-                            "non-finite return on inference-0")
+    assert result.error == (
+        "identity on xDIO/D-R2R-v0: the imitation of the mapped demos gave a non-finite return on inference-0"
+    )
 
 
 def test_shared_parts_is_not_applicable_where_no_dimension_names_match():
@@ -139,18 +150,26 @@ class _Bad:
     def fit(self, problem, *, seed):
         if self.kind == "fit-raises":
             raise RuntimeError("boom")
+
         def state_map(s):
             if self.kind == "shape":
                 return s[:, :3]
             if self.kind == "nan":
                 return np.full_like(s, np.nan)
             raise ZeroDivisionError("map bug")
+
         return state_map
 
 
-@pytest.mark.parametrize("kind,message", [("shape", r"returned shape \(\d+, 3\), expected \(\d+, 4\)"),
-                                          ("nan", "NaN"), ("raises", "raised ZeroDivisionError"),
-                                          ("fit-raises", "RuntimeError: boom")])
+@pytest.mark.parametrize(
+    "kind,message",
+    [
+        ("shape", r"returned shape \(\d+, 3\), expected \(\d+, 4\)"),
+        ("nan", "NaN"),
+        ("raises", "raised ZeroDivisionError"),
+        ("fit-raises", "RuntimeError: boom"),
+    ],
+)
 def test_bad_maps_fail_the_run_with_one_line_naming_method_and_task(kind, message):
     result = run(_Bad(kind), "D-R2R", 0, config=TINY)
     assert result.status == "failed"
@@ -167,7 +186,8 @@ def test_identity_is_not_applicable_where_bodies_differ():
 @pytest.fixture
 def outside_module(tmp_path, monkeypatch):
     """A method in a module outside the package, importable only through sys.path."""
-    (tmp_path / "my_outside_methods.py").write_text(textwrap.dedent("""
+    (tmp_path / "my_outside_methods.py").write_text(
+        textwrap.dedent("""
         import numpy as np
 
         class Shift:
@@ -179,7 +199,8 @@ def outside_module(tmp_path, monkeypatch):
             name = "bad-shape"
             def fit(self, problem, *, seed):
                 return lambda s: s[:, :1]
-    """))
+    """)
+    )
     monkeypatch.syspath_prepend(str(tmp_path))
     (tmp_path / "tiny.yaml").write_text(TINY_YAML)
     return tmp_path
@@ -187,8 +208,21 @@ def outside_module(tmp_path, monkeypatch):
 
 def test_module_class_method_from_outside_the_package(outside_module):
     out = outside_module / "res.json"
-    result = runner.invoke(app, ["eval", "my_outside_methods:Shift", "--task", "V-R2R", "--seeds", "1",
-                                 "--config", str(outside_module / "tiny.yaml"), "--out", str(out)])
+    result = runner.invoke(
+        app,
+        [
+            "eval",
+            "my_outside_methods:Shift",
+            "--task",
+            "V-R2R",
+            "--seeds",
+            "1",
+            "--config",
+            str(outside_module / "tiny.yaml"),
+            "--out",
+            str(out),
+        ],
+    )
     assert result.exit_code == 0, result.output
     results = json.loads(out.read_text())
     assert results["method"] == "shift" and results["runs"][0]["status"] == "ok"
@@ -200,9 +234,24 @@ def test_module_class_method_from_outside_the_package(outside_module):
 
 def test_a_failing_run_is_recorded_and_the_others_go_on(outside_module):
     out = outside_module / "bad.json"
-    result = runner.invoke(app, ["eval", "my_outside_methods:BadShape", "--task", "V-R2R", "--task", "D-R2R",
-                                 "--seeds", "2", "--config", str(outside_module / "tiny.yaml"), "--out", str(out)],
-                           env={"COLUMNS": "300"})
+    result = runner.invoke(
+        app,
+        [
+            "eval",
+            "my_outside_methods:BadShape",
+            "--task",
+            "V-R2R",
+            "--task",
+            "D-R2R",
+            "--seeds",
+            "2",
+            "--config",
+            str(outside_module / "tiny.yaml"),
+            "--out",
+            str(out),
+        ],
+        env={"COLUMNS": "300"},
+    )
     assert result.exit_code == 1
     assert "bad-shape on xDIO/V-R2R-v0: the map returned shape" in result.output
     assert "Traceback" not in result.output
@@ -211,8 +260,10 @@ def test_a_failing_run_is_recorded_and_the_others_go_on(outside_module):
 
 
 def test_unknown_method_and_task_are_one_line_errors():
-    for args, culprit in ((["eval", "nope"], "unknown method 'nope'"),
-                          (["eval", "identity", "--task", "Q-R2R"], "unknown task 'Q-R2R'")):
+    for args, culprit in (
+        (["eval", "nope"], "unknown method 'nope'"),
+        (["eval", "identity", "--task", "Q-R2R"], "unknown task 'Q-R2R'"),
+    ):
         result = runner.invoke(app, args, env={"COLUMNS": "300"})
         assert result.exit_code == 2 and culprit in result.output and "Traceback" not in result.output
 
@@ -222,9 +273,25 @@ def test_same_seed_same_returns_in_two_processes(tmp_path):
     returns = []
     for i in range(2):
         out = tmp_path / f"r{i}.json"
-        subprocess.run([sys.executable, "-m", "xdio_bench.cli", "eval", "moment-matching", "--task", "D-R2R",
-                        "--seeds", "1", "--config", str(tmp_path / "tiny.yaml"), "--out", str(out)],
-                       check=True, capture_output=True)
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "xdio_bench.cli",
+                "eval",
+                "moment-matching",
+                "--task",
+                "D-R2R",
+                "--seeds",
+                "1",
+                "--config",
+                str(tmp_path / "tiny.yaml"),
+                "--out",
+                str(out),
+            ],
+            check=True,
+            capture_output=True,
+        )
         run_ = json.loads(out.read_text())["runs"][0]
         returns.append({s: r["returns"] for s, r in run_["inference"].items()})
     assert returns[0] == returns[1]
@@ -244,8 +311,18 @@ def test_resume_skips_finished_runs(tmp_path):
 def test_resume_reruns_a_run_whose_dataset_was_rebuilt(tmp_path):
     (tmp_path / "tiny.yaml").write_text(TINY_YAML)
     out = tmp_path / "r.json"
-    args = ["eval", "identity", "--task", "D-R2R", "--config", str(tmp_path / "tiny.yaml"), "--out", str(out),
-            "--seeds", "1"]
+    args = [
+        "eval",
+        "identity",
+        "--task",
+        "D-R2R",
+        "--config",
+        str(tmp_path / "tiny.yaml"),
+        "--out",
+        str(out),
+        "--seeds",
+        "1",
+    ]
     assert runner.invoke(app, args).exit_code == 0
     results = json.loads(out.read_text())
     key = next(iter(results["runs"][0]["dataset_hashes"]))
@@ -334,8 +411,9 @@ def test_provenance_dirty_flag_counts_code_not_results(tmp_path):
     from xdio_bench._io import git_commit
 
     def git(*args):
-        subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=tmp_path,
-                       check=True, capture_output=True)
+        subprocess.run(
+            ["git", "-c", "user.name=t", "-c", "user.email=t@t", *args], cwd=tmp_path, check=True, capture_output=True
+        )
 
     (tmp_path / "pkg").mkdir()
     (tmp_path / "leaderboard" / "results").mkdir(parents=True)

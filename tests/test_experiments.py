@@ -41,8 +41,9 @@ def _stored(store: Path) -> dict[str, bytes]:
 def _declares(units, path: Path, every_task: bool = True, dials=()) -> None:
     shipped = json.loads(path.read_text())
     mine = [u for u in units if u.entry == path.stem]
-    assert {(u.method, json.dumps(u.settings, sort_keys=True)) for u in mine} == \
-        {(shipped["method_spec"], json.dumps(shipped["config"]["settings"], sort_keys=True))}, path.stem
+    assert {(u.method, json.dumps(u.settings, sort_keys=True)) for u in mine} == {
+        (shipped["method_spec"], json.dumps(shipped["config"]["settings"], sort_keys=True))
+    }, path.stem
     levels = {u.task for u in dials} - {u.task for u in units}  # the dials' own levels
     held = {(r["task"].split("/")[1].removesuffix("-v0"), r["seed"]) for r in shipped["runs"]}
     on_levels = {h for h in held if h[0] in levels}
@@ -80,8 +81,18 @@ def test_the_paper_suite_names_every_shipped_entry_with_its_method_and_settings(
 def test_method_replaces_a_suites_methods_and_leaves_out_its_reference_groups():
     units = expand(load_suite("table1"), methods=["my_pkg.mod:Mine"])
     assert {u.method for u in units} == {"my_pkg.mod:Mine"} and {u.entry for u in units} == {"my_pkg.mod.Mine"}
-    assert {u.task for u in units} == {"V-R2R", "V-R2W", "VC-R2R", "VC-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C",
-                                       "M-A2A-v1", "M-A2C-v1"}
+    assert {u.task for u in units} == {
+        "V-R2R",
+        "V-R2W",
+        "VC-R2R",
+        "VC-R2W",
+        "D-R2R",
+        "M-R2R",
+        "M-A2A",
+        "M-A2C",
+        "M-A2A-v1",
+        "M-A2C-v1",
+    }
     assert len(units) == 100  # 10 tasks x 10 seeds, once each though several groups name a task
     figures = expand(load_suite("figures"), methods=["mine"], tasks=["M-R2R"], seeds=[0])
     assert sorted(u.entry for u in figures) == ["mine-k20", "mine-k5", "mine-m1", "mine-m2", "mine-m3"]
@@ -112,20 +123,32 @@ MALFORMED = {
     "unknown task": ("groups:\n  - methods: [identity]\n    tasks: [V-R2X]\n", "unknown task 'V-R2X'"),
     "unknown BCO setting": ("groups:\n  - methods: [identity]\n    bco: {epochs: 3}\n", "unknown BCO settings"),
     "K out of range": ("groups:\n  - methods: [identity]\n    settings: [{num_demos: 500}]\n", "num_demos"),
-    "K beyond the task's files": ("groups:\n  - methods: [identity]\n    tasks: [V-R2R]\n    settings: [{num_demos: 300}]\n",
-                                  "num_demos 300: V-R2R's files hold 200 demos a task"),
+    "K beyond the task's files": (
+        "groups:\n  - methods: [identity]\n    tasks: [V-R2R]\n    settings: [{num_demos: 300}]\n",
+        "num_demos 300: V-R2R's files hold 200 demos a task",
+    ),
     "includes itself": ("include: [self.yaml]\ngroups: []\n", "includes itself"),
-    "unknown protocol": ("groups:\n  - methods: [identity]\n    settings: [{protocol: peeking}]\n",
-                         "groups.0.settings.0.protocol"),
+    "unknown protocol": (
+        "groups:\n  - methods: [identity]\n    settings: [{protocol: peeking}]\n",
+        "groups.0.settings.0.protocol",
+    ),
     # a suite's bco: goes through --config's checks, its settings and seeds are strict integers
-    "BCO value of the wrong type": ("groups:\n  - methods: [identity]\n    bco: {policy_steps: lots}\n",
-                                    "groups.0.bco: Value error, policy_steps: must be an integer >= 1, got 'lots'"),
-    "BCO value out of range": ("groups:\n  - methods: [identity]\n    bco: {learning_rate: -0.1}\n",
-                               "learning_rate: must be a finite number > 0, got -0.1"),
-    "K as text": ("groups:\n  - methods: [identity]\n    settings: [{num_demos: '5'}]\n",
-                  "groups.0.settings.0.num_demos: Input should be a valid integer"),
-    "alpha as a bool": ("groups:\n  - methods: [identity]\n    settings: [{alpha_iterations: true}]\n",
-                        "groups.0.settings.0.alpha_iterations: Input should be a valid integer"),
+    "BCO value of the wrong type": (
+        "groups:\n  - methods: [identity]\n    bco: {policy_steps: lots}\n",
+        "groups.0.bco: Value error, policy_steps: must be an integer >= 1, got 'lots'",
+    ),
+    "BCO value out of range": (
+        "groups:\n  - methods: [identity]\n    bco: {learning_rate: -0.1}\n",
+        "learning_rate: must be a finite number > 0, got -0.1",
+    ),
+    "K as text": (
+        "groups:\n  - methods: [identity]\n    settings: [{num_demos: '5'}]\n",
+        "groups.0.settings.0.num_demos: Input should be a valid integer",
+    ),
+    "alpha as a bool": (
+        "groups:\n  - methods: [identity]\n    settings: [{alpha_iterations: true}]\n",
+        "groups.0.settings.0.alpha_iterations: Input should be a valid integer",
+    ),
     "seeds as a float": ("groups:\n  - methods: [identity]\n    seeds: 2.0\n", "groups.0.seeds"),
 }
 
@@ -146,9 +169,11 @@ def test_a_malformed_suite_is_one_red_line_and_exit_2(tmp_path, case):
 def test_a_store_that_is_a_file_and_a_missing_store_are_user_errors(tmp_path):
     afile = tmp_path / "store"
     afile.write_text("")
-    for args in (["sweep", "--method", "identity", "--task", "D-R2R", "--store", str(afile)],
-                 ["collect", str(afile), "--out", str(tmp_path / "o")],
-                 ["collect", str(tmp_path / "nothing"), "--out", str(tmp_path / "o")]):
+    for args in (
+        ["sweep", "--method", "identity", "--task", "D-R2R", "--store", str(afile)],
+        ["collect", str(afile), "--out", str(tmp_path / "o")],
+        ["collect", str(tmp_path / "nothing"), "--out", str(tmp_path / "o")],
+    ):
         result = runner.invoke(app, args, env={"COLUMNS": "400"})
         assert result.exit_code == 2 and "Traceback" not in result.output, result.output
         assert str(afile) in result.output or "nothing" in result.output
@@ -163,10 +188,15 @@ def test_collect_rebuilds_an_entry_from_its_imported_runs_and_leaves_out_stale_o
     store, out = tmp_path / "store", tmp_path / "out"
     result = runner.invoke(app, ["store-import", str(BOARD / "cca-k5-named.json"), "--store", str(store)])
     assert result.exit_code == 0 and "10 run(s) stored" in result.output, result.output
-    assert "0 run(s) stored, 10 already there" in runner.invoke(
-        app, ["store-import", str(BOARD / "cca-k5-named.json"), "--store", str(store)]).output
-    result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures", "--protocol", "named"],
-                           env={"COLUMNS": "400"})
+    assert (
+        "0 run(s) stored, 10 already there"
+        in runner.invoke(app, ["store-import", str(BOARD / "cca-k5-named.json"), "--store", str(store)]).output
+    )
+    result = runner.invoke(
+        app,
+        ["collect", str(store), "--out", str(out), "--suite", "figures", "--protocol", "named"],
+        env={"COLUMNS": "400"},
+    )
     assert result.exit_code == 0, result.output
     assert "not in the store yet:" in result.output and "cca-k20-named (10 runs)" in result.output
     assert sorted(p.name for p in out.glob("*.json")) == ["cca-k5-named.json"]
@@ -185,8 +215,19 @@ def test_collect_rebuilds_an_entry_from_its_imported_runs_and_leaves_out_stale_o
 
 
 def test_sweep_stores_each_run_once_and_a_rerun_runs_nothing(tmp_path):
-    args = ["sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "2", "--config", _tiny_config(tmp_path),
-            "--out-dir", str(tmp_path)]
+    args = [
+        "sweep",
+        "--method",
+        "identity",
+        "--task",
+        "D-R2R",
+        "--seeds",
+        "2",
+        "--config",
+        _tiny_config(tmp_path),
+        "--out-dir",
+        str(tmp_path),
+    ]
     first = runner.invoke(app, args)
     assert first.exit_code == 0, first.output
     stored = _stored(tmp_path / "store")
@@ -199,17 +240,36 @@ def test_sweep_stores_each_run_once_and_a_rerun_runs_nothing(tmp_path):
 def test_two_sweeps_in_two_processes_share_one_store(tmp_path):
     """Two OS processes sweep overlapping seeds (0-1 and 1-2) into one store at once: the store
     holds the union, one file per run, and the built file has each seed once."""
-    common = [XDIO_BENCH, "sweep", "--method", "identity", "--task", "D-R2R", "--config", _tiny_config(tmp_path),
-              "--store", str(tmp_path / "store")]
-    procs = [subprocess.Popen([*common, "--seed-start", start, "--seeds", "2", "--out-dir", str(tmp_path / f"o{start}")],
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True) for start in ("0", "1")]
+    common = [
+        XDIO_BENCH,
+        "sweep",
+        "--method",
+        "identity",
+        "--task",
+        "D-R2R",
+        "--config",
+        _tiny_config(tmp_path),
+        "--store",
+        str(tmp_path / "store"),
+    ]
+    procs = [
+        subprocess.Popen(
+            [*common, "--seed-start", start, "--seeds", "2", "--out-dir", str(tmp_path / f"o{start}")],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
+        for start in ("0", "1")
+    ]
     outputs = [p.communicate(timeout=300)[0] for p in procs]
     assert [p.returncode for p in procs] == [0, 0], outputs
-    assert sorted(_stored(tmp_path / "store")) == [f"runs/identity/D-R2R/{h}/seed-{s}.json"
-                                                  for h in [Path(next(iter(_stored(tmp_path / 'store')))).parts[3]]
-                                                  for s in (0, 1, 2)]
+    assert sorted(_stored(tmp_path / "store")) == [
+        f"runs/identity/D-R2R/{h}/seed-{s}.json"
+        for h in [Path(next(iter(_stored(tmp_path / "store")))).parts[3]]
+        for s in (0, 1, 2)
+    ]
     report = collect(RunStore(tmp_path / "store"), tmp_path / "all")
-    (name, path), = report.written.items()  # identity-bco<hash>: the tiny config's budgets
+    ((name, path),) = report.written.items()  # identity-bco<hash>: the tiny config's budgets
     assert name.startswith("identity-bco")
     assert [r["seed"] for r in json.loads(path.read_text())["runs"]] == [0, 1, 2]
 
@@ -250,10 +310,25 @@ def test_a_killed_driver_loses_no_finished_run_and_its_restart_duplicates_none(t
     """kill -9 of a Ray sweep's driver once it has stored a run; the restart keeps every stored
     file byte for byte, runs only the rest, and the store ends with one file per run."""
     store = tmp_path / "store"
-    args = [XDIO_BENCH, "sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "4",
-            "--config", _tiny_config(tmp_path), "--store", str(store), "--out-dir", str(tmp_path)]
-    driver = subprocess.Popen([*args, "--workers", "1"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                              start_new_session=True)
+    args = [
+        XDIO_BENCH,
+        "sweep",
+        "--method",
+        "identity",
+        "--task",
+        "D-R2R",
+        "--seeds",
+        "4",
+        "--config",
+        _tiny_config(tmp_path),
+        "--store",
+        str(store),
+        "--out-dir",
+        str(tmp_path),
+    ]
+    driver = subprocess.Popen(
+        [*args, "--workers", "1"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
     deadline = time.time() + 240
     while not _stored(store) and time.time() < deadline and driver.poll() is None:
         time.sleep(0.2)
@@ -288,8 +363,18 @@ def test_report_puts_the_v1_tasks_in_their_own_tables_with_the_papers_v0_number_
     so its row under a method is labelled as the number of the v0 task of that name."""
     from xdio_bench.experiments.report import results_tables
 
-    row = {"mean": 0.5, "std": 0.1, "n_seeds": 2, "success_rate": 0.25, "progress": 0.75, "iqm": 0.5,
-           "iqm_ci_low": 0.4, "iqm_ci_high": 0.6, "map_error": None, "fit_seconds": 1.0}
+    row = {
+        "mean": 0.5,
+        "std": 0.1,
+        "n_seeds": 2,
+        "success_rate": 0.25,
+        "progress": 0.75,
+        "iqm": 0.5,
+        "iqm_ci_low": 0.4,
+        "iqm_ci_high": 0.6,
+        "map_error": None,
+        "fit_seconds": 1.0,
+    }
     entries = {"xdio": {"summary": {"xDIO/M-A2A-v1": row, "xDIO/M-A2A-v0": {**row, "mean": 0.01}}, "runs": []}}
     v1 = results_tables(entries).split("### v1 legged tasks")[1:]
     assert len(v1) == 3
@@ -298,11 +383,19 @@ def test_report_puts_the_v1_tasks_in_their_own_tables_with_the_papers_v0_number_
 
 
 def test_report_paired_compares_two_entries_seed_by_seed():
-    result = runner.invoke(app, ["report", "paired", "xdio-named", "cyclegan-named", "--task", "M-R2R", "--board", str(BOARD)])
+    result = runner.invoke(
+        app, ["report", "paired", "xdio-named", "cyclegan-named", "--task", "M-R2R", "--board", str(BOARD)]
+    )
     assert result.exit_code == 0, result.output
-    assert result.output == "M-R2R: xdio-named − cyclegan-named = +0.017 [-0.037, +0.059] (xdio-named better on 7/10 seeds)\n"
-    missing = runner.invoke(app, ["report", "paired", "xdio-named", "nope", "--task", "M-R2R", "--board", str(BOARD)],
-                            env={"COLUMNS": "300"})
+    assert (
+        result.output
+        == "M-R2R: xdio-named − cyclegan-named = +0.017 [-0.037, +0.059] (xdio-named better on 7/10 seeds)\n"
+    )
+    missing = runner.invoke(
+        app,
+        ["report", "paired", "xdio-named", "nope", "--task", "M-R2R", "--board", str(BOARD)],
+        env={"COLUMNS": "300"},
+    )
     assert missing.exit_code == 2 and "nope.json: no such leaderboard entry" in missing.output
 
 
@@ -320,25 +413,39 @@ def test_report_command_writes_results_md_and_the_figures(tmp_path):
     docs.mkdir()
     for name in ("results_intro.md", "results_analysis.md"):
         shutil.copy(ROOT / "docs" / name, docs / name)
-    result = runner.invoke(app, ["report", "--board", str(BOARD), "--docs", str(docs),
-                                 "--readme", str(tmp_path / "README.md")])
+    result = runner.invoke(
+        app, ["report", "--board", str(BOARD), "--docs", str(docs), "--readme", str(tmp_path / "README.md")]
+    )
     assert result.exit_code == 0, result.output
     assert (docs / "results.md").read_bytes() == (ROOT / "docs" / "results.md").read_bytes()
-    assert sorted(p.name for p in (docs / "figures").glob("*.png")) == ["score_vs_num_demos.png", "score_vs_num_proxy.png"]
+    assert sorted(p.name for p in (docs / "figures").glob("*.png")) == [
+        "score_vs_num_demos.png",
+        "score_vs_num_proxy.png",
+    ]
 
 
 BAD_ARGS = {
     "neither suite nor method": (["sweep", "--task", "V-R2R"], "give --suite NAME"),
-    "K out of range": (["sweep", "--method", "cca", "--task", "M-R2R", "--num-demos", "500"], "num_demos 500: M-R2R's files hold 200"),
+    "K out of range": (
+        ["sweep", "--method", "cca", "--task", "M-R2R", "--num-demos", "500"],
+        "num_demos 500: M-R2R's files hold 200",
+    ),
     "K with a suite": (["sweep", "--suite", "smoke", "--num-demos", "5"], "come from the suite"),
     "seed start alone with a suite": (["sweep", "--suite", "smoke", "--seed-start", "3"], "needs --seeds"),
     "unknown method": (["sweep", "--suite", "smoke", "--method", "no_such_pkg:M"], "cannot import module"),
     "suite keeps no task": (["sweep", "--suite", "table2", "--task", "V-R2R"], "the grid is empty"),
-    "negative seed start": (["sweep", "--method", "identity", "--task", "D-R2R", "--seed-start", "-1"],
-                            "--seed-start: must be an integer >= 0, got -1"),
-    "negative alpha": (["sweep", "--method", "identity", "--task", "D-R2R", "--alpha", "-1"],
-                       "--alpha: must be an integer >= 0, got -1"),
-    "no seeds": (["sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "0"], "--seeds: must be an integer >= 1"),
+    "negative seed start": (
+        ["sweep", "--method", "identity", "--task", "D-R2R", "--seed-start", "-1"],
+        "--seed-start: must be an integer >= 0, got -1",
+    ),
+    "negative alpha": (
+        ["sweep", "--method", "identity", "--task", "D-R2R", "--alpha", "-1"],
+        "--alpha: must be an integer >= 0, got -1",
+    ),
+    "no seeds": (
+        ["sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "0"],
+        "--seeds: must be an integer >= 1",
+    ),
 }
 
 
@@ -358,7 +465,6 @@ def test_an_unreadable_stored_run_is_named_in_one_line(tmp_path):
     result = runner.invoke(app, ["collect", str(store), "--out", str(tmp_path / "o")], env={"COLUMNS": "400"})
     assert result.exit_code == 2 and f"{victim}: not a readable stored run" in result.output, result.output
     assert "Traceback" not in result.output
-
 
 
 @pytest.mark.parametrize("clash", ["other-configuration", "other-method-spec", "runs-the-store-lacks"])
@@ -382,8 +488,11 @@ def test_collect_never_overwrites_a_results_file_it_would_lose_runs_of(tmp_path,
         expected = "holds 1 run(s) the store lacks (xDIO/M-R2R-v0 seed 99"
     before = json.dumps(there)
     (out / "cca-k5-named.json").write_text(before)
-    result = runner.invoke(app, ["collect", str(store), "--out", str(out), "--suite", "figures", "--protocol", "named"],
-                           env={"COLUMNS": "400"})
+    result = runner.invoke(
+        app,
+        ["collect", str(store), "--out", str(out), "--suite", "figures", "--protocol", "named"],
+        env={"COLUMNS": "400"},
+    )
     assert result.exit_code == 2 and expected in result.output, result.output
     assert (out / "cca-k5-named.json").read_text() == before
 
@@ -428,17 +537,48 @@ def test_sweep_with_address_runs_on_a_running_cluster(tmp_path):
     ray_exe = str(Path(sys.executable).parent / "ray")
     port = _free_port()
     temp = tempfile.mkdtemp(prefix="xr", dir="/tmp")  # Ray's socket paths must stay short
-    head = subprocess.Popen([ray_exe, "start", "--head", "--block", "--num-cpus", "2", "--include-dashboard=false",
-                             "--port", str(port), "--temp-dir", temp, "--disable-usage-stats"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    head = subprocess.Popen(
+        [
+            ray_exe,
+            "start",
+            "--head",
+            "--block",
+            "--num-cpus",
+            "2",
+            "--include-dashboard=false",
+            "--port",
+            str(port),
+            "--temp-dir",
+            temp,
+            "--disable-usage-stats",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     try:
         store = tmp_path / "store"
-        args = [XDIO_BENCH, "sweep", "--method", "identity", "--task", "D-R2R", "--seeds", "2",
-                "--config", _tiny_config(tmp_path), "--store", str(store), "--out-dir", str(tmp_path / "out")]
+        args = [
+            XDIO_BENCH,
+            "sweep",
+            "--method",
+            "identity",
+            "--task",
+            "D-R2R",
+            "--seeds",
+            "2",
+            "--config",
+            _tiny_config(tmp_path),
+            "--store",
+            str(store),
+            "--out-dir",
+            str(tmp_path / "out"),
+        ]
         deadline, result = time.time() + 120, None
         while time.time() < deadline:  # the head takes a few seconds to accept drivers
-            result = subprocess.run([*args, "--address", f"127.0.0.1:{port}"], capture_output=True, text=True,
-                                    timeout=300)
+            result = subprocess.run(
+                [*args, "--address", f"127.0.0.1:{port}"], capture_output=True, text=True, timeout=300
+            )
             if result.returncode == 0 or "no Ray cluster there" not in result.stdout + result.stderr:
                 break
             time.sleep(2)

@@ -23,8 +23,11 @@ from xdio_bench.tasks import DOMAINS, TASKS
 
 XDIO_IDS = sorted(i for i in gymnasium.registry if i.startswith("xDIO/"))
 # (id, kwargs): each cross-domain id in both of its domains, each domain id as it is.
-ROLES = [(i, {"domain": role}) if "benchmark_task" in gymnasium.spec(i).kwargs else (i, {})
-         for i in XDIO_IDS for role in ("agent", "expert")]
+ROLES = [
+    (i, {"domain": role}) if "benchmark_task" in gymnasium.spec(i).kwargs else (i, {})
+    for i in XDIO_IDS
+    for role in ("agent", "expert")
+]
 ROLES = list({(i, tuple(k.items())): (i, k) for i, k in ROLES}.values())
 
 
@@ -66,9 +69,17 @@ def test_spec_serialises_and_env_pickles(case):
         e.close()
 
 
-@pytest.mark.parametrize("domain,task", [("Reacher2", "corner-NE"), ("Reacher3", "write-C"),
-                                         ("Reacher2ThirdPerson", "wall-N"), ("Ant4", "arc-45"),
-                                         ("Ant6", "arc-0"), ("HalfCheetah", "arc-90")])
+@pytest.mark.parametrize(
+    "domain,task",
+    [
+        ("Reacher2", "corner-NE"),
+        ("Reacher3", "write-C"),
+        ("Reacher2ThirdPerson", "wall-N"),
+        ("Ant4", "arc-45"),
+        ("Ant6", "arc-0"),
+        ("HalfCheetah", "arc-90"),
+    ],
+)
 def test_rewards_from_states_reproduce_step(domain, task):
     """What the Minari export's rewards rest on: recomputed from float32 states and actions, they
     are what step() returned (expert episodes, which succeed, and random ones, which fall or time
@@ -78,8 +89,9 @@ def test_rewards_from_states_reproduce_step(domain, task):
     noise = np.random.default_rng(0)
     for policy in (lambda obs: expert.act(env, noise), random_policy(env, 5)):
         episode = run_episode(env, policy, 11)
-        rewards, terminated, truncated = env.rewards_from_states(episode.states.astype(np.float32),
-                                                                 episode.actions.astype(np.float32))
+        rewards, terminated, truncated = env.rewards_from_states(
+            episode.states.astype(np.float32), episode.actions.astype(np.float32)
+        )
         np.testing.assert_allclose(rewards, episode.rewards, atol=2e-4, rtol=0)
         assert terminated == (episode.length < env.max_episode_steps or episode.success)
         assert truncated == (not terminated)
@@ -131,8 +143,7 @@ def test_minari_round_trip_of_one_domain(minari, tmp_path, monkeypatch):
         with pytest.raises(ValueError):  # a proxy file: nothing scores it, no references
             minari.get_normalized_score(minari.load_dataset("xdio/reacher2/wall-e-v0"), returns)
     # Minari never overwrites: a second export into the same folder is one red line.
-    again = CliRunner().invoke(app, ["data", "export-minari", str(out), "--domain", "Reacher2"],
-                               env={"COLUMNS": "300"})
+    again = CliRunner().invoke(app, ["data", "export-minari", str(out), "--domain", "Reacher2"], env={"COLUMNS": "300"})
     assert again.exit_code == 2 and "exists there already" in again.output
     assert export_minari  # imported for the API it documents
 
@@ -154,12 +165,21 @@ def test_minari_data_collector_records_every_id(minari, case, tmp_path, monkeypa
                 break
         lengths.append(steps)
     name = env_id.split("/")[1].lower()
-    dataset = env.create_dataset(f"test/{name}-v0", eval_env=env_id, algorithm_name="random", author="tests",
-                                 author_email="tests@example.invalid", code_permalink="tests/test_export.py",
-                                 description="two short random episodes")
+    dataset = env.create_dataset(
+        f"test/{name}-v0",
+        eval_env=env_id,
+        algorithm_name="random",
+        author="tests",
+        author_email="tests@example.invalid",
+        code_permalink="tests/test_export.py",
+        description="two short random episodes",
+    )
     env.close()
     assert dataset.total_episodes == 2 and dataset.total_steps == sum(lengths)
     loaded = minari.load_dataset(f"test/{name}-v0")
-    assert loaded.spec.env_spec.id == env_id and loaded.spec.env_spec.kwargs == gymnasium.make(env_id, **kwargs).spec.kwargs
+    assert (
+        loaded.spec.env_spec.id == env_id
+        and loaded.spec.env_spec.kwargs == gymnasium.make(env_id, **kwargs).spec.kwargs
+    )
     episode = next(loaded.iterate_episodes())
     assert episode.observations.shape == (lengths[0] + 1, *env.observation_space.shape)

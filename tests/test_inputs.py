@@ -105,8 +105,11 @@ def methods(tmp_path, monkeypatch):
 
 
 def _files(folder: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file() and "__pycache__" not in p.parts}
+    return {
+        str(p.relative_to(folder)): p.read_bytes()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and "__pycache__" not in p.parts
+    }
 
 
 def _one_line(result, culprit: str) -> None:
@@ -126,25 +129,31 @@ def test_every_bco_field_has_a_rule_and_every_shipped_config_passes_it():
         assert BCOConfig(**check_overrides(json.loads(json.dumps(config.to_dict())))) == config
 
 
-@pytest.mark.parametrize("field, value, message", [
-    ("policy_steps", "lots", "policy_steps: must be an integer >= 1, got 'lots'"),
-    ("policy_steps", 1.5, "policy_steps: must be an integer >= 1, got 1.5"),
-    ("policy_steps", -5, "policy_steps: must be an integer >= 1, got -5"),
-    ("policy_steps", 0, "policy_steps: must be an integer >= 1, got 0"),
-    ("eval_episodes", True, "eval_episodes: must be an integer >= 1, got True"),
-    ("alpha_iterations", -1, "alpha_iterations: must be an integer >= 0, got -1"),
-    ("batch_size", 256.0, "batch_size: must be an integer >= 1, got 256.0"),
-    ("learning_rate", 0.0, "learning_rate: must be a finite number > 0, got 0.0"),
-    ("learning_rate", float("nan"), "learning_rate: must be a finite number > 0, got nan"),
-    ("learning_rate", "1e-3", "learning_rate: must be a finite number > 0, got '1e-3' (YAML reads 1e-3 as text; "
-                              "write 0.001 or 1.0e-3)"),
-    ("alpha_noise", -0.1, "alpha_noise: must be a finite number >= 0, got -0.1"),
-    ("alpha_noise", float("inf"), "alpha_noise: must be a finite number >= 0, got inf"),
-    ("inverse_hidden", (64, 0), "inverse_hidden: must be a list of layer widths, each an integer >= 1"),
-    ("policy_hidden", 64, "policy_hidden: must be a list of layer widths"),
-    ("policy_hidden", [64.0], "policy_hidden: must be a list of layer widths"),
-    ("match_pace", 1, "match_pace: must be true or false, got 1"),
-])
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("policy_steps", "lots", "policy_steps: must be an integer >= 1, got 'lots'"),
+        ("policy_steps", 1.5, "policy_steps: must be an integer >= 1, got 1.5"),
+        ("policy_steps", -5, "policy_steps: must be an integer >= 1, got -5"),
+        ("policy_steps", 0, "policy_steps: must be an integer >= 1, got 0"),
+        ("eval_episodes", True, "eval_episodes: must be an integer >= 1, got True"),
+        ("alpha_iterations", -1, "alpha_iterations: must be an integer >= 0, got -1"),
+        ("batch_size", 256.0, "batch_size: must be an integer >= 1, got 256.0"),
+        ("learning_rate", 0.0, "learning_rate: must be a finite number > 0, got 0.0"),
+        ("learning_rate", float("nan"), "learning_rate: must be a finite number > 0, got nan"),
+        (
+            "learning_rate",
+            "1e-3",
+            "learning_rate: must be a finite number > 0, got '1e-3' (YAML reads 1e-3 as text; write 0.001 or 1.0e-3)",
+        ),
+        ("alpha_noise", -0.1, "alpha_noise: must be a finite number >= 0, got -0.1"),
+        ("alpha_noise", float("inf"), "alpha_noise: must be a finite number >= 0, got inf"),
+        ("inverse_hidden", (64, 0), "inverse_hidden: must be a list of layer widths, each an integer >= 1"),
+        ("policy_hidden", 64, "policy_hidden: must be a list of layer widths"),
+        ("policy_hidden", [64.0], "policy_hidden: must be a list of layer widths"),
+        ("match_pace", 1, "match_pace: must be true or false, got 1"),
+    ],
+)
 def test_a_bad_bco_value_is_refused_wherever_a_config_is_made(field, value, message):
     with pytest.raises(ValueError, match="^f.yaml: " + re.escape(message)):
         check_overrides({field: value}, "f.yaml")
@@ -153,10 +162,16 @@ def test_a_bad_bco_value_is_refused_wherever_a_config_is_made(field, value, mess
 
 
 def test_good_values_pass_and_lists_become_tuples():
-    checked = check_overrides({"inverse_hidden": [32, 32], "learning_rate": 1, "alpha_noise": 0.0,
-                               "match_pace": True, "policy_hidden": []})
-    assert checked == {"inverse_hidden": (32, 32), "learning_rate": 1, "alpha_noise": 0.0, "match_pace": True,
-                       "policy_hidden": ()}
+    checked = check_overrides(
+        {"inverse_hidden": [32, 32], "learning_rate": 1, "alpha_noise": 0.0, "match_pace": True, "policy_hidden": []}
+    )
+    assert checked == {
+        "inverse_hidden": (32, 32),
+        "learning_rate": 1,
+        "alpha_noise": 0.0,
+        "match_pace": True,
+        "policy_hidden": (),
+    }
     assert BCOConfig(inverse_hidden=[8]).inverse_hidden == (8,)  # hashable: the inverse cache's key
 
 
@@ -191,21 +206,30 @@ def test_a_bad_config_is_one_line_naming_file_and_key_and_nothing_is_written(tmp
     text, message = BAD_CONFIGS[case]
     (tmp_path / "bad.yaml").write_text(TINY_YAML + text if case not in ("malformed YAML", "not a mapping") else text)
     monkeypatch.chdir(tmp_path)
-    args = (["eval", "identity", "--seeds", "1"] if command == "eval" else ["sweep", "--method", "identity"])
+    args = ["eval", "identity", "--seeds", "1"] if command == "eval" else ["sweep", "--method", "identity"]
     result = runner.invoke(app, [*args, "--task", "D-R2R", "--config", "bad.yaml"], env={"COLUMNS": "400"})
     _one_line(result, f"bad.yaml: {message}")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]
 
 
-@pytest.mark.parametrize("args, message", [
-    (["eval", "identity", "--task", "D-R2R", "--alpha", "-1"], "--alpha: must be an integer >= 0, got -1"),
-    (["eval", "identity", "--task", "D-R2R", "--seed-start", "-1"], "--seed-start: must be an integer >= 0, got -1"),
-    (["eval", "identity", "--task", "D-R2R", "--seeds", "0"], "--seeds: must be an integer >= 1, got 0"),
-    (["render", "identity", "--task", "D-R2R", "--seed", "-1"], "--seed: must be an integer >= 0, got -1"),
-    (["render", "identity", "--task", "D-R2R", "--config", "bad.yaml"], "bad.yaml: policy_steps: must be an integer"),
-    (["diagnose", "D-R2R", "--seed", "-1"], "--seed: must be an integer >= 0, got -1"),
-    (["diagnose", "D-R2R", "--alpha", "-2"], "--alpha: must be an integer >= 0, got -2"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["eval", "identity", "--task", "D-R2R", "--alpha", "-1"], "--alpha: must be an integer >= 0, got -1"),
+        (
+            ["eval", "identity", "--task", "D-R2R", "--seed-start", "-1"],
+            "--seed-start: must be an integer >= 0, got -1",
+        ),
+        (["eval", "identity", "--task", "D-R2R", "--seeds", "0"], "--seeds: must be an integer >= 1, got 0"),
+        (["render", "identity", "--task", "D-R2R", "--seed", "-1"], "--seed: must be an integer >= 0, got -1"),
+        (
+            ["render", "identity", "--task", "D-R2R", "--config", "bad.yaml"],
+            "bad.yaml: policy_steps: must be an integer",
+        ),
+        (["diagnose", "D-R2R", "--seed", "-1"], "--seed: must be an integer >= 0, got -1"),
+        (["diagnose", "D-R2R", "--alpha", "-2"], "--alpha: must be an integer >= 0, got -2"),
+    ],
+)
 def test_a_bad_option_is_one_line_naming_it_and_nothing_is_written(tmp_path, monkeypatch, args, message):
     (tmp_path / "bad.yaml").write_text("policy_steps: -5\n")
     monkeypatch.chdir(tmp_path)
@@ -221,21 +245,35 @@ def test_a_name_that_is_no_slug_is_refused_before_anything_runs(methods, name):
         resolve_method(f"strict_input_methods:{name}")
     before = _files(methods)
     shown = {"NumberName": "42", "EmptyName": "''"}[name]
-    for args in (["eval", f"strict_input_methods:{name}", "--task", "D-R2R", "--seeds", "1", "--config", "tiny.yaml"],
-                 ["sweep", "--method", f"strict_input_methods:{name}", "--task", "D-R2R", "--seeds", "1",
-                  "--config", "tiny.yaml"]):
+    for args in (
+        ["eval", f"strict_input_methods:{name}", "--task", "D-R2R", "--seeds", "1", "--config", "tiny.yaml"],
+        [
+            "sweep",
+            "--method",
+            f"strict_input_methods:{name}",
+            "--task",
+            "D-R2R",
+            "--seeds",
+            "1",
+            "--config",
+            "tiny.yaml",
+        ],
+    ):
         result = runner.invoke(app, args, env={"COLUMNS": "400"})
         _one_line(result, f"method 'strict_input_methods:{name}': its name {shown} is not a slug")
         assert _files(methods) == before
 
 
 # -- nothing a method raises ends the process, but Ctrl-C ------------------------------------------
-@pytest.mark.parametrize("method, reason", [
-    ("Exits", r"^exits on xDIO/D-R2R-v0: SystemExit: 3 \(.*strict_input_methods.py:\d+\)$"),
-    ("Interrupts", r"^interrupts on xDIO/D-R2R-v0: KeyboardInterrupt \(.*strict_input_methods.py:\d+\)$"),
-    ("MapExits", r"^map-exits on xDIO/D-R2R-v0: the map raised SystemExit: bye$"),
-    ("Complex", r"^complex on xDIO/D-R2R-v0: the map returned complex128 values, expected real numbers"),
-])
+@pytest.mark.parametrize(
+    "method, reason",
+    [
+        ("Exits", r"^exits on xDIO/D-R2R-v0: SystemExit: 3 \(.*strict_input_methods.py:\d+\)$"),
+        ("Interrupts", r"^interrupts on xDIO/D-R2R-v0: KeyboardInterrupt \(.*strict_input_methods.py:\d+\)$"),
+        ("MapExits", r"^map-exits on xDIO/D-R2R-v0: the map raised SystemExit: bye$"),
+        ("Complex", r"^complex on xDIO/D-R2R-v0: the map returned complex128 values, expected real numbers"),
+    ],
+)
 def test_a_method_that_exits_interrupts_or_maps_to_complex_is_a_failed_run(methods, method, reason):
     result = run(resolve_method(f"strict_input_methods:{method}"), "D-R2R", 0, config=TINY)
     assert result.status == "failed" and result.score is None and result.inference == {}
@@ -247,15 +285,31 @@ def test_eval_and_sweep_record_such_runs_as_failed_and_go_on(methods):
     SystemExit(3) that escaped would make it 3, with no results file); so does a sweep."""
     specs = [f"strict_input_methods:{m}" for m in ("Exits", "Complex")]
     for spec in specs:
-        result = runner.invoke(app, ["eval", spec, "--task", "D-R2R", "--seeds", "1", "--config", "tiny.yaml",
-                                     "--out", "eval.json"], env={"COLUMNS": "400"})
+        result = runner.invoke(
+            app,
+            ["eval", spec, "--task", "D-R2R", "--seeds", "1", "--config", "tiny.yaml", "--out", "eval.json"],
+            env={"COLUMNS": "400"},
+        )
         assert result.exit_code == 1 and "run(s) failed" in result.output, result.output
         (run_,) = json.loads(Path("eval.json").read_text())["runs"]
         assert run_["status"] == "failed" and ("SystemExit: 3" in run_["error"] or "complex128" in run_["error"])
         Path("eval.json").unlink()
-    result = runner.invoke(app, ["sweep", *(a for s in specs for a in ("--method", s)), "--task", "D-R2R",
-                                 "--seeds", "1", "--config", "tiny.yaml", "--out-dir", "sweep"],
-                           env={"COLUMNS": "400"})
+    result = runner.invoke(
+        app,
+        [
+            "sweep",
+            *(a for s in specs for a in ("--method", s)),
+            "--task",
+            "D-R2R",
+            "--seeds",
+            "1",
+            "--config",
+            "tiny.yaml",
+            "--out-dir",
+            "sweep",
+        ],
+        env={"COLUMNS": "400"},
+    )
     assert result.exit_code == 1 and "2 run(s) failed" in result.output, result.output
     stored = [json.loads(p.read_text())["run"] for p in sorted(Path("sweep/store").glob("runs/*/*/*/seed-*.json"))]
     assert [(r["method"], r["status"]) for r in stored] == [("complex", "failed"), ("exits", "failed")]
@@ -292,7 +346,7 @@ def test_method_code_outside_the_main_thread_takes_every_keyboard_interrupt_for_
 def test_method_code_lets_exceptions_through_and_wraps_the_rest():
     with pytest.raises(ZeroDivisionError):
         with method_code():
-            1 / 0
+            _ = 1 / 0
     with pytest.raises(MethodExit, match="^SystemExit: 3$"):
         with method_code():
             raise SystemExit(3)
@@ -308,13 +362,29 @@ def test_another_spec_of_the_same_name_never_resumes_a_results_file(methods, def
 
     def eval_(cls: str, seeds: int):
         out = [] if default_out else ["--out", str(target)]
-        return runner.invoke(app, ["eval", f"strict_input_methods:{cls}", "--task", "D-R2R", "--seeds", str(seeds),
-                                   "--config", "tiny.yaml", *out], env={"COLUMNS": "400"})
+        return runner.invoke(
+            app,
+            [
+                "eval",
+                f"strict_input_methods:{cls}",
+                "--task",
+                "D-R2R",
+                "--seeds",
+                str(seeds),
+                "--config",
+                "tiny.yaml",
+                *out,
+            ],
+            env={"COLUMNS": "400"},
+        )
 
     assert eval_("SameA", 1).exit_code == 0
     before = _files(methods)
-    _one_line(eval_("SameB", 2), f"{target} holds results of method spec 'strict_input_methods:SameA', not "
-                                 "'strict_input_methods:SameB' (both named 'same')")
+    _one_line(
+        eval_("SameB", 2),
+        f"{target} holds results of method spec 'strict_input_methods:SameA', not "
+        "'strict_input_methods:SameB' (both named 'same')",
+    )
     assert _files(methods) == before
     # the spec that wrote it resumes it as before
     assert eval_("SameA", 2).exit_code == 0
@@ -354,6 +424,7 @@ def test_the_run_store_never_takes_a_run_of_another_spec_for_this_ones(tmp_path)
 
 def test_a_map_whose_output_converts_badly_is_a_failed_run_not_a_crash():
     """np.asarray of what the map returned runs inside the guard too (a ragged list here)."""
+
     class Ragged:
         name = "ragged"
 

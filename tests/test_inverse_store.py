@@ -71,11 +71,11 @@ def test_a_run_using_a_stored_inverse_model_scores_as_one_fitting_it(store):
     protocol.use_inverse_store(None)
     fitted = _returns()
     protocol.use_inverse_store(store)
-    first = _returns()                    # fits and stores it
+    first = _returns()  # fits and stores it
     (path,) = store.glob("Reacher2/seed-0-*.safetensors")
     stamp = path.stat().st_mtime_ns
-    loaded = _returns()                   # loads it
-    assert fitted == first == loaded      # per-episode returns, bit for bit
+    loaded = _returns()  # loads it
+    assert fitted == first == loaded  # per-episode returns, bit for bit
     assert path.stat().st_mtime_ns == stamp  # read, not rewritten
     # another reacher task of the same seed shares the agent's model: still one file
     _returns(task="V-R2R")
@@ -111,7 +111,7 @@ def test_a_damaged_stored_model_is_named_in_one_line_and_fitted_again(store, dam
     assert str(path) in message and "\n" not in message and "fitting it again" in message
     assert again == expected
     with warnings.catch_warnings():
-        warnings.simplefilter("error")   # rewritten whole: the next run loads it without a word
+        warnings.simplefilter("error")  # rewritten whole: the next run loads it without a word
         assert _returns() == expected
 
 
@@ -121,7 +121,7 @@ def test_bco_alpha_on_a_stored_model_explores_the_same_data_again(store):
     fitted = protocol.inverse_model_for(task, 0, alpha)
     protocol._INVERSE_CACHE.clear()
     loaded = protocol.inverse_model_for(task, 0, alpha)
-    assert loaded.data is None          # not stored; re-explored on demand
+    assert loaded.data is None  # not stored; re-explored on demand
     for a, b in zip(dataclasses.astuple(fitted.transitions()), dataclasses.astuple(loaded.transitions())):
         assert np.array_equal(a, b)
     protocol.use_inverse_store(None)
@@ -136,7 +136,7 @@ def test_ray_order_puts_distinct_inverse_models_first():
 
     units = [make_unit(m, t, s, {}) for m in ("cca", "xdio") for t in ("D-R2R", "M-A2A") for s in (0, 1)]
     inverse = [(get_task(u.task).agent, u.seed) for u in _order(units, interleave=True)]
-    assert len(set(inverse[:4])) == 4       # one run of each of the 4 inverse models first
+    assert len(set(inverse[:4])) == 4  # one run of each of the 4 inverse models first
     side_by_side = [(get_task(u.task).agent, u.seed) for u in _order(units)]
     assert side_by_side == sorted(side_by_side)
 

@@ -29,24 +29,37 @@ def base() -> dict:
 
 
 def card(folder: Path, name: str = "mine", method: str = "moment-matching", **fields) -> Path:
-    body = {"name": name, "method": method, "version": "1.0", "authors": ["Tester"],
-            "code_url": "https://example.org/code", "commit": "0123abc", "licence": "MIT",
-            "data": ["proxy-tasks"], "protocol": "named", **fields}
+    body = {
+        "name": name,
+        "method": method,
+        "version": "1.0",
+        "authors": ["Tester"],
+        "code_url": "https://example.org/code",
+        "commit": "0123abc",
+        "licence": "MIT",
+        "data": ["proxy-tasks"],
+        "protocol": "named",
+        **fields,
+    }
     path = folder / f"card-{abs(hash(json.dumps(body, sort_keys=True)))}.yaml"
     path.write_text(json.dumps(body))  # JSON is YAML
     return path
 
 
-def submit(tmp_path: Path, results: dict | str | Path, *args: str, card_path: Path | None = None,
-           env: dict | None = None):
+def submit(
+    tmp_path: Path, results: dict | str | Path, *args: str, card_path: Path | None = None, env: dict | None = None
+):
     if isinstance(results, dict):
         path = tmp_path / "entry.json"
         path.write_text(json.dumps(results))
     else:
         path = Path(results)
     card_path = card_path or card(tmp_path)
-    return runner.invoke(app, ["submit", str(path), "--card", str(card_path), "--board", str(tmp_path / "board"), *args],
-                         env={"COLUMNS": "400", **(env or {})})
+    return runner.invoke(
+        app,
+        ["submit", str(path), "--card", str(card_path), "--board", str(tmp_path / "board"), *args],
+        env={"COLUMNS": "400", **(env or {})},
+    )
 
 
 def refused(result, *needles: str) -> None:
@@ -73,7 +86,10 @@ def test_the_base_entry_is_accepted(tmp_path, base):
 
 # --- 1. names: the entry name is a checked slug; the method field never builds a path ----------
 
-@pytest.mark.parametrize("name", ["../../xdio_bench/data/files/manifest", "a/b", "..", "UPPER", "", "x" * 65, ".hidden"])
+
+@pytest.mark.parametrize(
+    "name", ["../../xdio_bench/data/files/manifest", "a/b", "..", "UPPER", "", "x" * 65, ".hidden"]
+)
 def test_an_entry_name_that_is_not_a_slug_is_refused(tmp_path, base, name):
     before = (SHIPPED_ROOT / MANIFEST).read_bytes()
     result = submit(tmp_path, base, "--name", name)
@@ -95,10 +111,14 @@ def test_a_method_field_with_a_path_is_refused_not_followed(tmp_path, base):
 
 
 def test_a_card_name_that_is_not_a_slug_is_refused(tmp_path, base):
-    refused(submit(tmp_path, base, card_path=card(tmp_path, name="../up")), "name: Value error, card name '../up' is not a slug")
+    refused(
+        submit(tmp_path, base, card_path=card(tmp_path, name="../up")),
+        "name: Value error, card name '../up' is not a slug",
+    )
 
 
 # --- 2. every figure is recomputed ---------------------------------------------------------------
+
 
 def _set_all_scores(results: dict, value: float) -> None:
     for r in results["runs"]:
@@ -110,10 +130,26 @@ def _set_all_scores(results: dict, value: float) -> None:
         row.update(mean=value, iqm=value)
 
 
-@pytest.mark.parametrize("attack", ["scores-0.99", "returns", "returns-and-mean", "success-rate", "run-score",
-                                    "duplicate-run", "summary-row-without-runs", "summary-n-seeds",
-                                    "removed-run-hash", "removed-file-hash", "non-default-config",
-                                    "fewer-episodes", "unknown-task", "wrong-splits", "other-method-run"])
+@pytest.mark.parametrize(
+    "attack",
+    [
+        "scores-0.99",
+        "returns",
+        "returns-and-mean",
+        "success-rate",
+        "run-score",
+        "duplicate-run",
+        "summary-row-without-runs",
+        "summary-n-seeds",
+        "removed-run-hash",
+        "removed-file-hash",
+        "non-default-config",
+        "fewer-episodes",
+        "unknown-task",
+        "wrong-splits",
+        "other-method-run",
+    ],
+)
 def test_a_figure_that_does_not_follow_is_refused(tmp_path, base, attack):
     results = copy.deepcopy(base)
     run = ok_runs(results)[0]
@@ -180,8 +216,7 @@ def test_duplicated_runs_do_not_count_as_ten_seeds(tmp_path, base):
 def test_seeds_must_be_zero_to_n_minus_one_to_rank(base):
     from xdio_bench.leaderboard.validate import Entry
 
-    entry = Entry("x", base, None, False, {V: {"mean": 1.0, "n_failed": 0}},
-                  {V: {s: [1.0] for s in range(1, 11)}})
+    entry = Entry("x", base, None, False, {V: {"mean": 1.0, "n_failed": 0}}, {V: {s: [1.0] for s in range(1, 11)}})
     assert entry.rank_status(V) == "seeds are not 0..N-1"
     entry.per_seed[V] = {s: [1.0] for s in range(8)}
     assert entry.rank_status(V) == "8 seeds (ranking needs 10)"
@@ -193,8 +228,14 @@ def test_a_failed_run_is_one_reason_and_too_few_seeds_another(base):
     from xdio_bench.leaderboard.validate import Entry
 
     failed = {"task": V, "seed": 3, "status": "failed", "error": "diverged"}
-    entry = Entry("x", {**base, "runs": [failed]}, None, False, {V: {"mean": 1.0, "n_failed": 1}},
-                  {V: {s: [1.0] for s in range(10) if s != 3}})
+    entry = Entry(
+        "x",
+        {**base, "runs": [failed]},
+        None,
+        False,
+        {V: {"mean": 1.0, "n_failed": 1}},
+        {V: {s: [1.0] for s in range(10) if s != 3}},
+    )
     assert entry.unranked_reasons(V) == {"failed": "1 failed run(s)"}
     entry.per_seed[V] = {s: [1.0] for s in range(8) if s != 3}
     assert entry.unranked_reasons(V) == {"failed": "1 failed run(s)", "seeds": "8 seeds (ranking needs 10)"}
@@ -203,13 +244,16 @@ def test_a_failed_run_is_one_reason_and_too_few_seeds_another(base):
 
 # --- 3. oracles are marked by the benchmark ------------------------------------------------------
 
+
 def test_self_demo_under_another_name_is_refused(tmp_path):
     results = json.loads((SHIPPED / "self-demo-k200.json").read_text())
     results["method"] = "mine"
     for r in results["runs"]:
         r["method"] = "mine"
-    refused(submit(tmp_path, results, card_path=card(tmp_path, method="mine")),
-            "method_spec 'self-demo' resolves to method 'self-demo', the file says 'mine'")
+    refused(
+        submit(tmp_path, results, card_path=card(tmp_path, method="mine")),
+        "method_spec 'self-demo' resolves to method 'self-demo', the file says 'mine'",
+    )
 
 
 def test_a_method_spec_that_cannot_be_resolved_is_refused(tmp_path, base):
@@ -233,8 +277,10 @@ def test_an_oracle_is_shown_apart_and_never_ranked(tmp_path):
     assert result.exit_code == 0, result.output
     board = collect(tmp_path / "board")
     assert board.entries["sd"].oracle and board.entries["sd"].track == "oracle" and not board.main
-    assert all(board.entries["sd"].rank_status(t) == "oracle (hidden data or privileged physics)"
-               for t in board.entries["sd"].summary)
+    assert all(
+        board.entries["sd"].rank_status(t) == "oracle (hidden data or privileged physics)"
+        for t in board.entries["sd"].summary
+    )
     assert "Oracles and ceilings (handed the agent's hidden demos" in render_markdown(board)
 
 
@@ -249,6 +295,7 @@ def test_a_run_recorded_with_hidden_data_makes_an_oracle(tmp_path, base):
 
 
 # --- 4. the reference returns are pinned ---------------------------------------------------------
+
 
 def _halve_gap(refs: dict) -> dict:
     refs = copy.deepcopy(refs)
@@ -282,13 +329,16 @@ def test_scores_made_with_halved_references_are_refused(tmp_path, base):
     for r in ok_runs(results):
         for name, split in r["inference"].items():
             ref = refs[r["task"]][name]
-            split["score"] = normalised_score(split["mean_return"], ref["random"]["mean_return"], ref["expert"]["mean_return"])
+            split["score"] = normalised_score(
+                split["mean_return"], ref["random"]["mean_return"], ref["expert"]["mean_return"]
+            )
         r["score"] = sum(s["score"] for s in r["inference"].values()) / len(r["inference"])
     results["summary"] = summarise_runs(results["runs"])
     refused(submit(tmp_path, results), "does not follow from its returns and the shipped reference returns")
 
 
 # --- 5. no silent replacement ----------------------------------------------------------------------
+
 
 def test_submit_refuses_to_replace_an_entry_unless_asked(tmp_path, base):
     assert submit(tmp_path, base).exit_code == 0
@@ -298,6 +348,7 @@ def test_submit_refuses_to_replace_an_entry_unless_asked(tmp_path, base):
 
 
 # --- 6. shipped data, robust board, finite numbers, size limit -------------------------------------
+
 
 def test_hashes_are_checked_against_the_package_not_the_data_root(tmp_path, tmp_data_root, base):
     manifest = json.loads((tmp_data_root / MANIFEST).read_text())
@@ -372,8 +423,12 @@ MALFORMED = {
     "unknown-in-split": {"split": ("bonus", 0.5)},
     "unknown-in-settings": {"settings": ("bonus", 1)},
     "unknown-in-provenance": {"provenance": ("bonus", "x")},
-    "host-unknown-key": {"run": ("host", {"cpu_capability": "AVX2", "machine": "x86_64", "torch": "2", "numpy": "2",
-                                          "mujoco": "3", "bonus": 1})},
+    "host-unknown-key": {
+        "run": (
+            "host",
+            {"cpu_capability": "AVX2", "machine": "x86_64", "torch": "2", "numpy": "2", "mujoco": "3", "bonus": 1},
+        )
+    },
 }
 
 
@@ -385,7 +440,7 @@ def test_malformed_input_is_one_line_naming_file_and_field(tmp_path, base, case)
         path.write_text(spec)
     else:
         results = copy.deepcopy(base)
-        (kind, value), = spec.items()
+        ((kind, value),) = spec.items()
         if kind == "drop":
             del results[value]
         elif kind == "set":
@@ -401,17 +456,24 @@ def test_malformed_input_is_one_line_naming_file_and_field(tmp_path, base, case)
         path.write_text(json.dumps(results))
     result = submit(tmp_path, path)
     refused(result, f"{case}.json")
-    field = {"run": "runs.0", "split": "runs.0.inference.inference-0", "settings": "settings",
-             "provenance": "provenance"}.get(next(iter(spec)) if isinstance(spec, dict) else "", "")
+    field = {
+        "run": "runs.0",
+        "split": "runs.0.inference.inference-0",
+        "settings": "settings",
+        "provenance": "provenance",
+    }.get(next(iter(spec)) if isinstance(spec, dict) else "", "")
     assert field in result.output, result.output
     nothing_written(tmp_path)
 
 
-@pytest.mark.parametrize("override, message", [
-    ({"policy_steps": -5}, "policy_steps: must be an integer >= 1, got -5"),
-    ({"learning_rate": "1e-3"}, "learning_rate: must be a finite number > 0, got '1e-3'"),
-    ({"eval_episodes": 50.0}, "eval_episodes: must be an integer >= 1, got 50.0"),
-])
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ({"policy_steps": -5}, "policy_steps: must be an integer >= 1, got -5"),
+        ({"learning_rate": "1e-3"}, "learning_rate: must be a finite number > 0, got '1e-3'"),
+        ({"eval_episodes": 50.0}, "eval_episodes: must be an integer >= 1, got 50.0"),
+    ],
+)
 def test_an_override_eval_would_refuse_is_refused_though_the_file_agrees_with_it(tmp_path, base, override, message):
     """Settings and every task's recorded BCO config say the same bad value, so the file is
     consistent: the validator checks overrides as `--config` does (one rule for both)."""
@@ -423,10 +485,18 @@ def test_an_override_eval_would_refuse_is_refused_though_the_file_agrees_with_it
     nothing_written(tmp_path)
 
 
-@pytest.mark.parametrize("change,needle", [
-    ({"code_url": "ftp://x"}, "code_url"), ({"commit": "not-hex"}, "commit"), ({"data": ["everything"]}, "data.0"),
-    ({"authors": []}, "authors"), ({"licence": None}, "licence"), ({"extra": 1}, "extra"),
-    ({"method": "cca"}, "method: 'cca' is not the results' method")])
+@pytest.mark.parametrize(
+    "change,needle",
+    [
+        ({"code_url": "ftp://x"}, "code_url"),
+        ({"commit": "not-hex"}, "commit"),
+        ({"data": ["everything"]}, "data.0"),
+        ({"authors": []}, "authors"),
+        ({"licence": None}, "licence"),
+        ({"extra": 1}, "extra"),
+        ({"method": "cca"}, "method: 'cca' is not the results' method"),
+    ],
+)
 def test_a_malformed_card_is_refused(tmp_path, base, change, needle):
     refused(submit(tmp_path, base, card_path=card(tmp_path, **change)), needle)
 
@@ -438,10 +508,17 @@ def test_a_yaml_card_is_read_with_safe_load(tmp_path, base):
 
 
 def test_a_card_of_repository_code_names_the_commit_the_runs_ran_at(tmp_path, base):
-    refused(submit(tmp_path, base, card_path=card(tmp_path, code_url="repo:xdio_bench/references.py", commit="abcdef0")),
-            "commit: 'abcdef0' is not the commit this benchmark's code ran at")
+    refused(
+        submit(tmp_path, base, card_path=card(tmp_path, code_url="repo:xdio_bench/references.py", commit="abcdef0")),
+        "commit: 'abcdef0' is not the commit this benchmark's code ran at",
+    )
     good = base["provenance"]["git_commit"].removesuffix("-dirty")[:12]
-    assert submit(tmp_path, base, card_path=card(tmp_path, code_url="repo:xdio_bench/references.py", commit=good)).exit_code == 0
+    assert (
+        submit(
+            tmp_path, base, card_path=card(tmp_path, code_url="repo:xdio_bench/references.py", commit=good)
+        ).exit_code
+        == 0
+    )
 
 
 def test_a_card_that_declares_hidden_data_is_an_oracle(tmp_path, base):
@@ -461,15 +538,31 @@ def test_an_eval_under_a_re_pinned_data_root_with_halved_references_is_refused(t
     path.write_text(json.dumps(_halve_gap(json.loads(path.read_text()))))
     pin_references(tmp_data_root)
     assert runner.invoke(app, ["data", "verify"]).exit_code == 0  # consistent with itself
-    (tmp_path / "tiny.yaml").write_text("exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\neval_episodes: 2\n")
+    (tmp_path / "tiny.yaml").write_text(
+        "exploration_steps: 1000\ninverse_steps: 50\npolicy_steps: 50\neval_episodes: 2\n"
+    )
     out = tmp_path / "mm.json"
-    result = runner.invoke(app, ["eval", "moment-matching", "--task", "V-R2R", "--seeds", "1",
-                                 "--config", str(tmp_path / "tiny.yaml"), "--out", str(out)])
+    result = runner.invoke(
+        app,
+        [
+            "eval",
+            "moment-matching",
+            "--task",
+            "V-R2R",
+            "--seeds",
+            "1",
+            "--config",
+            str(tmp_path / "tiny.yaml"),
+            "--out",
+            str(out),
+        ],
+    )
     assert result.exit_code == 0, result.output
     refused(submit(tmp_path, out), "(xDIO/V-R2R-v0 seed 0): was scored with other reference returns")
 
 
 # --- the graded measure: per-episode progress comes with its means, in [0, 1] -----------------
+
 
 def _with_progress(results: dict) -> dict:
     """``results`` with a consistent progress record on every scored run (what eval writes)."""
@@ -499,11 +592,13 @@ def test_progress_that_does_not_follow_is_refused(tmp_path, base, attack):
     results = _with_progress(base)
     run = ok_runs(results)[0]
     split = run["inference"]["inference-0"]
-    needle = {"mean": "mean_progress 0.99 is not the mean of its progress",
-              "range": "progress.3: Input should be less than or equal to 1",
-              "length": "49 progress values, the configuration evaluates 50 episodes",
-              "run": "progress 0.99 is not the mean of its splits'",
-              "half": "progress, mean_progress and the run's progress come together or not at all"}[attack]
+    needle = {
+        "mean": "mean_progress 0.99 is not the mean of its progress",
+        "range": "progress.3: Input should be less than or equal to 1",
+        "length": "49 progress values, the configuration evaluates 50 episodes",
+        "run": "progress 0.99 is not the mean of its splits'",
+        "half": "progress, mean_progress and the run's progress come together or not at all",
+    }[attack]
     if attack == "mean":
         split["mean_progress"] = 0.99
     elif attack == "range":
@@ -521,12 +616,16 @@ def test_progress_that_does_not_follow_is_refused(tmp_path, base, attack):
 def test_an_entry_whose_protocol_does_not_follow_is_refused(tmp_path, base):
     """The card's protocol must be what the runs were handed; a run's protocol must be its
     settings' (a named run passed off as anonymous, or the reverse), with its version."""
-    refused(submit(tmp_path, base, card_path=card(tmp_path, protocol="anonymous")),
-            "protocol: 'anonymous', but the entry's runs were handed the named problem")
+    refused(
+        submit(tmp_path, base, card_path=card(tmp_path, protocol="anonymous")),
+        "protocol: 'anonymous', but the entry's runs were handed the named problem",
+    )
     relabelled = copy.deepcopy(base)
     relabelled["config"]["settings"]["protocol"] = "anonymous"  # the runs record nothing: named
-    refused(submit(tmp_path, relabelled, card_path=card(tmp_path, protocol="anonymous")),
-            "protocol 'named' is not the settings' 'anonymous'")
+    refused(
+        submit(tmp_path, relabelled, card_path=card(tmp_path, protocol="anonymous")),
+        "protocol 'named' is not the settings' 'anonymous'",
+    )
     unversioned = copy.deepcopy(base)
     for run in unversioned["runs"]:
         run["protocol"] = "named"
@@ -550,6 +649,7 @@ def test_an_unknown_key_is_named(tmp_path, base):
 
 # --- 9. plain files only: a symbolic link is never followed ------------------------------------------
 
+
 def test_a_symlinked_results_file_or_card_is_refused_by_submit(tmp_path, base):
     real = tmp_path / "real.json"
     real.write_text(json.dumps(base))
@@ -570,7 +670,9 @@ def test_a_symlink_on_the_board_is_an_invalid_entry(tmp_path, base):
     outside = tmp_path / "outside.json"
     outside.write_text(json.dumps(base))
     (board / "results" / "linked.json").symlink_to(outside)
-    (board / "cards" / "linked.yaml").write_bytes((board / "cards" / "mine.yaml").read_bytes().replace(b"mine", b"linked"))
+    (board / "cards" / "linked.yaml").write_bytes(
+        (board / "cards" / "mine.yaml").read_bytes().replace(b"mine", b"linked")
+    )
     (board / "results" / "passwd.json").write_text(json.dumps(base))
     (board / "cards" / "passwd.yaml").symlink_to("/etc/passwd")
     found = collect(board)
@@ -579,6 +681,7 @@ def test_a_symlink_on_the_board_is_an_invalid_entry(tmp_path, base):
 
 
 # --- 10. one entry, one set of runs --------------------------------------------------------------------
+
 
 def _copy_made(base: dict, how: str) -> dict:
     """``base`` with every return of V-R2R changed ``how`` (and every figure made to follow, so only
@@ -592,8 +695,12 @@ def _copy_made(base: dict, how: str) -> dict:
     results = copy.deepcopy(base)
     rng = np.random.default_rng(0)
     refs = shipped_references()["tasks"]
-    change = {"exact": lambda x: x, "shifted": lambda x: x + 1e-3, "scaled": lambda x: x * (1 + 1e-6),
-              "jittered": lambda x: x + rng.normal(0, 1e-9, x.shape)}[how]
+    change = {
+        "exact": lambda x: x,
+        "shifted": lambda x: x + 1e-3,
+        "scaled": lambda x: x * (1 + 1e-6),
+        "jittered": lambda x: x + rng.normal(0, 1e-9, x.shape),
+    }[how]
     for r in results["runs"]:
         if r["status"] != "ok":
             continue
@@ -601,7 +708,9 @@ def _copy_made(base: dict, how: str) -> dict:
             row["returns"] = [float(v) for v in change(np.asarray(row["returns"]))]
             row["mean_return"] = float(np.mean(row["returns"]))
             ref = refs[r["task"]][split]
-            row["score"] = normalised_score(row["mean_return"], ref["random"]["mean_return"], ref["expert"]["mean_return"])
+            row["score"] = normalised_score(
+                row["mean_return"], ref["random"]["mean_return"], ref["expert"]["mean_return"]
+            )
         r["score"] = float(np.mean([row["score"] for row in r["inference"].values()]))
     results["summary"] = summarise_runs(results["runs"])
     return results
@@ -640,7 +749,9 @@ def test_verify_names_the_entries_that_share_runs(tmp_path, base):
     assert submit(tmp_path, base).exit_code == 0
     board = tmp_path / "board"
     (board / "results" / "sneaky.json").write_text(json.dumps(base))  # put there by hand, past submit
-    (board / "cards" / "sneaky.yaml").write_bytes((board / "cards" / "mine.yaml").read_bytes().replace(b"mine", b"sneaky"))
+    (board / "cards" / "sneaky.yaml").write_bytes(
+        (board / "cards" / "mine.yaml").read_bytes().replace(b"mine", b"sneaky")
+    )
     result = runner.invoke(app, ["verify", "mine", "--board", str(board)], env={"COLUMNS": "300"})
     assert result.exit_code == 0 and "shares runs with sneaky: 20 run(s)" in result.output, result.output
 

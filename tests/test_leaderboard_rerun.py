@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import copy
-import re
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -12,9 +12,9 @@ import numpy as np
 from typer.testing import CliRunner
 
 from xdio_bench.cli import app
+from xdio_bench.data.store import shipped_references
 from xdio_bench.evaluation.results import summarise_runs
 from xdio_bench.evaluation.scoring import normalised_score
-from xdio_bench.data.store import shipped_references
 
 ROOT = Path(__file__).resolve().parents[1] / "leaderboard"
 runner = CliRunner()
@@ -57,8 +57,9 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
             true = here.inference["write-C"]["returns"] if r["seed"] == seed else split["returns"]
             split["returns"] = [x + 0.5 for x in true]
             split["mean_return"] = float(np.mean(split["returns"]))
-            split["score"] = normalised_score(split["mean_return"], refs["random"]["mean_return"],
-                                              refs["expert"]["mean_return"])
+            split["score"] = normalised_score(
+                split["mean_return"], refs["random"]["mean_return"], refs["expert"]["mean_return"]
+            )
             r["score"] = split["score"]
     tampered["summary"] = summarise_runs(tampered["runs"])
     for r in tampered["runs"]:
@@ -70,9 +71,14 @@ def test_a_rerun_reproduces_the_returns_and_catches_consistently_shifted_ones(tm
     (board / "results" / "moment-matching-named.json").write_text(json.dumps(tampered))
     shutil.copy(ROOT / "cards" / "moment-matching-named.yaml", board / "cards")
     result = runner.invoke(app, ["verify", "moment-matching-named", "--board", str(board)], env={"COLUMNS": "300"})
-    assert result.exit_code == 0 and f"valid ({len(tampered['runs'])} runs" in result.output  # validation alone cannot tell
-    result = runner.invoke(app, ["verify", "moment-matching-named", "--board", str(board), "--rerun", "1",
-                                 "--task", "V-R2W"], env={"COLUMNS": "300"})
+    assert (
+        result.exit_code == 0 and f"valid ({len(tampered['runs'])} runs" in result.output
+    )  # validation alone cannot tell
+    result = runner.invoke(
+        app,
+        ["verify", "moment-matching-named", "--board", str(board), "--rerun", "1", "--task", "V-R2W"],
+        env={"COLUMNS": "300"},
+    )
     assert result.exit_code == 1, result.output
     from xdio_bench.seeding import host_label
 
@@ -101,14 +107,16 @@ def test_the_verdicts_of_a_rerun():
     no_vendor = {k: v for k, v in here.items() if k not in ("cpu_vendor", "cpu_model")}  # recorded before they were
     limit = z_threshold(8 * 2)  # the eight outcomes below, two splits each
     assert 3.5 < limit < 3.7  # 0.005 over 16 comparisons, two-sided
-    cases = [(_outcome({"a": 0.1, "b": 0.2}, here, diff=0.0), SAME),
-             (_outcome({"a": 0.1, "b": 0.2}, here), DIFFERS),               # own kind: must be exact
-             (_outcome({"a": 0.1, "b": limit - 0.01}, other), NOISE),
-             (_outcome({"a": 0.1, "b": 1.0}, None), NOISE),                 # kind not recorded
-             (_outcome({"a": 0.1, "b": 1.0}, other_vendor), NOISE),
-             (_outcome({"a": 0.1, "b": 1.0}, no_vendor), NOISE),            # its kind not known whole
-             (_outcome({"a": 0.1, "b": limit + 0.01}, other), DIFFERS),     # beyond the seed-to-seed spread
-             (_outcome({"a": float("nan"), "b": 0.0}, other), DIFFERS)]     # nothing to judge by
+    cases = [
+        (_outcome({"a": 0.1, "b": 0.2}, here, diff=0.0), SAME),
+        (_outcome({"a": 0.1, "b": 0.2}, here), DIFFERS),  # own kind: must be exact
+        (_outcome({"a": 0.1, "b": limit - 0.01}, other), NOISE),
+        (_outcome({"a": 0.1, "b": 1.0}, None), NOISE),  # kind not recorded
+        (_outcome({"a": 0.1, "b": 1.0}, other_vendor), NOISE),
+        (_outcome({"a": 0.1, "b": 1.0}, no_vendor), NOISE),  # its kind not known whole
+        (_outcome({"a": 0.1, "b": limit + 0.01}, other), DIFFERS),  # beyond the seed-to-seed spread
+        (_outcome({"a": float("nan"), "b": 0.0}, other), DIFFERS),
+    ]  # nothing to judge by
     outcomes = judge([o for o, _ in cases])
     assert [o.verdict for o in outcomes] == [v for _, v in cases], [(o.verdict, o.why) for o in outcomes]
     assert outcomes[4].why.startswith(f"another host: cpu_vendor {vendor} → {here['cpu_vendor']}"), outcomes[4].why

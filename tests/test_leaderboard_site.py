@@ -16,8 +16,15 @@ from xdio_bench.leaderboard.site import probability_of_improvement, write_site
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--no-first-run", "--disable-sync"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--no-first-run",
+    "--disable-sync",
+]
 
 
 @pytest.fixture(scope="module")
@@ -53,19 +60,25 @@ def test_the_site_has_every_page_figure_and_download(site):
         for name in ("profile", "improvement"):
             assert (out / "figures" / f"{name}{suffix}.svg").stat().st_size > 1000, name + suffix
     rows = list(csv.DictReader((out / "leaderboard.csv").open()))
-    assert rows == [{k: str(v) if v is not None else "" for k, v in r.items()} for r in json.loads((out / "leaderboard.json").read_text())]
+    assert rows == [
+        {k: str(v) if v is not None else "" for k, v in r.items()}
+        for r in json.loads((out / "leaderboard.json").read_text())
+    ]
     xdio = {r["task"]: r for r in rows if r["entry"] == "xdio-named"}
     # M-A2A fails the headroom rule: the task's reason comes before the entry's own (8 seeds)
     assert xdio["xDIO/M-A2A-v0"]["ranked"] == "False"
     assert xdio["xDIO/M-A2A-v0"]["not_ranked_because"] == "the task does not test correspondence (headroom < 0.3)"
-    assert (out / "media" / "xdio-named" / "render.png").exists() and not (out / "media" / "xdio-named" / "notes.txt").exists()
+    assert (out / "media" / "xdio-named" / "render.png").exists() and not (
+        out / "media" / "xdio-named" / "notes.txt"
+    ).exists()
     html = index.read_text()
-    assert "http://" not in html.replace('href="http', "") and "<script src=\"board.js\">" in html
+    assert "http://" not in html.replace('href="http', "") and '<script src="board.js">' in html
     # an entry's page shows its runs on the dials' own levels too, after the board's tasks, unranked
     page = (out / "entries" / "xdio.html").read_text()
     assert page.index("<td>M-A2C-v1</td>") < page.index("<td>M-R2R-N4-v0</td>") < page.index("<h3>M-R2R-N4-v0</h3>")
     assert "no: a dial level" in page and page.count("no: a dial level") == len(
-        [t for t in board.entries["xdio"].summary if "-N" in t or "-L" in t])
+        [t for t in board.entries["xdio"].summary if "-N" in t or "-L" in t]
+    )
 
 
 def test_probability_of_improvement():
@@ -83,7 +96,8 @@ def _browser():
 
 def _column(page, index: int) -> list[str]:
     return page.eval_on_selector_all(
-        "#board tbody tr:not([hidden])", f"rows => rows.map(r => r.cells[{index}].getAttribute('data-value'))")
+        "#board tbody tr:not([hidden])", f"rows => rows.map(r => r.cells[{index}].getAttribute('data-value'))"
+    )
 
 
 def test_the_board_in_a_headless_browser(site, tmp_path):
@@ -102,7 +116,7 @@ def test_the_board_in_a_headless_browser(site, tmp_path):
             values = _column(page, col)
             numbers = [float(v) for v in values if v]
             assert numbers == sorted(numbers, reverse=True) and len(numbers) >= 5
-            assert all(not v for v in values[len(numbers):]), "empty cells sort last"
+            assert all(not v for v in values[len(numbers) :]), "empty cells sort last"
             page.click(f"#board thead th:nth-child({col + 1})")
             numbers = [float(v) for v in _column(page, col) if v]
             assert numbers == sorted(numbers)
@@ -200,7 +214,7 @@ def test_the_csv_download_is_inert_and_the_json_raw(edited):
     method = {r["entry"]: r["method"] for r in rows}
     assert method["xdio"] == "'" + HYPERLINK and method["if"] == "'" + CALC
     for row in rows:
-        for key, cell in row.items():
+        for _key, cell in row.items():
             if cell.startswith(FORMULA_STARTS):  # only numbers may start so
                 float(cell)
     negative = [r for r in rows if r["entry"] == "cca" and r["task"] == "xDIO/VC-R2W-v0"][0]["iqm"]
@@ -209,9 +223,23 @@ def test_the_csv_download_is_inert_and_the_json_raw(edited):
     assert raw["xdio"] == HYPERLINK and raw["if"] == CALC
 
 
-@pytest.mark.parametrize("text,cell", [("=1+1", "'=1+1"), ("+1", "'+1"), ("-1+2", "'-1+2"), ("@SUM(A1)", "'@SUM(A1)"),
-                                       ("\t=1", "'\t=1"), ("\r=1", "'\r=1"), ("cca", "cca"), ("a=1", "a=1"),
-                                       (-0.5, -0.5), (0, 0), (True, True), (None, None)])
+@pytest.mark.parametrize(
+    "text,cell",
+    [
+        ("=1+1", "'=1+1"),
+        ("+1", "'+1"),
+        ("-1+2", "'-1+2"),
+        ("@SUM(A1)", "'@SUM(A1)"),
+        ("\t=1", "'\t=1"),
+        ("\r=1", "'\r=1"),
+        ("cca", "cca"),
+        ("a=1", "a=1"),
+        (-0.5, -0.5),
+        (0, 0),
+        (True, True),
+        (None, None),
+    ],
+)
 def test_inert_escapes_formula_text_only(text, cell):
     from xdio_bench.leaderboard.site import inert
 
@@ -226,7 +254,7 @@ def test_text_from_cards_and_results_is_escaped_in_html(edited):
         assert "<script>alert" not in html and "<img src=x" not in html, name
     escaped = SCRIPT.format("{}").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&#34;")
     assert escaped.format("setting") in pages["index.html"]  # the other settings' row
-    assert escaped.format("spec") in pages["index.html"]     # the invalid entry's reason
+    assert escaped.format("spec") in pages["index.html"]  # the invalid entry's reason
     assert escaped.format("card") in pages["cca.html"] and escaped.format("method") in pages["cca.html"]
     assert "&lt;img src=x onerror=alert(1)&gt;" in pages["cca.html"]  # the failed run's error
 
@@ -250,10 +278,22 @@ def test_ties_are_on_the_exact_iqm_in_standard_competition_ranking():
     task = "xDIO/M-R2R-v0"
 
     def entry(name: str, iqm: float) -> Entry:
-        settings = {"num_demos": None, "num_proxy": None, "alpha_iterations": 0, "overrides": {}, "protocol": "anonymous"}
+        settings = {
+            "num_demos": None,
+            "num_proxy": None,
+            "alpha_iterations": 0,
+            "overrides": {},
+            "protocol": "anonymous",
+        }
         summary = {task: {"mean": iqm, "iqm": iqm, "n_failed": 0}}
-        return Entry(name, {"method": name, "config": {"settings": settings}, "runs": []}, None, False, summary,
-                     {task: {s: [iqm] for s in range(10)}})
+        return Entry(
+            name,
+            {"method": name, "config": {"settings": settings}, "runs": []},
+            None,
+            False,
+            summary,
+            {task: {s: [iqm] for s in range(10)}},
+        )
 
     iqms = {"a": 0.9, "b": 0.5, "c": 0.5, "d": 0.5 + 1e-9, "e": 0.1}  # d prints as 0.50 but is more
     ranks = ranks_of(Board({n: entry(n, v) for n, v in iqms.items()}))
@@ -271,15 +311,18 @@ def _md_table(markdown: str, section: str) -> dict[str, dict[str, str]]:
 def test_one_mark_per_reason_with_its_legend_in_the_markdown(edited):
     _, markdown, _ = edited
     cell = _md_table(markdown, "## Anonymous track")["cca"]
-    assert cell["V-R2R-v0"].endswith("n=9), 100% of the way, 0.1 cm ‡")        # too few seeds
-    assert cell["V-R2W-v0"].endswith(" ¶") and "‡" not in cell["V-R2W-v0"]   # a failed run, 0..9 all run
-    assert cell["D-R2R-v0"].endswith(" ‡ ¶")                                 # both
+    assert cell["V-R2R-v0"].endswith("n=9), 100% of the way, 0.1 cm ‡")  # too few seeds
+    assert cell["V-R2W-v0"].endswith(" ¶") and "‡" not in cell["V-R2W-v0"]  # a failed run, 0..9 all run
+    assert cell["D-R2R-v0"].endswith(" ‡ ¶")  # both
     assert not cell["VC-R2W-v0"].endswith(("‡", "¶"))
     cell = _md_table(markdown, "## Named track")["xdio-named"]
     assert "(1%, n=8)" in cell["M-A2A-v0 †"] and not cell["M-A2A-v0 †"].endswith(("‡", "¶"))  # † covers it
     legend = markdown.split("## Anonymous track")[0]
-    for mark, start in (("†", "* † on a task's column"), ("‡", "* ‡ on a cell: not ranked, its seeds"),
-                        ("¶", "* ¶ on a cell: not ranked, a run of it failed")):
+    for mark, start in (
+        ("†", "* † on a task's column"),
+        ("‡", "* ‡ on a cell: not ranked, its seeds"),
+        ("¶", "* ¶ on a cell: not ranked, a run of it failed"),
+    ):
         assert legend.count(mark) == 1 and start in legend, mark
     assert markdown.count("* ‡ ") == markdown.count("* ¶ ") == 1
 
@@ -301,11 +344,13 @@ def test_one_mark_per_reason_with_its_legend_on_the_web(edited):
     _, _, index = edited
     html = index.read_text().split("<h2>Dials</h2>")[0]  # the entries' table (the dials' rows link them too)
     (row,) = [r for r in html.split("<tr ") if 'href="entries/cca.html"' in r]
-    marks = [c.split('<span class="marks">')[1].split("</span>")[0] for c in row.split("<td")[1:] if 'class="marks"' in c]
+    marks = [
+        c.split('<span class="marks">')[1].split("</span>")[0] for c in row.split("<td")[1:] if 'class="marks"' in c
+    ]
     assert sorted(marks) == ["¶", "‡", "‡ ¶"]
     (row,) = [r for r in html.split("<tr ") if 'href="entries/xdio-named.html"' in r]
     assert 'class="marks"' not in row  # its unranked M-A2A cell is under † (named)
-    assert "M-A2A-v0 <span class=\"untested\">†&nbsp;anonymous, named</span>" in html
+    assert 'M-A2A-v0 <span class="untested">†&nbsp;anonymous, named</span>' in html
     legend = html.split('<ul id="legend">')[1].split("</ul>")[0]
     assert [li[0] for li in legend.split("<li>")[1:]] == ["†", "‡", "¶"]
     assert html.count("‡") == 1 + 2 and html.count("¶") == 1 + 2  # the legend, then cca's cells
@@ -318,8 +363,11 @@ def test_the_web_board_s_dagger_notes_follow_the_table_s_columns(site):
     board, index = site
     html = index.read_text()
     for protocol in ("anonymous", "named"):
-        noted = [line.split("&dagger; ", 1)[1].split(":", 1)[0] for line in html.splitlines()
-                 if line.startswith('<p class="note">&dagger;') and f"in the {protocol} track" in line]
+        noted = [
+            line.split("&dagger; ", 1)[1].split(":", 1)[0]
+            for line in html.splitlines()
+            if line.startswith('<p class="note">&dagger;') and f"in the {protocol} track" in line
+        ]
         assert len(noted) >= 2, protocol
         columns = [t.split("/", 1)[1] for t in task_ids()]
         assert noted == sorted(noted, key=columns.index), (protocol, noted)

@@ -6,6 +6,7 @@ of tests/test_envs.py; step throughput beside Ant-v5 / HalfCheetah-v5 in benchma
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import shutil
@@ -19,10 +20,19 @@ from xdio_bench.envs.locomotion import AntEnv, HalfCheetahEnv
 from xdio_bench.tasks import DOMAINS, TASKS
 
 LOCO_DOMAINS = ("Ant4", "Ant6", "HalfCheetah")
-ARC_ANGLES = {"arc-0": 0, "arc-90": 90, "arc-180": 180, "arc-270": 270,
-              "arc-45": 45, "arc-135": 135, "arc-225": 225, "arc-315": 315}
+ARC_ANGLES = {
+    "arc-0": 0,
+    "arc-90": 90,
+    "arc-180": 180,
+    "arc-270": 270,
+    "arc-45": 45,
+    "arc-135": 135,
+    "arc-225": 225,
+    "arc-315": 315,
+}
 DIMS = {"Ant4": 31, "Ant6": 39, "HalfCheetah": 20}
 ACTS = {"Ant4": 8, "Ant6": 12, "HalfCheetah": 6}
+
 
 def make(domain: str, task: str = "arc-0", **kw):
     return DOMAINS[domain].make(task, **kw)
@@ -34,9 +44,16 @@ def test_tasks_table():
     assert (a2a.expert, a2a.agent) == ("Ant6", "Ant4")
     assert (a2c.expert, a2c.agent) == ("Ant4", "HalfCheetah")
     for t in (a2a, a2c):
-        assert t.splits == {"proxy-0": "arc-0", "proxy-1": "arc-90", "proxy-2": "arc-180",
-                            "proxy-3": "arc-270", "inference-0": "arc-45", "inference-1": "arc-135",
-                            "inference-2": "arc-225", "inference-3": "arc-315"}
+        assert t.splits == {
+            "proxy-0": "arc-0",
+            "proxy-1": "arc-90",
+            "proxy-2": "arc-180",
+            "proxy-3": "arc-270",
+            "inference-0": "arc-45",
+            "inference-1": "arc-135",
+            "inference-2": "arc-225",
+            "inference-3": "arc-315",
+        }
     detours = {f"detour-{a}" for a in (45, 135, 225, 315)}
     overshoots = {f"overshoot-{a}" for a in (45, 135, 225, 315)}
     for d in LOCO_DOMAINS:
@@ -228,12 +245,23 @@ def test_real_falls_stay_below_the_success_bound(domain):
 def test_fall_termination_conditions():
     env = make("Ant4")
     env.reset(seed=0)
-    for z, quat, fallen in [(0.75, (1, 0, 0, 0), False), (0.1, (1, 0, 0, 0), True),
-                            (1.2, (1, 0, 0, 0), True), (0.75, (0, 1, 0, 0), True)]:
+    for z, quat, fallen in [
+        (0.75, (1, 0, 0, 0), False),
+        (0.1, (1, 0, 0, 0), True),
+        (1.2, (1, 0, 0, 0), True),
+        (0.75, (0, 1, 0, 0), True),
+    ]:
         qpos = env.data.qpos.copy()
         qpos[2], qpos[3:7] = z, quat
         env.set_state(qpos, np.zeros(env.model.nv))
         assert env._fallen() == fallen
+
+
+def _steady_starts(policy: str):
+    """``policy``'s training config with every start facing the goal (no wide yaw)."""
+    from xdio_bench.experts.training import TRAINING
+
+    return dataclasses.replace(TRAINING[policy], wide_yaw_prob=0.0)
 
 
 def test_training_height_shaping_charges_only_a_raised_torso():
@@ -242,7 +270,7 @@ def test_training_height_shaping_charges_only_a_raised_torso():
     from xdio_bench.experts.training import TrainingEnv
 
     def step_reward(z, height):
-        env = TrainingEnv(make("Ant4"), (1.0, 6.5), 0.0, {"height": height, "height_soft": 0.85})
+        env = TrainingEnv(make("Ant4"), _steady_starts("Ant4"), "ant", {"height": height, "height_soft": 0.85})
         env.reset(seed=0)
         qpos = env.unwrapped.data.qpos.copy()
         qpos[2] = z
@@ -262,7 +290,7 @@ def test_training_band_ends_an_episode_inside_the_benchmark_band():
     from xdio_bench.experts.training import SHAPING, TrainingEnv
 
     def step_at(z, shaping):
-        env = TrainingEnv(make("Ant4"), (1.0, 6.5), 0.0, shaping)
+        env = TrainingEnv(make("Ant4"), _steady_starts("Ant4"), "ant", shaping)
         env.reset(seed=0)
         qpos = env.unwrapped.data.qpos.copy()
         qpos[2] = z
@@ -287,7 +315,7 @@ def test_training_rejects_an_unknown_shaping_key(tmp_path):
 def _small_ppo(seed):
     """A PPO of the experts' kind (tanh actor and critic, VecNormalize) on Pendulum: small and
     fast, and its checkpoint holds every kind of state a locomotion run's does. Its hidden sizes
-    differ from PPO_CONFIG's on purpose: the export must read them off the weights."""
+    differ from PPO's on purpose: the export must read them off the weights."""
     import gymnasium as gym
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
@@ -297,8 +325,16 @@ def _small_ppo(seed):
 
     venv = VecNormalize(DummyVecEnv([lambda: gym.make("Pendulum-v1")]), clip_obs=OBS_CLIP)
     arch = [32, 16]
-    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=2, seed=seed, device="cpu",
-                policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "activation_fn": nn.Tanh})
+    model = PPO(
+        "MlpPolicy",
+        venv,
+        n_steps=64,
+        batch_size=32,
+        n_epochs=2,
+        seed=seed,
+        device="cpu",
+        policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "activation_fn": nn.Tanh},
+    )
     return model, venv
 
 
@@ -308,9 +344,15 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
     like the exported live policy."""
     import torch
 
-    from xdio_bench.experts.training import (CHECKPOINT_FILE, checkpoint_policy_state, export_policy,
-                                               load_checkpoint, read_checkpoint, save_checkpoint)
     from xdio_bench.experts.locomotion import load_policy
+    from xdio_bench.experts.training import (
+        CHECKPOINT_FILE,
+        checkpoint_policy_state,
+        export_policy,
+        load_checkpoint,
+        read_checkpoint,
+        save_checkpoint,
+    )
 
     model, venv = _small_ppo(seed=0)
     model.learn(128)
@@ -341,16 +383,22 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
     tensors, header = read_checkpoint(path)
     live, restored = tmp_path / "live.safetensors", tmp_path / "restored.safetensors"
     export_policy(model.policy.state_dict(), venv.obs_rms.mean, venv.obs_rms.var, live, {})
-    export_policy(checkpoint_policy_state(tensors),
-                  tensors["vecnorm/obs_rms/mean"].numpy(), tensors["vecnorm/obs_rms/var"].numpy(), restored, {})
+    export_policy(
+        checkpoint_policy_state(tensors),
+        tensors["vecnorm/obs_rms/mean"].numpy(),
+        tensors["vecnorm/obs_rms/var"].numpy(),
+        restored,
+        {},
+    )
     assert json.loads(live.with_suffix(".json").read_text())["hidden"] == [32, 16]
     feats = np.random.default_rng(0).normal(size=(5, 3))
     net_live, net_restored = load_policy(live)[0], load_policy(restored)[0]
     for f in feats:
         np.testing.assert_array_equal(net_live.act(f), net_restored.act(f))
     with torch.no_grad():  # the exported actor is SB3's deterministic action (before clipping)
-        obs = torch.as_tensor(np.clip((feats - venv.obs_rms.mean) / np.sqrt(venv.obs_rms.var + 1e-8), -10, 10),
-                              dtype=torch.float32)
+        obs = torch.as_tensor(
+            np.clip((feats - venv.obs_rms.mean) / np.sqrt(venv.obs_rms.var + 1e-8), -10, 10), dtype=torch.float32
+        )
         expected = model.policy.get_distribution(obs).mode().numpy()
     np.testing.assert_allclose(np.stack([net_live.act(f) for f in feats]), expected, atol=1e-5)
 
@@ -360,9 +408,15 @@ def test_training_resumes_from_its_checkpoint(tmp_path, monkeypatch):
     budget starts at the saved step count, and ``snapshot`` exports that checkpoint."""
     from xdio_bench.experts import training as locomotion
 
-    for key, value in {"n_envs": 2, "n_steps": 32, "batch_size": 32, "n_epochs": 1,
-                       "checkpoint_every": 64, "candidates_from": 0.0}.items():
-        monkeypatch.setitem(locomotion.PPO_CONFIG, key, value)
+    small = {
+        "n_envs": 2,
+        "n_steps": 32,
+        "batch_size": 32,
+        "n_epochs": 1,
+        "checkpoint_every": 64,
+        "candidates_from": 0.0,
+    }
+    monkeypatch.setattr(locomotion, "PPO", dataclasses.replace(locomotion.PPO, **small))
     kw = {"out_dir": tmp_path, "quick_episodes": 1, "final_candidates": 1, "final_episodes": 1, "install": False}
     logs: list[str] = []
     locomotion.train("HalfCheetah", total_steps=64, log=logs.append, **kw)
@@ -371,8 +425,10 @@ def test_training_resumes_from_its_checkpoint(tmp_path, monkeypatch):
     locomotion.train("HalfCheetah", total_steps=128, log=logs.append, **kw)
     assert "[HalfCheetah] resumed at 64 steps" in logs
     assert locomotion.read_checkpoint(tmp_path / locomotion.CHECKPOINT_FILE)[1]["num_timesteps"] == 128
-    assert locomotion.snapshot("HalfCheetah", tmp_path, quick_episodes=1, log=logs.append).name == \
-        "step_00000128.safetensors"
+    assert (
+        locomotion.snapshot("HalfCheetah", tmp_path, quick_episodes=1, log=logs.append).name
+        == "step_00000128.safetensors"
+    )
 
 
 def test_training_refuses_a_checkpoint_that_is_not_one(tmp_path):
@@ -427,8 +483,8 @@ def test_the_cheetahs_route_weights_are_checked_like_its_own(tmp_path, monkeypat
 def test_expert_weights_are_plain_tensors_and_act(domain):
     from safetensors import safe_open
 
-    from xdio_bench.experts import get_expert
     from xdio_bench._io import read_json
+    from xdio_bench.experts import get_expert
 
     path = _shipped_weights(domain)
     with safe_open(str(path), "pt") as f:
@@ -514,13 +570,15 @@ def test_datasets_verify_and_match_the_layout(domain):
     from xdio_bench.data.store import file_key, load_manifest, load_trajectories
 
     files = [t for d, t in required_files(domain)]
-    assert len(files) == {"Ant4": 16, "Ant6": 12, "HalfCheetah": 12}[domain]  # + detours (M-A2A-v1), overshoots (M-A2C-v1)
+    assert (
+        len(files) == {"Ant4": 16, "Ant6": 12, "HalfCheetah": 12}[domain]
+    )  # + detours (M-A2A-v1), overshoots (M-A2C-v1)
     manifest = load_manifest()["files"]
     if not any(file_key(domain, t) in manifest for t in files):
         pytest.skip(f"no datasets for {domain} yet")
     for task in files:
         traj = load_trajectories(domain, task)
-        assert len(traj) == trajectories_per_file(task)
+        assert len(traj) == trajectories_per_file(domain, task)
         for s, a in zip(traj.states, traj.actions):
             assert s.dtype == np.float32 and s.shape == (len(a) + 1, DIMS[domain])
             assert a.shape[1] == ACTS[domain] and 1 <= len(a) <= 400
@@ -557,9 +615,9 @@ def test_the_safety_filter_predicts_the_env_exactly():
     ant = env.unwrapped
     wide = SafetyFilter(horizon=15, z_max=math.inf, z_min=-math.inf, up_min=-math.inf)
     scratch = mujoco.MjData(ant.model)
-    assert wide.steps_to_fall(ant, scratch, net.act(features(ant)), net) == wide.horizon + 1
+    assert wide.steps_to_fall(ant, scratch, net.act(features(ant, "ant")), net) == wide.horizon + 1
     for _ in range(wide.horizon):
-        env.step(net.act(features(ant)))
+        env.step(net.act(features(ant, "ant")))
     np.testing.assert_array_equal(scratch.qpos, ant.data.qpos)
     np.testing.assert_array_equal(scratch.qvel, ant.data.qvel)
 
@@ -567,19 +625,19 @@ def test_the_safety_filter_predicts_the_env_exactly():
 def test_the_safety_filter_passes_a_safe_action_and_else_takes_the_latest_fall():
     import mujoco
 
-    from xdio_bench.experts.locomotion import SAFETY_FILTERS, features
+    from xdio_bench.experts.locomotion import features, safety_filter
 
-    net, guard = _ant6_policy(), SAFETY_FILTERS["Ant6"]
+    net, guard = _ant6_policy(), safety_filter("Ant6")
     env = make("Ant6", "arc-0")
     env.reset(seed=0)
     ant = env.unwrapped
     scratch = mujoco.MjData(ant.model)
-    action = net.act(features(ant))
+    action = net.act(features(ant, "ant"))
     np.testing.assert_array_equal(guard(ant, action, net, scratch), action)  # standing: nothing to damp
     qpos, qvel = ant.data.qpos.copy(), ant.data.qvel.copy()
     qpos[2], qvel[2] = 0.9, 3.0  # flung upwards: over the band's top within the horizon whatever it does
     ant.set_state(qpos, qvel)
-    action = net.act(features(ant))
+    action = net.act(features(ant, "ant"))
     chosen = guard(ant, action, net, scratch)
     assert any(np.array_equal(chosen, c * action) for c in guard.scales)
     latest = max(guard.steps_to_fall(ant, scratch, c * action, net) for c in guard.scales)
@@ -606,7 +664,7 @@ def test_ant4s_route_filter_acts_only_where_there_is_a_waypoint():
         expert, calls = get_expert("Ant4", noise_std=0.0), []
         original = type(expert.route_safety).__call__
         try:
-            type(expert.route_safety).__call__ = lambda self, *a: calls.append(1) or a[1]
+            type(expert.route_safety).__call__ = lambda self, *a, calls=calls: calls.append(1) or a[1]
             expert.act(env)
         finally:
             type(expert.route_safety).__call__ = original
@@ -618,8 +676,8 @@ def test_the_safety_filter_turns_a_bounce_of_the_policy_into_a_success():
     (torso z 1.04); behind the filter, with the same noise draws, the ant reaches the goal."""
     from xdio_bench.experts import DEMO_NOISE_STD
     from xdio_bench.experts.locomotion import get_locomotion_expert
-    from xdio_bench.seeding import EXPERT_SELECTION_SEED
     from xdio_bench.rollout import run_episode
+    from xdio_bench.seeding import EXPERT_SELECTION_SEED
 
     _shipped_weights("Ant6")
     env = make("Ant6", "arc-90")
@@ -628,7 +686,7 @@ def test_the_safety_filter_turns_a_bounce_of_the_policy_into_a_success():
     for safety in (False, True):
         expert = get_locomotion_expert("Ant6", DEMO_NOISE_STD, safety=safety)
         rng = np.random.default_rng(seed)
-        episode = run_episode(env, lambda obs: expert.act(env.unwrapped, rng), seed)
+        episode = run_episode(env, lambda obs, expert=expert, rng=rng: expert.act(env.unwrapped, rng), seed)
         outcome[safety] = (episode.success, float(env.unwrapped.data.qpos[2]))
     assert not outcome[False][0] and outcome[False][1] > 1.0
     assert outcome[True][0]
@@ -713,8 +771,10 @@ def test_the_cheetahs_route_policy_drives_only_routes_and_its_absence_is_named(m
     for task, net in (("arc-45", expert.net), ("overshoot-45", expert.route_net)):
         env = make("HalfCheetah", task)
         env.reset(seed=0)
-        np.testing.assert_array_equal(expert.act(env), np.clip(net.act(loco.features(env)), -1, 1).astype(np.float32))
-    bare = loco.LocomotionExpert("HalfCheetah", expert.net, expert.digest)
+        np.testing.assert_array_equal(
+            expert.act(env), np.clip(net.act(loco.features(env, "cheetah")), -1, 1).astype(np.float32)
+        )
+    bare = loco.LocomotionExpert("HalfCheetah", expert.net, expert.digest, "cheetah")
     env = make("HalfCheetah", "overshoot-45")
     env.reset(seed=0)
     with pytest.raises(FileNotFoundError, match="HalfCheetah-routes"):
@@ -722,10 +782,9 @@ def test_the_cheetahs_route_policy_drives_only_routes_and_its_absence_is_named(m
 
 
 def test_route_training_mixes_overshoots_starts_past_the_goal_and_v0_runs():
-    from xdio_bench.experts.training import TRAIN_CONFIG, TrainingEnv
+    from xdio_bench.experts.training import TRAINING, TrainingEnv
 
-    cfg = TRAIN_CONFIG["HalfCheetah-routes"]
-    env = TrainingEnv(make("HalfCheetah", "arc-0"), cfg["radius"], cfg["wide_yaw_prob"], None, cfg)
+    env = TrainingEnv(make("HalfCheetah", "arc-0"), TRAINING["HalfCheetah-routes"], "cheetah")
     env.reset(seed=0)
     kinds = []
     for _ in range(200):

@@ -9,17 +9,17 @@ import numpy as np
 import pytest
 
 import xdio_bench  # noqa: F401
-from xdio_bench.tasks import LETTER_C
 from xdio_bench.experts import evaluate_expert, get_expert
-from xdio_bench.tasks import CORNER_GOALS, DOMAINS, WALL_GOALS, get_domain
+from xdio_bench.tasks import CORNER_GOALS, DOMAINS, LETTER_C, WALL_GOALS, get_domain
 
 ARMS = ["Reacher2", "Reacher3", "Reacher2Friction", "Reacher2ThirdPerson", "Reacher2Camera"]
 # the morphology dial's arms (docs/dials.md); the camera levels' expert is Reacher2Camera's physics
 DIAL_ARMS = ["Reacher2Twin", "Reacher4", "Reacher5", "Reacher6"]
 
 
-@pytest.mark.parametrize("domain,dims", [("Reacher2", 6), ("Reacher3", 8), ("Reacher2Friction", 6),
-                                         ("Reacher2ThirdPerson", 6)])
+@pytest.mark.parametrize(
+    "domain,dims", [("Reacher2", 6), ("Reacher3", 8), ("Reacher2Friction", 6), ("Reacher2ThirdPerson", 6)]
+)
 def test_state_layout(domain, dims):
     env = get_domain(domain).make("corner-NW")
     s = env.state_structure
@@ -67,7 +67,7 @@ def test_reaching_the_goal_terminates():
 def test_truncation_at_100_steps_and_clipped_control_cost():
     env = get_domain("Reacher2").make("corner-SW")
     env.reset(seed=0)
-    for t in range(100):
+    for t in range(100):  # noqa: B007 (t is read after the loop)
         _, reward, terminated, truncated, info = env.step(np.array([5.0, -5.0]))  # clipped to ±1
         assert info["reward_ctrl"] == pytest.approx(-0.1 * 2.0)
         if terminated:

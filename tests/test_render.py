@@ -21,9 +21,11 @@ runner = CliRunner()
 
 def _gl_works() -> str | None:
     """None if an offscreen frame renders (in a child process: a broken GL can abort), else why."""
-    code = ("import xdio_bench; from xdio_bench.tasks import DOMAINS; "
-            "e = DOMAINS['Reacher2'].make(render_mode='rgb_array', width=64, height=64); e.reset(seed=0); "
-            "assert e.render().std() > 0")
+    code = (
+        "import xdio_bench; from xdio_bench.tasks import DOMAINS; "
+        "e = DOMAINS['Reacher2'].make(render_mode='rgb_array', width=64, height=64); e.reset(seed=0); "
+        "assert e.render().std() > 0"
+    )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     if done.returncode == 0:
         return None
@@ -99,15 +101,33 @@ def test_render_a_short_run(gl, tmp_path):
     config.parent.mkdir()
     config.write_text("exploration_steps: 2000\ninverse_steps: 150\npolicy_steps: 150\n")
     out = tmp_path / "out"
-    result = runner.invoke(app, ["render", "moment-matching-named", "--task", "V-R2W", "--seed", "0", "--out", str(out),
-                                 "--size", "96", "--fps", "10", "--config", str(config)],
-                           env={"COLUMNS": "300"})
+    result = runner.invoke(
+        app,
+        [
+            "render",
+            "moment-matching-named",
+            "--task",
+            "V-R2W",
+            "--seed",
+            "0",
+            "--out",
+            str(out),
+            "--size",
+            "96",
+            "--fps",
+            "10",
+            "--config",
+            str(config),
+        ],
+        env={"COLUMNS": "300"},
+    )
     assert result.exit_code == 0, result.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cfg", "out"]
     folder = out / "moment-matching-named"
     stem = "V-R2W-seed0-write-C"
     assert sorted(p.name for p in folder.iterdir()) == sorted(
-        f"{stem}{suffix}" for suffix in (".mp4", ".gif", ".json", "-paths.png"))
+        f"{stem}{suffix}" for suffix in (".mp4", ".gif", ".json", "-paths.png")
+    )
     meta = json.loads((folder / f"{stem}.json").read_text())
     frames = [np.asarray(f) for f in imageio.get_reader(folder / f"{stem}.mp4")]
     assert len(frames) == meta["frames"] == max(meta["panel_lengths"]) + 10
@@ -126,14 +146,19 @@ def test_render_a_short_run(gl, tmp_path):
 
 
 def test_render_user_errors_are_one_line(tmp_path):
-    for args, culprit in ((["--task", "V-R2R", "--split", "inference-9"], "inference-9"),
-                          (["--task", "V-R9"], "V-R9"), (["--task", "V-R2R", "--size", "33"], "--size"),
-                          (["--task", "V-R2R", "--protocol", "peeking"], "--protocol must be one of")):
-        result = runner.invoke(app, ["render", "moment-matching", "--out", str(tmp_path / "o"), *args],
-                               env={"COLUMNS": "300"})
+    for args, culprit in (
+        (["--task", "V-R2R", "--split", "inference-9"], "inference-9"),
+        (["--task", "V-R9"], "V-R9"),
+        (["--task", "V-R2R", "--size", "33"], "--size"),
+        (["--task", "V-R2R", "--protocol", "peeking"], "--protocol must be one of"),
+    ):
+        result = runner.invoke(
+            app, ["render", "moment-matching", "--out", str(tmp_path / "o"), *args], env={"COLUMNS": "300"}
+        )
         assert result.exit_code == 2 and culprit in result.output and "Traceback" not in result.output
-    result = runner.invoke(app, ["render", "no-such-method", "--task", "V-R2R", "--out", str(tmp_path / "o")],
-                           env={"COLUMNS": "300"})
+    result = runner.invoke(
+        app, ["render", "no-such-method", "--task", "V-R2R", "--out", str(tmp_path / "o")], env={"COLUMNS": "300"}
+    )
     assert result.exit_code == 2 and "no-such-method" in result.output
     assert not (tmp_path / "o").exists()
 

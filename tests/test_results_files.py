@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import textwrap
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -58,8 +57,11 @@ def test_two_writers_of_one_file_lose_no_run(tmp_path):
     results_io.add_run(b, RunResult("m", "xDIO/D-R2R-v0", 1, status="failed", error="y"), out)
     results_io.add_run(a, RunResult("m", "xDIO/V-R2R-v0", 0, status="failed", error="z"), out)
     runs = json.loads(out.read_text())["runs"]
-    assert sorted((r["task"], r["seed"]) for r in runs) == [("xDIO/D-R2R-v0", 0), ("xDIO/D-R2R-v0", 1),
-                                                            ("xDIO/V-R2R-v0", 0)]
+    assert sorted((r["task"], r["seed"]) for r in runs) == [
+        ("xDIO/D-R2R-v0", 0),
+        ("xDIO/D-R2R-v0", 1),
+        ("xDIO/V-R2R-v0", 0),
+    ]
     other = results_io.new_results("other", "other", settings)
     with pytest.raises(results_io.ResultsError, match="another configuration"):
         results_io.add_run(other, RunResult("other", "xDIO/D-R2R-v0", 2, status="failed", error="w"), out)
@@ -68,8 +70,18 @@ def test_two_writers_of_one_file_lose_no_run(tmp_path):
 def test_resume_works_with_list_values_in_the_config(tmp_path):
     (tmp_path / "tiny.yaml").write_text(TINY_YAML + "inverse_hidden: [100, 100]\n")
     out = tmp_path / "r.json"
-    args = ["eval", "identity", "--task", "D-R2R", "--seeds", "1", "--config", str(tmp_path / "tiny.yaml"),
-            "--out", str(out)]
+    args = [
+        "eval",
+        "identity",
+        "--task",
+        "D-R2R",
+        "--seeds",
+        "1",
+        "--config",
+        str(tmp_path / "tiny.yaml"),
+        "--out",
+        str(out),
+    ]
     assert runner.invoke(app, args).exit_code == 0
     first = json.loads(out.read_text())["runs"]
     again = runner.invoke(app, args, env={"COLUMNS": "300"})
@@ -88,8 +100,16 @@ def test_no_resume_keeps_the_runs_of_other_tasks_and_says_so(tmp_path):
     assert sorted(r["task"] for r in json.loads(out.read_text())["runs"]) == ["xDIO/D-R2R-v0", "xDIO/V-R2R-v0"]
 
 
-@pytest.mark.parametrize("name,slug", [("pkg.mod:Cls", "pkg.mod-cls"), ("a/../../b", "a-.-.-b"),
-                                       ("../../etc/passwd", "etc-passwd"), ("Mine", "mine"), ("///", "method")])
+@pytest.mark.parametrize(
+    "name,slug",
+    [
+        ("pkg.mod:Cls", "pkg.mod-cls"),
+        ("a/../../b", "a-.-.-b"),
+        ("../../etc/passwd", "etc-passwd"),
+        ("Mine", "mine"),
+        ("///", "method"),
+    ],
+)
 def test_safe_name_never_makes_a_path(name, slug):
     assert results_io.safe_name(name) == slug and "/" not in slug and ".." not in slug
 
@@ -97,17 +117,22 @@ def test_safe_name_never_makes_a_path(name, slug):
 def test_a_name_that_would_leave_results_is_refused_and_nothing_is_written(tmp_path, monkeypatch):
     """A method's name must be a slug: a path-like one is refused in one line before anything
     runs (safe_name, above, would still keep the default --out inside results/)."""
-    (tmp_path / "slashy_methods.py").write_text(textwrap.dedent("""
+    (tmp_path / "slashy_methods.py").write_text(
+        textwrap.dedent("""
         class Slashy:
             name = "../../escaped/method"
             def fit(self, problem, *, seed):
                 return lambda s: s
-    """))
+    """)
+    )
     (tmp_path / "tiny.yaml").write_text(TINY_YAML)
     monkeypatch.syspath_prepend(str(tmp_path))
     monkeypatch.chdir(tmp_path)
-    result = runner.invoke(app, ["eval", "slashy_methods:Slashy", "--task", "D-R2R", "--seeds", "1",
-                                 "--config", "tiny.yaml"], env={"COLUMNS": "300"})
+    result = runner.invoke(
+        app,
+        ["eval", "slashy_methods:Slashy", "--task", "D-R2R", "--seeds", "1", "--config", "tiny.yaml"],
+        env={"COLUMNS": "300"},
+    )
     assert result.exit_code == 2 and "its name '../../escaped/method' is not a slug" in result.output
     assert len(result.output.strip().splitlines()) == 1 and "Traceback" not in result.output
     assert not (tmp_path / "results").exists() and not list(tmp_path.rglob("*.json"))
@@ -122,10 +147,30 @@ def test_two_processes_sharing_one_out_lose_no_run(tmp_path):
 
     (tmp_path / "tiny.yaml").write_text(TINY_YAML)
     out = tmp_path / "shared.json"
-    procs = [subprocess.Popen([sys.executable, "-m", "xdio_bench.cli", "eval", "identity", "--task", "D-R2R",
-                               "--seeds", "1", "--seed-start", str(seed), "--config", str(tmp_path / "tiny.yaml"),
-                               "--out", str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-             for seed in (0, 1)]
+    procs = [
+        subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "xdio_bench.cli",
+                "eval",
+                "identity",
+                "--task",
+                "D-R2R",
+                "--seeds",
+                "1",
+                "--seed-start",
+                str(seed),
+                "--config",
+                str(tmp_path / "tiny.yaml"),
+                "--out",
+                str(out),
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+        )
+        for seed in (0, 1)
+    ]
     for p in procs:
         assert p.wait(timeout=300) == 0, p.stderr.read().decode()[-2000:]
     assert sorted(r["seed"] for r in json.loads(out.read_text())["runs"]) == [0, 1]

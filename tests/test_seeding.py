@@ -14,8 +14,8 @@ from xdio_bench.rollout import RandomPolicy, evaluate
 from xdio_bench.tasks import get_domain
 
 ROOT = Path(__file__).resolve().parents[1]
-N_FIXED = 100            # the references' and the experts' episodes per task
-SEEDS = range(100)       # run seeds the disjointness is claimed for (the board ranks 0..9)
+N_FIXED = 100  # the references' and the experts' episodes per task
+SEEDS = range(100)  # run seeds the disjointness is claimed for (the board ranks 0..9)
 # The most episodes one exploration may run before it reaches BCO(α)'s episodes, 5 000 in.
 # Measured at seed 0: Reacher2 536 episodes (50 000 steps, shortest 16), Ant4 2 437 (200 000
 # steps; random ants fall, the shortest after 9 steps), HalfCheetah 500 (it cannot fall).
@@ -54,7 +54,7 @@ def test_the_bands_that_must_not_meet_are_disjoint(family):
     }
     names = list(bands)
     for i, a in enumerate(names):
-        for b in names[i + 1:]:
+        for b in names[i + 1 :]:
             assert not bands[a] & bands[b], f"{a} and {b} share reset seeds"
 
 
@@ -93,12 +93,19 @@ def test_no_salt_or_seed_band_is_written_outside_the_table():
         if path.name == "seeding.py":
             continue
         for node in ast.walk(ast.parse(path.read_text())):
-            if (isinstance(node, ast.Call) and getattr(node.func, "attr", None) == "default_rng" and node.args
-                    and isinstance(node.args[0], ast.List)
-                    and any(isinstance(e, ast.Constant) and isinstance(e.value, int) for e in node.args[0].elts)):
+            if (
+                isinstance(node, ast.Call)
+                and getattr(node.func, "attr", None) == "default_rng"
+                and node.args
+                and isinstance(node.args[0], ast.List)
+                and any(isinstance(e, ast.Constant) and isinstance(e.value, int) for e in node.args[0].elts)
+            ):
                 offenders.append(f"{path.name}:{node.lineno}")
-            if isinstance(node, ast.Constant) and isinstance(node.value, int) and node.value in (
-                    1_000_000, 2_000_000, 3_000_000, 4_000_000):
+            if (
+                isinstance(node, ast.Constant)
+                and isinstance(node.value, int)
+                and node.value in (1_000_000, 2_000_000, 3_000_000, 4_000_000)
+            ):
                 offenders.append(f"{path.name}:{node.lineno}")
     assert not offenders
 
@@ -141,9 +148,11 @@ def test_seed_everything_runs_blas_and_torch_on_one_thread():
     import subprocess
     import sys
 
-    code = ("import numpy, torch, threadpoolctl; from xdio_bench.seeding import seed_everything; "
-            "seed_everything(0); print(torch.get_num_threads(), "
-            "sorted({p['num_threads'] for p in threadpoolctl.threadpool_info()}))")
+    code = (
+        "import numpy, torch, threadpoolctl; from xdio_bench.seeding import seed_everything; "
+        "seed_everything(0); print(torch.get_num_threads(), "
+        "sorted({p['num_threads'] for p in threadpoolctl.threadpool_info()}))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split(None, 1) == ["1", "[1]\n"]
 
@@ -160,10 +169,17 @@ def test_a_run_s_host_records_the_cpu_vendor_and_model(monkeypatch):
     if Path("/proc/cpuinfo").exists():
         assert record["cpu_vendor"] and record["cpu_vendor"] in Path("/proc/cpuinfo").read_text(errors="replace")
     real_open = builtins.open
-    for text, identity in (("processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel name\t: AMD EPYC\n\n"
-                            "processor\t: 1\nvendor_id\t: Other\n", ("AuthenticAMD", "AMD EPYC")),
-                           ("processor\t: 0\nCPU implementer\t: 0x41\nCPU part\t: 0xd0c\n", ("0x41", "0xd0c")),
-                           ("vendor_id\t: " + "V" * 50 + "\nmodel name\t: " + "M" * 200 + "\n", ("V" * 40, "M" * 120))):
-        monkeypatch.setattr(builtins, "open", lambda path, *a, _t=text, **k: io.StringIO(_t)
-                            if path == "/proc/cpuinfo" else real_open(path, *a, **k))
+    for text, identity in (
+        (
+            "processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel name\t: AMD EPYC\n\nprocessor\t: 1\nvendor_id\t: Other\n",
+            ("AuthenticAMD", "AMD EPYC"),
+        ),
+        ("processor\t: 0\nCPU implementer\t: 0x41\nCPU part\t: 0xd0c\n", ("0x41", "0xd0c")),
+        ("vendor_id\t: " + "V" * 50 + "\nmodel name\t: " + "M" * 200 + "\n", ("V" * 40, "M" * 120)),
+    ):
+        monkeypatch.setattr(
+            builtins,
+            "open",
+            lambda path, *a, _t=text, **k: io.StringIO(_t) if path == "/proc/cpuinfo" else real_open(path, *a, **k),
+        )
         assert seeding.cpu_identity() == identity

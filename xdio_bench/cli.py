@@ -9,13 +9,12 @@ in one line naming the culprit and a non-zero exit, never a traceback.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Optional, Sequence
 
 import typer
 from rich.table import Table
 
-from xdio_bench.evaluation.config import check_option, load_overrides
 from xdio_bench.cli_base import (
     BOARD_HELP,
     METHOD_HELP,
@@ -30,6 +29,7 @@ from xdio_bench.cli_base import (
     print_summary,
     user_errors,
 )
+from xdio_bench.evaluation.config import check_option, load_overrides
 
 
 def compact_tasks(names: Sequence[str]) -> str:
@@ -51,8 +51,9 @@ def list_tasks() -> None:
     for col in ("expert → agent", "proxy tasks", "inference tasks"):
         table.add_column(col, overflow="fold")
     for t in TASKS.values():
-        table.add_row(t.env_id, f"{t.expert} → {t.agent}", compact_tasks(t.proxy),
-                      compact_tasks(list(t.inference.values())))
+        table.add_row(
+            t.env_id, f"{t.expert} → {t.agent}", compact_tasks(t.proxy), compact_tasks(list(t.inference.values()))
+        )
     console.print(table)
     dials = Table(title="Dials (docs/dials.md): levels, easiest first")
     dials.add_column("dial", no_wrap=True)
@@ -66,8 +67,9 @@ def list_tasks() -> None:
         domains.add_column(col, overflow="fold")
     for d in DOMAINS.values():
         structure = d.make().state_structure
-        domains.add_row(d.env_id, f"{structure.dim} ({structure.body_dim} + {structure.dim - structure.body_dim})",
-                        d.description)
+        domains.add_row(
+            d.env_id, f"{structure.dim} ({structure.body_dim} + {structure.dim - structure.body_dim})", d.description
+        )
     console.print(domains)
 
 
@@ -82,8 +84,7 @@ def data_verify() -> None:
     for _, e in bad:
         err_console.print(f"[red]FAIL[/] {e}", highlight=False, soft_wrap=True)
     total = sum((data_root() / k).stat().st_size for k, e in report if not e)
-    console.print(f"{len(report) - len(bad)}/{len(report)} files verified under {data_root()} "
-                  f"({total / 1e6:.1f} MB)")
+    console.print(f"{len(report) - len(bad)}/{len(report)} files verified under {data_root()} ({total / 1e6:.1f} MB)")
     if bad:
         raise typer.Exit(1)
 
@@ -95,8 +96,17 @@ def data_info(markdown: bool = typer.Option(False, help="print a Markdown table"
     from xdio_bench.data.store import data_root, load_manifest
 
     files = load_manifest()["files"]
-    rows = [(k, str(e["n_trajectories"]), f"{e['length_mean']:.1f}", str(e["length_min"]),
-             str(e["length_max"]), f"{e['bytes'] / 1e3:.0f}") for k, e in sorted(files.items())]
+    rows = [
+        (
+            k,
+            str(e["n_trajectories"]),
+            f"{e['length_mean']:.1f}",
+            str(e["length_min"]),
+            str(e["length_max"]),
+            f"{e['bytes'] / 1e3:.0f}",
+        )
+        for k, e in sorted(files.items())
+    ]
     header = ("file", "trajectories", "mean length", "min", "max", "kB")
     total = sum(e["bytes"] for e in files.values())
     if markdown:
@@ -115,11 +125,13 @@ def data_info(markdown: bool = typer.Option(False, help="print a Markdown table"
 
 @data_app.command("build")
 @user_errors
-def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. Reacher2"),
-               check: bool = typer.Option(False, help="regenerate in memory and compare with the "
-                                                         "manifest instead of writing"),
-               task: Optional[list[str]] = typer.Option(None, "--task", help="only this domain task's file "
-                                                        "(repeatable), e.g. detour-45")) -> None:
+def data_build(
+    domain: str = typer.Argument(..., help="domain to rebuild, e.g. Reacher2"),
+    check: bool = typer.Option(False, help="regenerate in memory and compare with the manifest instead of writing"),
+    task: list[str] | None = typer.Option(
+        None, "--task", help="only this domain task's file (repeatable), e.g. detour-45"
+    ),
+) -> None:
     """Regenerate a domain's datasets (and the references of tasks it is the agent of) from the
     recorded seeds."""
     from rich.progress import Progress
@@ -135,11 +147,12 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
     if task:
         unknown = sorted(set(task) - {t for _, t in pairs})
         if unknown:
-            raise UserError(f"--task {unknown[0]}: no task uses {domain}'s {unknown[0]}; valid: "
-                            f"{', '.join(t for _, t in pairs)}")
+            raise UserError(
+                f"--task {unknown[0]}: no task uses {domain}'s {unknown[0]}; valid: {', '.join(t for _, t in pairs)}"
+            )
         pairs = [p for p in pairs if p[1] in task]
     with Progress(console=console) as progress:
-        bar = progress.add_task(f"{domain}", total=sum(builder.trajectories_per_file(t) for _, t in pairs))
+        bar = progress.add_task(f"{domain}", total=sum(builder.trajectories_per_file(d, t) for d, t in pairs))
 
         def advance(name: str, done: int, total: int) -> None:
             progress.update(bar, advance=1, description=name)
@@ -150,9 +163,11 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
                 from xdio_bench.seeding import host, host_label
 
                 built = sorted(set(mismatched.values()))
-                raise UserError(f"regenerated data differs from the manifest: {', '.join(mismatched)} (host "
-                                f"of the build: {', '.join(built)}; of this machine: {host_label(host())}; "
-                                "a PPO expert's episodes agree only between hosts of one kind, docs/specification.md §6)")
+                raise UserError(
+                    f"regenerated data differs from the manifest: {', '.join(mismatched)} (host "
+                    f"of the build: {', '.join(built)}; of this machine: {host_label(host())}; "
+                    "a PPO expert's episodes agree only between hosts of one kind, docs/specification.md §6)"
+                )
             console.print(f"{len(pairs)} files of {domain} reproduce their manifest sha256 exactly")
             return
         builder.build_domain(domain, progress=advance, tasks=task)
@@ -161,10 +176,12 @@ def data_build(domain: str = typer.Argument(..., help="domain to rebuild, e.g. R
 
 @data_app.command("export-minari")
 @user_errors
-def data_export_minari(out: Path = typer.Argument(..., help="folder to write the Minari datasets into "
-                                                            "(Minari's data root while exporting)"),
-                       domain: Optional[list[str]] = typer.Option(None, "--domain", help="only this "
-                                                                  "domain's files (repeatable)")) -> None:
+def data_export_minari(
+    out: Path = typer.Argument(
+        ..., help="folder to write the Minari datasets into (Minari's data root while exporting)"
+    ),
+    domain: list[str] | None = typer.Option(None, "--domain", help="only this domain's files (repeatable)"),
+) -> None:
     """Write every shipped dataset as a Minari dataset (xdio/<domain>/<task>-v0), with its env
     spec, reference scores and manifest entry; needs `pip install xdio-bench[minari]`."""
     from xdio_bench.data.export import export_minari
@@ -182,39 +199,51 @@ def _log(msg: str) -> None:
 @experts_app.command("train")
 @user_errors
 def experts_train(
-    domain: str,
-    total_steps: Optional[int] = typer.Option(None, "--total-steps", "--steps",
-                                              help="RL steps in all (default: the domain's TRAIN_CONFIG)"),
+    domain: str = typer.Argument(..., help="a PPO policy (Ant4, Ant6, HalfCheetah, HalfCheetah-routes) or a domain"),
+    total_steps: int | None = typer.Option(
+        None, "--total-steps", "--steps", help="RL steps in all (default: the policy's experts.training.TRAINING)"
+    ),
     seed: int = 0,
-    out: Optional[Path] = typer.Option(None, help="run folder (default runs/DOMAIN)"),
+    out: Path | None = typer.Option(None, help="run folder (default runs/DOMAIN)"),
     resume: bool = typer.Option(True, help="resume from OUT's checkpoint (--no-resume starts afresh)"),
-    shaping: Optional[list[str]] = typer.Option(None, "--shaping", metavar="KEY=VALUE",
-                                                help="override a training-reward shaping weight from now on"),
+    shaping: list[str] | None = typer.Option(
+        None, "--shaping", metavar="KEY=VALUE", help="override a training-reward shaping weight from now on"
+    ),
     quick_episodes: int = typer.Option(5, help="episodes per task of each candidate's quick evaluation"),
     candidates: int = typer.Option(2, help="candidates evaluated in full at the end"),
 ) -> None:
     """Train (resuming) a legged body's PPO expert (the arms' analytic controller needs none), or
     a body's policy on routes (HalfCheetah-routes)."""
-    from xdio_bench.experts.training import TRAIN_CONFIG
-    from xdio_bench.families import get_family
-    from xdio_bench.tasks import get_domain
+    from xdio_bench.tasks import DOMAINS
 
-    if get_family(get_domain(TRAIN_CONFIG.get(domain, {}).get("body", domain)).family).expert == "analytic":
+    if domain in DOMAINS and DOMAINS[domain].expert.kind == "analytic":
         from xdio_bench.experts.arm import ArmExpert
 
-        console.print(f"{domain}: the expert is the analytic IK + PD controller {ArmExpert().expert_id}; "
-                      "nothing to train. `xdio-bench experts evaluate` measures it.")
+        console.print(
+            f"{domain}: the expert is the analytic IK + PD controller {ArmExpert().expert_id}; "
+            "nothing to train. `xdio-bench experts evaluate` measures it."
+        )
         return
-    from xdio_bench.experts.training import parse_shaping, train_expert
+    from xdio_bench.experts.training import parse_shaping, train
 
-    train_expert(domain, out_dir=out, total_steps=total_steps, seed=seed, resume=resume,
-                 shaping=parse_shaping(shaping or []) or None, quick_episodes=quick_episodes,
-                 final_candidates=candidates, log=_log)
+    train(
+        domain,
+        out_dir=out,
+        total_steps=total_steps,
+        seed=seed,
+        resume=resume,
+        shaping=parse_shaping(shaping or []) or None,
+        quick_episodes=quick_episodes,
+        final_candidates=candidates,
+        log=_log,
+    )
 
 
 @experts_app.command("snapshot")
 @user_errors
-def experts_snapshot(domain: str, out: Optional[Path] = typer.Option(None, help="run folder (default runs/DOMAIN)")) -> None:
+def experts_snapshot(
+    domain: str, out: Path | None = typer.Option(None, help="run folder (default runs/DOMAIN)")
+) -> None:
     """Export an unfinished training run's latest checkpoint as a quick-evaluated candidate."""
     from xdio_bench.experts.training import snapshot
 
@@ -223,9 +252,12 @@ def experts_snapshot(domain: str, out: Optional[Path] = typer.Option(None, help=
 
 @experts_app.command("select")
 @user_errors
-def experts_select(domain: str, out: Optional[Path] = typer.Option(None, help="run folder (default runs/DOMAIN)"),
-                   candidates: int = typer.Option(2, help="best candidates evaluated in full"),
-                   install: bool = typer.Option(True, help="copy the winner into the package's weights")) -> None:
+def experts_select(
+    domain: str,
+    out: Path | None = typer.Option(None, help="run folder (default runs/DOMAIN)"),
+    candidates: int = typer.Option(2, help="best candidates evaluated in full"),
+    install: bool = typer.Option(True, help="copy the winner into the package's weights"),
+) -> None:
     """Evaluate a run's best candidates in full, then the winner on the bar's episodes; install it."""
     from xdio_bench.experts.training import select
 
@@ -234,14 +266,17 @@ def experts_select(domain: str, out: Optional[Path] = typer.Option(None, help="r
 
 @experts_app.command("evaluate")
 @user_errors
-def experts_evaluate(domain: str, episodes: int = typer.Option(100, help="seeded episodes per task"),
-                     noise: float = typer.Option(0.0, help="action noise std (demos use 0.1)"),
-                     random: bool = typer.Option(False, "--random", help="the uniform random policy instead"),
-                     safety_filter: bool = typer.Option(True, help="a locomotion expert's safety filter (Ant6); "
-                                                        "--no-safety-filter measures its policy alone"),
-                     task: Optional[list[str]] = typer.Option(None, "--task", help="only this domain task "
-                                                              "(repeatable), e.g. overshoot-45"),
-                     out: Optional[Path] = typer.Option(None, help="write the table as JSON")) -> None:
+def experts_evaluate(
+    domain: str,
+    episodes: int = typer.Option(100, help="seeded episodes per task"),
+    noise: float = typer.Option(0.0, help="action noise std (demos use 0.1)"),
+    random: bool = typer.Option(False, "--random", help="the uniform random policy instead"),
+    safety_filter: bool = typer.Option(
+        True, help="a locomotion expert's safety filter (Ant6); --no-safety-filter measures its policy alone"
+    ),
+    task: list[str] | None = typer.Option(None, "--task", help="only this domain task (repeatable), e.g. overshoot-45"),
+    out: Path | None = typer.Option(None, help="write the table as JSON"),
+) -> None:
     """Success rate, mean return and steps to goal of a domain's expert on each of its tasks."""
     from xdio_bench._io import atomic_write_json
     from xdio_bench.experts import evaluate_expert, safety_filter_id
@@ -256,37 +291,50 @@ def experts_evaluate(domain: str, episodes: int = typer.Option(100, help="seeded
     for col in ("task", "success", "mean return", "steps to goal"):
         view.add_column(col)
     for task, row in table.items():
-        view.add_row(task, f"{row['success_rate']:.0%}", f"{row['mean_return']:.2f}",
-                     f"{row['mean_steps_to_goal']:.1f}")
+        view.add_row(
+            task, f"{row['success_rate']:.0%}", f"{row['mean_return']:.2f}", f"{row['mean_steps_to_goal']:.1f}"
+        )
     console.print(view)
     if out:
         guard = safety_filter_id(domain) if safety_filter and not random else None
-        atomic_write_json(out, {"domain": domain, "policy": "random" if random else "expert",
-                                "noise_std": noise, "safety_filter": guard, "tasks": table})
+        atomic_write_json(
+            out,
+            {
+                "domain": domain,
+                "policy": "random" if random else "expert",
+                "noise_std": noise,
+                "safety_filter": guard,
+                "tasks": table,
+            },
+        )
 
 
 def main() -> None:  # pragma: no cover
     app()
 
 
-
 @app.command("eval")
 @user_errors
 def eval_method(
     method: str = typer.Argument(..., help=METHOD_HELP),
-    task: Optional[list[str]] = typer.Option(None, "--task", help="task (repeatable); default: all"),
+    task: list[str] | None = typer.Option(None, "--task", help="task (repeatable); default: all"),
     seeds: int = typer.Option(5, help="number of seeds (0..N-1)"),
     seed_start: int = typer.Option(0, help="first seed"),
-    num_demos: Optional[int] = typer.Option(None, help="inference demos K (default all: 200 a task, 400 on M-A2A-v1)"),
-    num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M (1..4; default all)"),
+    num_demos: int | None = typer.Option(None, help="inference demos K (default all: 200 a task, 400 on M-A2A-v1)"),
+    num_proxy: int | None = typer.Option(None, help="proxy tasks M (1..4; default all)"),
     alpha: int = typer.Option(0, help="BCO(alpha) post-demonstration iterations (0: plain BCO)"),
     protocol: str = typer.Option("anonymous", help=PROTOCOL_HELP),
-    out: Optional[Path] = typer.Option(None, help="results file (default results/<method name>.json; "
-                                       "-named.json in the named protocol)"),
-    resume: bool = typer.Option(True, help="skip runs already finished in --out (--no-resume reruns "
-                                           "them; the file's runs of other tasks and seeds are kept)"),
-    config: Optional[Path] = typer.Option(None, help="YAML file of BCO hyperparameter overrides "
-                                                    "(fields of xdio_bench.evaluation.bco.BCOConfig)"),
+    out: Path | None = typer.Option(
+        None, help="results file (default results/<method name>.json; -named.json in the named protocol)"
+    ),
+    resume: bool = typer.Option(
+        True,
+        help="skip runs already finished in --out (--no-resume reruns "
+        "them; the file's runs of other tasks and seeds are kept)",
+    ),
+    config: Path | None = typer.Option(
+        None, help="YAML file of BCO hyperparameter overrides (fields of xdio_bench.evaluation.bco.BCOConfig)"
+    ),
 ) -> None:
     """Score a correspondence method on tasks x seeds (docs/specification.md §6) and write a results file."""
     failed = _evaluate(method, task, seeds, seed_start, num_demos, num_proxy, alpha, out, resume, config, protocol)
@@ -294,17 +342,37 @@ def eval_method(
         raise typer.Exit(1)
 
 
-def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: int,
-              num_demos: Optional[int], num_proxy: Optional[int], alpha: int, out: Optional[Path],
-              resume: bool, config: Optional[Path], protocol: str = "anonymous") -> int:
+def _evaluate(
+    method: str,
+    task: list[str] | None,
+    seeds: int,
+    seed_start: int,
+    num_demos: int | None,
+    num_proxy: int | None,
+    alpha: int,
+    out: Path | None,
+    resume: bool,
+    config: Path | None,
+    protocol: str = "anonymous",
+) -> int:
     """``eval``'s work with a progress bar; return the number of failed runs."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from xdio_bench.evaluation.runner import plan_evaluation, run_evaluation
 
-    plan = plan_evaluation(method, task, seeds=seeds, seed_start=seed_start, num_demos=num_demos,
-                           num_proxy=num_proxy, alpha=alpha, out=out, resume=resume,
-                           overrides=load_overrides(config) if config else None, protocol=protocol)
+    plan = plan_evaluation(
+        method,
+        task,
+        seeds=seeds,
+        seed_start=seed_start,
+        num_demos=num_demos,
+        num_proxy=num_proxy,
+        alpha=alpha,
+        out=out,
+        resume=resume,
+        overrides=load_overrides(config) if config else None,
+        protocol=protocol,
+    )
     for note in plan.notes:
         err_console.print(note)
     name = plan.method.name
@@ -318,8 +386,11 @@ def _evaluate(method: str, task: Optional[list[str]], seeds: int, seed_start: in
                 err_console.print(f"[yellow]{r.status}:[/] {r.error}", highlight=False, soft_wrap=True)
 
         results = run_evaluation(
-            plan, on_run_start=lambda t, s: progress.update(bar, description=f"{name} {t.key} seed {s}"),
-            on_inference_done=lambda split: progress.advance(bar), on_run_done=run_done)
+            plan,
+            on_run_start=lambda t, s: progress.update(bar, description=f"{name} {t.key} seed {s}"),
+            on_inference_done=lambda split: progress.advance(bar),
+            on_run_done=run_done,
+        )
     print_summary(results, [t.env_id for t in plan.tasks])
     console.print(f"results: {plan.out}")
     failed = plan.failed()
@@ -334,8 +405,8 @@ def show_problem(
     task: str = typer.Argument(..., help="task, e.g. VC-R2R"),
     seed: int = typer.Option(0, help="run seed (it draws the proxy tasks, the demos and the anonymous order)"),
     protocol: str = typer.Option("anonymous", help=PROTOCOL_HELP),
-    num_demos: Optional[int] = typer.Option(None, help="inference demos K (default all)"),
-    num_proxy: Optional[int] = typer.Option(None, help="proxy tasks M (default all)"),
+    num_demos: int | None = typer.Option(None, help="inference demos K (default all)"),
+    num_proxy: int | None = typer.Option(None, help="proxy tasks M (default all)"),
 ) -> None:
     """Print what a method is handed for one (task, seed) in a protocol (docs/specification.md §5)."""
     from xdio_bench.evaluation.anonymity import check_protocol, describe, handed_problem
@@ -355,19 +426,30 @@ def render_run(
     method: str = typer.Argument(..., help="leaderboard entry (leaderboard/results/<name>.json) or " + METHOD_HELP),
     task: str = typer.Option(..., "--task", help="task, e.g. V-R2R"),
     seed: int = typer.Option(0, help="the seed of the run to film"),
-    out: Path = typer.Option(Path("renders"), help="writes OUT/<entry>/<task>-seed<S>-<split>.{mp4,gif,json} "
-                                                   "and -paths.png"),
-    split: Optional[list[str]] = typer.Option(None, "--split", help="inference split (repeatable, or 'all'); "
-                                                                     "default: the first"),
+    out: Path = typer.Option(
+        Path("renders"), help="writes OUT/<entry>/<task>-seed<S>-<split>.{mp4,gif,json} and -paths.png"
+    ),
+    split: list[str] | None = typer.Option(
+        None, "--split", help="inference split (repeatable, or 'all'); default: the first"
+    ),
     size: int = typer.Option(240, help="panel width and height in pixels"),
-    fps: Optional[int] = typer.Option(None, help="frames per second of the video (default: 10 for the "
-                                                  "arms, 5x slow motion; 20 for the legged bodies, real time)"),
+    fps: int | None = typer.Option(
+        None,
+        help="frames per second of the video (default: 10 for the "
+        "arms, 5x slow motion; 20 for the legged bodies, real time)",
+    ),
     episode: int = typer.Option(0, help="which demo and which evaluation episode of the policy"),
-    config: Optional[Path] = typer.Option(None, help="YAML file of BCO overrides (a quick look at a smaller "
-                                                    "budget; the policy is then not the one eval scored)"),
-    board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
-    protocol: Optional[str] = typer.Option(None, help="with a method: " + PROTOCOL_HELP + " (default anonymous); "
-                                           "an entry is filmed in the protocol its runs were made in"),
+    config: Path | None = typer.Option(
+        None,
+        help="YAML file of BCO overrides (a quick look at a smaller "
+        "budget; the policy is then not the one eval scored)",
+    ),
+    board: Path | None = typer.Option(None, help=BOARD_HELP),
+    protocol: str | None = typer.Option(
+        None,
+        help="with a method: " + PROTOCOL_HELP + " (default anonymous); "
+        "an entry is filmed in the protocol its runs were made in",
+    ),
 ) -> None:
     """Film one run: the expert's demo, the demo mapped into the agent's body, and the BCO policy
     trained on it, side by side (MP4 and GIF), and their task-space paths (PNG)."""
@@ -378,11 +460,24 @@ def render_run(
 
     source = resolve_source(method, board_folder(board) / "results", protocol)
     bco = replace(bco_config(source, get_task(task)), **load_overrides(config)) if config else None
-    for r in render(source, task, seed, out, splits=split, size=size, fps=fps, episode=episode, config=bco,
-                    progress=lambda message: err_console.print(message, highlight=False)):
+    for r in render(
+        source,
+        task,
+        seed,
+        out,
+        splits=split,
+        size=size,
+        fps=fps,
+        episode=episode,
+        config=bco,
+        progress=lambda message: err_console.print(message, highlight=False),
+    ):
         recorded = "" if r.recorded_return is None else f" (recorded {r.recorded_return:.2f})"
-        console.print(f"{r.split}: policy return {r.policy_return:.2f}{recorded}, {r.frames} frames in "
-                      f"{r.seconds:.1f} s: {r.files['mp4']}, .gif, -paths.png", highlight=False)
+        console.print(
+            f"{r.split}: policy return {r.policy_return:.2f}{recorded}, {r.frames} frames in "
+            f"{r.seconds:.1f} s: {r.files['mp4']}, .gif, -paths.png",
+            highlight=False,
+        )
 
 
 @app.command("diagnose")
@@ -390,17 +485,18 @@ def render_run(
 def diagnose(
     task: str = typer.Argument(..., help="task, e.g. V-R2R"),
     seed: int = typer.Option(0, help="the seed of the data draw, the inverse model and BC"),
-    distortion: Optional[list[str]] = typer.Option(None, "--distortion", help="as-is, single-demo, tempo-F, "
-                                                    "noise-F (repeatable; default: the standard nine)"),
-    split: Optional[list[str]] = typer.Option(None, "--split", help="inference split (repeatable; default: all)"),
+    distortion: list[str] | None = typer.Option(
+        None, "--distortion", help="as-is, single-demo, tempo-F, noise-F (repeatable; default: the standard nine)"
+    ),
+    split: list[str] | None = typer.Option(None, "--split", help="inference split (repeatable; default: all)"),
     alpha: int = typer.Option(0, help="BCO(alpha) iterations of the imitation step"),
     out: Path = typer.Option(Path("tolerance"), help="writes OUT/<task>[-alphaN].json"),
 ) -> None:
     """A task's tolerance profile: self-demo through BCO under controlled distortions (tempo,
     state noise, a single demo), so you see how exact a map must be here (docs/tolerance.md)."""
     from xdio_bench._io import atomic_write_json
-    from xdio_bench.evaluation.bco import task_config
     from xdio_bench.data.store import installed_hashes
+    from xdio_bench.evaluation.bco import task_config
     from xdio_bench.evaluation.diagnose import (
         DISTORTIONS,
         check_distortion,
@@ -433,17 +529,23 @@ def diagnose(
             raise UserError(f"{target}: holds a profile of another setting; pass another --out")
         installed = installed_hashes()
         if held.get("dataset_hashes") != {k: installed.get(k) for k in sorted(profile_dataset_keys(the_task, seed))}:
-            raise UserError(f"{target}: was made on other datasets than this data root's (or before profiles "
-                            "recorded theirs); pass another --out")
+            raise UserError(
+                f"{target}: was made on other datasets than this data root's (or before profiles "
+                "recorded theirs); pass another --out"
+            )
         done, split = held["distortions"], held["splits"]
-    profile = tolerance_profile(the_task, seed=seed, distortions=[n for n in names if n not in done], splits=split,
-                                config=config,
-                                on_done=lambda d, s: err_console.print(f"{d} {s} done", highlight=False))
+    profile = tolerance_profile(
+        the_task,
+        seed=seed,
+        distortions=[n for n in names if n not in done],
+        splits=split,
+        config=config,
+        on_done=lambda d, s: err_console.print(f"{d} {s} done", highlight=False),
+    )
     profile["distortions"] = {**done, **profile["distortions"]}
     profile["provenance"] = provenance()
     atomic_write_json(target, profile, strict=True)
-    view = Table(title=f"{the_task.env_id}: self-demo under distortion (seed {seed}, "
-                       f"{', '.join(profile['splits'])})")
+    view = Table(title=f"{the_task.env_id}: self-demo under distortion (seed {seed}, {', '.join(profile['splits'])})")
     for col in ("distortion", "score", "success", "progress"):
         view.add_column(col)
     for row in profile_rows(profile):
@@ -454,20 +556,29 @@ def diagnose(
 
 @app.command("merge")
 @user_errors
-def merge(parts: list[Path] = typer.Argument(..., help="results files of one method and settings"),
-          out: Path = typer.Option(..., help="the merged results file"),
-          later_wins: bool = typer.Option(False, help="a (task, seed) held by several files: keep "
-                                                      "the last file's run instead of refusing"),
-          drop_stale: bool = typer.Option(False, help="leave out runs built from a dataset file that "
-                                                      "has been rebuilt since (they cannot stand on the "
-                                                      "leaderboard; rerun them)")) -> None:
+def merge(
+    parts: list[Path] = typer.Argument(..., help="results files of one method and settings"),
+    out: Path = typer.Option(..., help="the merged results file"),
+    later_wins: bool = typer.Option(
+        False, help="a (task, seed) held by several files: keep the last file's run instead of refusing"
+    ),
+    drop_stale: bool = typer.Option(
+        False,
+        help="leave out runs built from a dataset file that "
+        "has been rebuilt since (they cannot stand on the "
+        "leaderboard; rerun them)",
+    ),
+) -> None:
     """Deprecated: `sweep` writes a run store that any number of processes share, and `collect`
     builds the results files from it. Merges results files of one method and settings into one."""
     from xdio_bench.data.store import installed_hashes
     from xdio_bench.evaluation import results as results_io
 
-    err_console.print("[yellow]deprecated:[/] parallel sweeps share a run store (`sweep --store`); "
-                      "`collect` builds the results files from it (docs/sweeps.md)", highlight=False)
+    err_console.print(
+        "[yellow]deprecated:[/] parallel sweeps share a run store (`sweep --store`); "
+        "`collect` builds the results files from it (docs/sweeps.md)",
+        highlight=False,
+    )
     try:
         merged = results_io.merge_results(parts, later_wins, installed_hashes() if drop_stale else None)
     except results_io.ResultsError as e:
@@ -476,17 +587,22 @@ def merge(parts: list[Path] = typer.Argument(..., help="results files of one met
     console.print(f"{len(merged['runs'])} runs from {len(parts)} files: {out}")
     if merged.get("dropped_stale"):
         runs = ", ".join(f"{r['task']} seed {r['seed']}" for r in merged["dropped_stale"])
-        err_console.print(f"left out {len(merged['dropped_stale'])} stale run(s), built from since-rebuilt data: {runs}")
+        err_console.print(
+            f"left out {len(merged['dropped_stale'])} stale run(s), built from since-rebuilt data: {runs}"
+        )
 
 
 @app.command("submit")
 @user_errors
-def submit_results(results_file: Path,
-                   card: Optional[Path] = typer.Option(None, help="the method card (YAML; leaderboard/SCHEMA.md); "
-                                                                  "default: the board's card of --name"),
-                   name: Optional[str] = typer.Option(None, help="entry name (a slug; default: the card's name)"),
-                   board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
-                   replace: bool = typer.Option(False, "--replace", help="replace an existing entry of that name")) -> None:
+def submit_results(
+    results_file: Path,
+    card: Path | None = typer.Option(
+        None, help="the method card (YAML; leaderboard/SCHEMA.md); default: the board's card of --name"
+    ),
+    name: str | None = typer.Option(None, help="entry name (a slug; default: the card's name)"),
+    board: Path | None = typer.Option(None, help=BOARD_HELP),
+    replace: bool = typer.Option(False, "--replace", help="replace an existing entry of that name"),
+) -> None:
     """Validate a results file and its method card, recomputing every figure, and add them to the
     leaderboard."""
     from xdio_bench.leaderboard import submit
@@ -499,11 +615,14 @@ def submit_results(results_file: Path,
 
 @app.command("leaderboard")
 @user_errors
-def show_leaderboard(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
-                     out: Optional[Path] = typer.Option(None, help="write the Markdown table here"),
-                     html: Optional[Path] = typer.Option(None, help="write the static web board into this folder"),
-                     media: Optional[Path] = typer.Option(None, help="renders: MEDIA/<entry>/*.mp4|*.gif|*.png "
-                                                                     "are linked from each entry's page")) -> None:
+def show_leaderboard(
+    board: Path | None = typer.Option(None, help=BOARD_HELP),
+    out: Path | None = typer.Option(None, help="write the Markdown table here"),
+    html: Path | None = typer.Option(None, help="write the static web board into this folder"),
+    media: Path | None = typer.Option(
+        None, help="renders: MEDIA/<entry>/*.mp4|*.gif|*.png are linked from each entry's page"
+    ),
+) -> None:
     """Render every valid entry into one table (Markdown), and optionally a static web board."""
     from xdio_bench._io import atomic_write_bytes
     from xdio_bench.leaderboard import collect, render_markdown
@@ -526,9 +645,11 @@ def show_leaderboard(board: Optional[Path] = typer.Option(None, help=BOARD_HELP)
 
 @app.command("dials")
 @user_errors
-def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
-               protocol: str = typer.Option("anonymous", help="the track: anonymous (ranked) or named"),
-               as_json: bool = typer.Option(False, "--json", help="print the tables as JSON")) -> None:
+def show_dials(
+    board: Path | None = typer.Option(None, help=BOARD_HELP),
+    protocol: str = typer.Option("anonymous", help="the track: anonymous (ranked) or named"),
+    as_json: bool = typer.Option(False, "--json", help="print the tables as JSON"),
+) -> None:
     """Per dial: the ceiling and best learning-free map per level, each method's retained headroom
     per level, its area and breaking point with 95 % intervals (docs/dials.md)."""
     from rich.table import Table
@@ -543,11 +664,17 @@ def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
     if as_json:
         typer.echo(json.dumps(tables, indent=1))
         return
-    num = lambda x: "—" if x is None else f"{x:.2f}"
+
+    def num(x):
+        return "—" if x is None else f"{x:.2f}"
+
     for dial, t in tables.items():
         levels = t["level_ids"]
-        head = Table(title=f"{dial} ({protocol} track): retained headroom per level, ranked by area; † a level "
-                           f"a map that learns nothing solves (headroom < {HEADROOM_MARGIN})", title_justify="left")
+        head = Table(
+            title=f"{dial} ({protocol} track): retained headroom per level, ranked by area; † a level "
+            f"a map that learns nothing solves (headroom < {HEADROOM_MARGIN})",
+            title_justify="left",
+        )
         head.add_column("", no_wrap=True)
         for label in t["labels"]:
             head.add_column(label, justify="right")
@@ -555,70 +682,110 @@ def show_dials(board: Optional[Path] = typer.Option(None, help=BOARD_HELP),
         head.add_column(f"breaks (r < {t['break_at']})", justify="right")
         refs = t["references"]
         head.add_row("ceiling", *[num(refs[x]["ceiling"]) if refs[x] else "—" for x in levels], "", "")
-        head.add_row("best learning-free", *[num(refs[x]["best_no_learning_score"]) + ("" if refs[x]["tests_correspondence"] else " †")
-                                            if refs[x] else "—" for x in levels], "", "")
+        head.add_row(
+            "best learning-free",
+            *[
+                num(refs[x]["best_no_learning_score"]) + ("" if refs[x]["tests_correspondence"] else " †")
+                if refs[x]
+                else "—"
+                for x in levels
+            ],
+            "",
+            "",
+        )
         for name, c in t["curves"].items():
             head.add_row(name, *[num(c["retained"].get(x)) for x in levels], *summary_texts(c))
         console.print(head)
         if t["unreferenced_levels"]:
-            console.print("  no summaries yet: the ceiling or a learning-free map of the dials suite has no run on "
-                          + ", ".join(t["unreferenced_levels"]),
-                          highlight=False, soft_wrap=True)
+            console.print(
+                "  no summaries yet: the ceiling or a learning-free map of the dials suite has no run on "
+                + ", ".join(t["unreferenced_levels"]),
+                highlight=False,
+                soft_wrap=True,
+            )
         missing = {n: c["missing"] for n, c in t["curves"].items() if c["missing"]}
         if missing and not t["unreferenced_levels"]:
-            console.print("  no summaries yet (levels without runs): " + "; ".join(
-                f"{n}: {', '.join(get_task(m).key for m in ms)}" for n, ms in missing.items()),
-                highlight=False, soft_wrap=True)
+            console.print(
+                "  no summaries yet (levels without runs): "
+                + "; ".join(f"{n}: {', '.join(get_task(m).key for m in ms)}" for n, ms in missing.items()),
+                highlight=False,
+                soft_wrap=True,
+            )
 
 
 @app.command("verify")
 @user_errors
-def verify_entry(entry: str = typer.Argument(..., help="entry name on the board, or a results file"),
-                 card: Optional[Path] = typer.Option(None, help="the card of a results file given by path"),
-                 rerun: int = typer.Option(0, help="re-run K sampled (task, seed) runs and compare returns"),
-                 sample_seed: int = typer.Option(0, help="seed of the sample of runs"),
-                 task: Optional[str] = typer.Option(None, help="sample only runs of this task"),
-                 board: Optional[Path] = typer.Option(None, help=BOARD_HELP)) -> None:
+def verify_entry(
+    entry: str = typer.Argument(..., help="entry name on the board, or a results file"),
+    card: Path | None = typer.Option(None, help="the card of a results file given by path"),
+    rerun: int = typer.Option(0, help="re-run K sampled (task, seed) runs and compare returns"),
+    sample_seed: int = typer.Option(0, help="seed of the sample of runs"),
+    task: str | None = typer.Option(None, help="sample only runs of this task"),
+    board: Path | None = typer.Option(None, help=BOARD_HELP),
+) -> None:
     """Validate an entry (every figure recomputed) and optionally re-run sampled runs of it."""
     import time
 
     from xdio_bench.leaderboard import collect, load_entry, shared_with, validate
-    from xdio_bench.leaderboard.rerun import DIFFERS, SAME, rerun as rerun_runs, sample_runs
+    from xdio_bench.leaderboard.rerun import DIFFERS, SAME, sample_runs
+    from xdio_bench.leaderboard.rerun import rerun as rerun_runs
     from xdio_bench.seeding import host, host_label
 
     path = Path(entry)
     board = board_folder(board)
     found = load_entry(board, entry) if not path.suffix == ".json" else validate(path, card)
     n_runs = len(found.results["runs"])
-    console.print(f"{found.name}: valid ({n_runs} runs, track {found.track}; every score recomputed from "
-                  "its returns and the shipped references)", highlight=False, soft_wrap=True)
+    console.print(
+        f"{found.name}: valid ({n_runs} runs, track {found.track}; every score recomputed from "
+        "its returns and the shipped references)",
+        highlight=False,
+        soft_wrap=True,
+    )
     for note in found.notes:
         console.print(f"  note: {note}", highlight=False, soft_wrap=True)
     shared = shared_with(found, collect(board).entries)
     for other, runs in shared.items():
-        console.print(f"  [yellow]shares runs[/] with {other}: {len(runs)} run(s), e.g. "
-                      f"{runs[0][0].split('/')[1]} seed {runs[0][1]} (leaderboard/SCHEMA.md, one entry, one set "
-                      "of runs)", highlight=False, soft_wrap=True)
+        console.print(
+            f"  [yellow]shares runs[/] with {other}: {len(runs)} run(s), e.g. "
+            f"{runs[0][0].split('/')[1]} seed {runs[0][1]} (leaderboard/SCHEMA.md, one entry, one set "
+            "of runs)",
+            highlight=False,
+            soft_wrap=True,
+        )
     if rerun <= 0:
         return
     picks = sample_runs(found, rerun, sample_seed, task)
-    console.print(f"re-running {len(picks)} run(s) drawn with --sample-seed {sample_seed} on a "
-                  f"{host_label(host())} host: " + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks),
-                  highlight=False, soft_wrap=True)
+    console.print(
+        f"re-running {len(picks)} run(s) drawn with --sample-seed {sample_seed} on a "
+        f"{host_label(host())} host: " + ", ".join(f"{t.split('/')[1]} seed {s}" for t, s in picks),
+        highlight=False,
+        soft_wrap=True,
+    )
     start = time.perf_counter()
-    outcomes = rerun_runs(found, picks, lambda o: err_console.print(
-        f"  {o.task.split('/')[1]} seed {o.seed} done ({o.seconds:.0f} s)", highlight=False))
+    outcomes = rerun_runs(
+        found,
+        picks,
+        lambda o: err_console.print(
+            f"  {o.task.split('/')[1]} seed {o.seed} done ({o.seconds:.0f} s)", highlight=False
+        ),
+    )
     colour = {SAME: "green", DIFFERS: "red"}
     for o in outcomes:
         rerun_score = "—" if o.rerun_score is None else f"{o.rerun_score:.6f}"
-        console.print(f"  {o.task.split('/')[1]} seed {o.seed}: [{colour.get(o.verdict, 'yellow')}]{o.verdict}[/] "
-                      f"max |Δ return| {o.max_abs_diff:.3g} (score recorded {o.recorded_score:.6f}, rerun "
-                      f"{rerun_score}; recorded on {host_label(o.recorded_host)})"
-                      + (f": {o.why}" if o.why else ""), highlight=False, soft_wrap=True)
+        console.print(
+            f"  {o.task.split('/')[1]} seed {o.seed}: [{colour.get(o.verdict, 'yellow')}]{o.verdict}[/] "
+            f"max |Δ return| {o.max_abs_diff:.3g} (score recorded {o.recorded_score:.6f}, rerun "
+            f"{rerun_score}; recorded on {host_label(o.recorded_host)})" + (f": {o.why}" if o.why else ""),
+            highlight=False,
+            soft_wrap=True,
+        )
     bad = [o for o in outcomes if not o.ok]
-    console.print(f"{len(outcomes) - len(bad)}/{len(outcomes)} re-runs agree with the entry "
-                  f"({time.perf_counter() - start:.0f} s; the verdicts: docs/specification.md §6)",
-                  highlight=False, soft_wrap=True)
+    console.print(
+        f"{len(outcomes) - len(bad)}/{len(outcomes)} re-runs agree with the entry "
+        f"({time.perf_counter() - start:.0f} s; the verdicts: docs/specification.md §6)",
+        highlight=False,
+        soft_wrap=True,
+    )
     if bad:
         raise typer.Exit(1)
 

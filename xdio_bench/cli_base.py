@@ -6,16 +6,22 @@ the results table. The commands themselves: :mod:`xdio_bench.cli` (the benchmark
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, Optional, TypeVar
+from typing import TypeVar
 
 import typer
 from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-app = typer.Typer(help="xDIO benchmark: cross-domain imitation from observation.", no_args_is_help=True,
-                  pretty_exceptions_enable=False)
+from xdio_bench import entries
+
+app = typer.Typer(
+    help="xDIO benchmark: cross-domain imitation from observation.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+)
 data_app = typer.Typer(help="The fixed datasets: verify or rebuild them.", no_args_is_help=True)
 experts_app = typer.Typer(help="The per-domain experts: rebuild or evaluate them.", no_args_is_help=True)
 app.add_typer(data_app, name="data")
@@ -46,13 +52,14 @@ def user_errors(fn: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
-METHOD_HELP = ("reference name (self-demo, identity, moment-matching, shared-parts, random, xdio, cca, if, cyclegan, gw, tcc), "
-               "package.module:Class, or an entry point of group xdio_bench.methods")
-PROTOCOL_HELP = ("what the method is handed: anonymous (the ranked protocol: body dimensions in a seeded "
-                 "order under neutral labels, no task id) or named (names, documented order, task id)")
+METHOD_HELP = entries.METHODS_HELP
+PROTOCOL_HELP = (
+    "what the method is handed: anonymous (the ranked protocol: body dimensions in a seeded "
+    "order under neutral labels, no task id) or named (names, documented order, task id)"
+)
 
 
-def board_folder(board: Optional[Path]) -> Path:
+def board_folder(board: Path | None) -> Path:
     """``--board`` as given, or the repository's ``leaderboard/`` (never the working directory's)."""
     from xdio_bench.paths import leaderboard_root
 
@@ -75,8 +82,13 @@ def print_summary(results: dict, task_ids: list[str]) -> None:
             view.add_row(task_id.split("/")[1], "0", "—", "—", "—", "—", "; ".join(sorted(reasons))[:60])
             continue
         error = f"{100 * row['map_error']:.2f} cm" if row.get("map_error") is not None else "—"
-        view.add_row(task_id.split("/")[1], str(row["n_seeds"]), f"{row['mean']:.3f} ± {row['std']:.3f}",
-                     f"{row['iqm']:.3f} [{row['iqm_ci_low']:.3f}, {row['iqm_ci_high']:.3f}]",
-                     f"{row['success_rate']:.0%}",
-                     f"{row['progress']:.0%}" if row.get("progress") is not None else "—", error)
+        view.add_row(
+            task_id.split("/")[1],
+            str(row["n_seeds"]),
+            f"{row['mean']:.3f} ± {row['std']:.3f}",
+            f"{row['iqm']:.3f} [{row['iqm_ci_low']:.3f}, {row['iqm_ci_high']:.3f}]",
+            f"{row['success_rate']:.0%}",
+            f"{row['progress']:.0%}" if row.get("progress") is not None else "—",
+            error,
+        )
     console.print(view)

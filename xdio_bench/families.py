@@ -6,9 +6,10 @@ needs a per-family setting looks it up here instead of testing the family's name
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Literal, Mapping
+from typing import Any, Literal
 
 FamilyName = Literal["reacher", "locomotion"]
 
@@ -21,22 +22,38 @@ class Family:
     bco: Mapping[str, Any]
     # the domain task the agent explores in for its inverse model (fixed: docs/protocol.md)
     exploration_task: str
-    # "analytic": a controller needing no training (the arms' IK + PD); "ppo": trained weights
-    expert: Literal["analytic", "ppo"]
     # `xdio-bench render`'s default frame rate: the arms 5x slowed (an arm reaches in 20 steps),
     # the legged bodies in real time
     render_fps: int
     planar_goals: bool = field(default=False)  # goals are points on the arm's plane (drawn in path plots)
 
 
-FAMILIES: Mapping[str, Family] = MappingProxyType({
-    "reacher": Family("reacher", bco=MappingProxyType({}), exploration_task="corner-NE", expert="analytic",
-                      render_fps=10, planar_goals=True),
-    "locomotion": Family("locomotion", bco=MappingProxyType({
-        "exploration_steps": 200_000, "inverse_hidden": (256, 256), "policy_hidden": (256, 256),
-        "inverse_steps": 20_000, "policy_steps": 20_000, "eval_episodes": 20}),
-        exploration_task="arc-45", expert="ppo", render_fps=20),
-})
+FAMILIES: Mapping[str, Family] = MappingProxyType(
+    {
+        "reacher": Family(
+            "reacher",
+            bco=MappingProxyType({}),
+            exploration_task="corner-NE",
+            render_fps=10,
+            planar_goals=True,
+        ),
+        "locomotion": Family(
+            "locomotion",
+            bco=MappingProxyType(
+                {
+                    "exploration_steps": 200_000,
+                    "inverse_hidden": (256, 256),
+                    "policy_hidden": (256, 256),
+                    "inverse_steps": 20_000,
+                    "policy_steps": 20_000,
+                    "eval_episodes": 20,
+                }
+            ),
+            exploration_task="arc-45",
+            render_fps=20,
+        ),
+    }
+)
 
 
 def get_family(name: str) -> Family:

@@ -9,8 +9,9 @@ nothing needs to inherit from this package's classes::
             return lambda body_states: body_states[:, :problem.agent_structure.body_dim]
 
 Methods are named on the command line as a reference entry (``identity``, ``moment-matching``,
-``random``, ``self-demo``, and the paper's entries ``xdio``, ``cca``, ``if``, ``cyclegan``, and the later ``gw`` and ``tcc``), as
-``package.module:Class``, or by the name of an entry point in the group ``xdio_bench.methods``.
+``random``, ``self-demo``, the paper's entries ``xdio``, ``cca``, ``if``, ``cyclegan``, and the later
+``gw`` and ``tcc``), as ``package.module:Class``, or by the name of an entry point in the group
+``xdio_bench.methods``.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from xdio_bench.entries import ENTRIES
 from xdio_bench.envs.base import StateStructure
 
 ENTRY_POINT_GROUP = "xdio_bench.methods"
@@ -39,7 +41,7 @@ class StateMap(Protocol):
 class CorrespondenceMethod(Protocol):
     name: str
 
-    def fit(self, problem: "AlignmentProblem", *, seed: int) -> StateMap: ...
+    def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap: ...
 
 
 @dataclass(frozen=True)
@@ -56,16 +58,16 @@ class AlignmentProblem:
     all. The ``named`` protocol hands the documented names, order and task id.
     """
 
-    task: str | None                             # e.g. "xDIO/V-R2R-v0"; None when anonymous
+    task: str | None  # e.g. "xDIO/V-R2R-v0"; None when anonymous
     expert_structure: StateStructure
     agent_structure: StateStructure
-    expert_proxy: dict[str, list[np.ndarray]]    # proxy split -> expert trajectories
-    agent_proxy: dict[str, list[np.ndarray]]     # proxy split -> agent trajectories
+    expert_proxy: dict[str, list[np.ndarray]]  # proxy split -> expert trajectories
+    agent_proxy: dict[str, list[np.ndarray]]  # proxy split -> agent trajectories
     expert_inference: dict[str, list[np.ndarray]]  # inference split -> expert demos
     num_proxy: int
     num_demos: int
-    family: str                                  # the agent domain's family ("reacher", "locomotion")
-    protocol: str = "named"                      # "anonymous" or "named" (what the fields above hold)
+    family: str  # the agent domain's family ("reacher", "locomotion")
+    protocol: str = "named"  # "anonymous" or "named" (what the fields above hold)
 
     @property
     def proxy_splits(self) -> tuple[str, ...]:
@@ -97,29 +99,8 @@ def require_names(problem: AlignmentProblem, name: str) -> str:
     return problem.task
 
 
-# Reference entries: no-learning references live in this package, the paper's method and learned
-# baselines in `xdio_baselines` (the repository's baselines/ folder).
-REFERENCE_METHODS: dict[str, str] = {
-    "identity": "xdio_bench.references:Identity",
-    "moment-matching": "xdio_bench.references:MomentMatching",
-    "random": "xdio_bench.references:RandomLinear",
-    "shared-parts": "xdio_bench.references:SharedParts",
-    "proxy-replay": "xdio_bench.references:ProxyReplay",
-    "joint-reading": "xdio_bench.references:JointReading",
-    "keypoint-geometry": "xdio_bench.references:KeypointGeometry",
-    "keypoint-angles": "xdio_bench.references:KeypointAngles",
-    "self-demo": "xdio_bench.references:SelfDemo",
-    "ground-truth": "xdio_bench.evaluation.ceilings:GroundTruthMap",
-    "xdio": "xdio_baselines.xdio:XDIO",
-    "cca": "xdio_baselines.cca:CCA",
-    "if": "xdio_baselines.invariant_features:InvariantFeatures",
-    "cyclegan": "xdio_baselines.cyclegan:CycleGAN",
-    "gw": "xdio_baselines.gw:GW",
-    "tcc": "xdio_baselines.tcc:TCC",
-    "xdio-no-adaptation": "xdio_baselines.xdio:XDIOWithoutAdaptation",
-    "xdio-no-mi": "xdio_baselines.xdio:XDIOWithoutMI",
-    "xdio-no-temporal": "xdio_baselines.xdio:XDIOWithoutTemporal",
-}
+# The reference entries' classes, by name (xdio_bench/entries.py: their kinds and tracks).
+REFERENCE_METHODS: dict[str, str] = {e.name: e.target for e in ENTRIES}
 
 
 def _load_object(spec: str) -> object:
@@ -144,8 +125,7 @@ def resolve_method(name: str) -> CorrespondenceMethod:
         points = {ep.name: ep for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
         if name not in points:
             valid = sorted(REFERENCE_METHODS) + sorted(points)
-            raise MethodError(f"unknown method {name!r}; valid: {', '.join(valid)}, "
-                              "or package.module:Class")
+            raise MethodError(f"unknown method {name!r}; valid: {', '.join(valid)}, or package.module:Class")
         target = points[name].load()
     method = target() if isinstance(target, type) else target
     if not isinstance(method, CorrespondenceMethod):
@@ -163,6 +143,8 @@ def check_method_name(name: object, spec: str) -> str:
     """``name`` if it is a slug (lower-case letters, digits, '.', '_', '-'; at most 64, no '..'),
     else a MethodError naming ``spec``: an empty or odd name would be written as it is."""
     if not isinstance(name, str) or not re.fullmatch(METHOD_NAME_PATTERN, name) or ".." in name:
-        raise MethodError(f"method {spec!r}: its name {name!r} is not a slug (lower-case letters, digits, "
-                          "'.', '_', '-', starting with a letter or digit; at most 64, no '..')")
+        raise MethodError(
+            f"method {spec!r}: its name {name!r} is not a slug (lower-case letters, digits, "
+            "'.', '_', '-', starting with a letter or digit; at most 64, no '..')"
+        )
     return name

@@ -4,9 +4,10 @@ A per-state map keeps the expert's time course: mapped demos of an Ant6 expert w
 Ant6's pace, 1.3 times as many steps as the Ant4 agent needs. ``retime`` resamples a demo to
 another length along the same path; ``pace_ratio`` is how much faster the agent is than the
 expert, measured where a method may look: the two domains' proxy demos of the same proxy tasks.
-The imitation step of a task with ``match_pace`` (the v1 legged tasks) retimes every mapped demo
-by it before BC (docs/protocol.md, "Pace"); ``xdio-bench diagnose``'s ``tempo-F`` rows retime the
-agent's own demos by F to show how much a wrong pace costs.
+With ``BCOConfig.match_pace`` set (a setting a run may choose; no shipped task or suite sets it,
+docs/headroom.md) the imitation step retimes every mapped demo by it before BC (docs/protocol.md);
+``xdio-bench diagnose``'s ``tempo-F`` rows retime the agent's own demos by F to show how much a
+wrong pace costs.
 """
 
 from __future__ import annotations

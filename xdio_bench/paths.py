@@ -21,8 +21,10 @@ def repo_root() -> Path | None:
 def _repo_folder(name: str, marker: str) -> Path:
     root = repo_root()
     if root is None or not (root / name / marker).exists():
-        raise FileNotFoundError(f"no {name}/ folder beside the installed xdio_bench package "
-                                f"({PACKAGE_DIR.parent}); run from a clone or pass the folder explicitly")
+        raise FileNotFoundError(
+            f"no {name}/ folder beside the installed xdio_bench package "
+            f"({PACKAGE_DIR.parent}); run from a clone or pass the folder explicitly"
+        )
     return root / name
 
 

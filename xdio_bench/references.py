@@ -11,8 +11,8 @@ demo's start) is the legged tasks' learning-free replay of whole behaviours.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -78,8 +78,10 @@ class MomentMatching:
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
         _require_matching_body(problem, self.name)
-        return AffineMap(*proxy_moments(problem.expert_proxy, problem.expert_structure.body),
-                         *proxy_moments(problem.agent_proxy, problem.agent_structure.body))
+        return AffineMap(
+            *proxy_moments(problem.expert_proxy, problem.expert_structure.body),
+            *proxy_moments(problem.agent_proxy, problem.agent_structure.body),
+        )
 
 
 class SharedParts:
@@ -99,8 +101,10 @@ class SharedParts:
         expert_names = list(e.names[e.body])
         missing = [n for n in a.names[a.body] if n not in expert_names]
         if missing:
-            raise MethodError(f"{self.name}: {problem.task}'s expert body has no dimension named "
-                              f"{', '.join(missing[:3])}{' …' if len(missing) > 3 else ''}")
+            raise MethodError(
+                f"{self.name}: {problem.task}'s expert body has no dimension named "
+                f"{', '.join(missing[:3])}{' …' if len(missing) > 3 else ''}"
+            )
         index = np.array([expert_names.index(n) for n in a.names[a.body]])
         return lambda s: np.asarray(s, dtype=np.float64)[:, index].copy()
 
@@ -115,8 +119,11 @@ class RandomLinear:
         rng = stream(seed, SALT_RANDOM_MAP)
         e, a = problem.expert_structure.body_dim, problem.agent_structure.body_dim
         mixing = rng.normal(0.0, 1.0 / np.sqrt(e), (e, a))
-        return AffineMap(*proxy_moments(problem.expert_proxy, problem.expert_structure.body),
-                         *proxy_moments(problem.agent_proxy, problem.agent_structure.body), mixing)
+        return AffineMap(
+            *proxy_moments(problem.expert_proxy, problem.expert_structure.body),
+            *proxy_moments(problem.agent_proxy, problem.agent_structure.body),
+            mixing,
+        )
 
 
 class SelfDemo:
@@ -140,8 +147,7 @@ def lookup_map(keys: Sequence[np.ndarray], values: Sequence[np.ndarray]) -> Stat
     return lambda body_states: table.predict(np.asarray(body_states, dtype=np.float64))
 
 
-def replay_map(problem: AlignmentProblem,
-               agent_demo_for: Callable[[str, int, np.ndarray], np.ndarray]) -> StateMap:
+def replay_map(problem: AlignmentProblem, agent_demo_for: Callable[[str, int, np.ndarray], np.ndarray]) -> StateMap:
     """The lookup map (:func:`lookup_map`) that hands BCO, for expert inference demo i of each
     split, the agent demo ``agent_demo_for(split, i, demo)`` (full states) stretched to the
     expert demo's length: a state map keeps the expert's time course."""
@@ -218,17 +224,21 @@ class JointReading:
         require_names(problem, self.name)
         e, a = problem.expert_structure, problem.agent_structure
         expert, agent = list(e.names[e.body]), list(a.names[a.body])
-        if agent != ["theta1", "theta2", "dtheta1", "dtheta2"] or not expert or not all(
-                n.startswith(("theta", "dtheta")) for n in expert):
+        if (
+            agent != ["theta1", "theta2", "dtheta1", "dtheta2"]
+            or not expert
+            or not all(n.startswith(("theta", "dtheta")) for n in expert)
+        ):
             raise MethodError(f"{self.name}: {problem.task} is not an arm of joint angles seen by a 2-link arm")
         n = len(expert) // 2
 
         def read(body_states: np.ndarray) -> np.ndarray:
             q = np.asarray(body_states, dtype=np.float64)
-            return np.stack([q[:, 0], q[:, 1:n].sum(1), q[:, n], q[:, n + 1:].sum(1)], axis=1)
+            return np.stack([q[:, 0], q[:, 1:n].sum(1), q[:, n], q[:, n + 1 :].sum(1)], axis=1)
 
-        matched = AffineMap(*moments(read(proxy_states(problem.expert_proxy, e.body))),
-                            *proxy_moments(problem.agent_proxy, a.body))
+        matched = AffineMap(
+            *moments(read(proxy_states(problem.expert_proxy, e.body))), *proxy_moments(problem.agent_proxy, a.body)
+        )
         return lambda body_states: matched(read(body_states))
 
 
@@ -314,8 +324,7 @@ def _circle_whitening(points: np.ndarray) -> np.ndarray:
 
 def _angular_rate(vector: np.ndarray, velocity: np.ndarray) -> np.ndarray:
     """d/dt of the angle of ``vector``: (x ẏ − y ẋ) / |x|²."""
-    return (vector[:, 0] * velocity[:, 1] - vector[:, 1] * velocity[:, 0]) / np.maximum(
-        (vector ** 2).sum(1), 1e-12)
+    return (vector[:, 0] * velocity[:, 1] - vector[:, 1] * velocity[:, 0]) / np.maximum((vector**2).sum(1), 1e-12)
 
 
 def _widest_gap_cut(angles: np.ndarray) -> float:

@@ -5,7 +5,7 @@ sits below all of them."""
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import torch
@@ -32,8 +32,11 @@ class MLP(nn.Module):
 
     def numpy_forward(self, x: np.ndarray) -> np.ndarray:
         if self._numpy is None:
-            self._numpy = [(m.weight.detach().numpy().T.astype(np.float64), m.bias.detach().numpy().astype(np.float64))
-                           for m in self.net if isinstance(m, nn.Linear)]
+            self._numpy = [
+                (m.weight.detach().numpy().T.astype(np.float64), m.bias.detach().numpy().astype(np.float64))
+                for m in self.net
+                if isinstance(m, nn.Linear)
+            ]
         h = (np.asarray(x, dtype=np.float64) - self.mean.numpy()) / self.std.numpy()
         for i, (w, b) in enumerate(self._numpy):
             h = h @ w + b
@@ -42,8 +45,15 @@ class MLP(nn.Module):
         return h
 
 
-def fit_regression(x: np.ndarray, y: np.ndarray, hidden: Sequence[int], steps: int, lr: float,
-                   batch_size: int, rng: np.random.Generator) -> MLP:
+def fit_regression(
+    x: np.ndarray,
+    y: np.ndarray,
+    hidden: Sequence[int],
+    steps: int,
+    lr: float,
+    batch_size: int,
+    rng: np.random.Generator,
+) -> MLP:
     """Mean-squared-error regression of ``y`` on ``x`` with Adam, minibatches drawn from ``rng``.
 
     The initial weights are seeded from ``rng`` too, so a fit does not depend on what else ran
@@ -93,8 +103,9 @@ class _Adam:
     size) are computed with the same Python float arithmetic as torch's.
     """
 
-    def __init__(self, params: list[torch.Tensor], lr: float, betas: tuple[float, float] = (0.9, 0.999),
-                 eps: float = 1e-8) -> None:
+    def __init__(
+        self, params: list[torch.Tensor], lr: float, betas: tuple[float, float] = (0.9, 0.999), eps: float = 1e-8
+    ) -> None:
         self.params = params
         self.beta1, self.beta2 = betas
         self.eps = eps
@@ -110,11 +121,11 @@ class _Adam:
         torch._foreach_lerp_(self.exp_avgs, grads, 1 - beta1)
         torch._foreach_mul_(self.exp_avg_sqs, beta2)
         torch._foreach_addcmul_(self.exp_avg_sqs, grads, grads, 1 - beta2)
-        bias_correction1 = 1 - beta1 ** step
-        bias_correction2 = 1 - beta2 ** step
+        bias_correction1 = 1 - beta1**step
+        bias_correction2 = 1 - beta2**step
         step_size = (lr / bias_correction1) * -1
         denom = torch._foreach_sqrt(self.exp_avg_sqs)
-        torch._foreach_div_(denom, bias_correction2 ** 0.5)
+        torch._foreach_div_(denom, bias_correction2**0.5)
         torch._foreach_add_(denom, self.eps)
         torch._foreach_addcdiv_(self.params, self.exp_avgs, denom, step_size)
 

@@ -29,9 +29,10 @@ from __future__ import annotations
 import math
 import re
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -58,14 +59,14 @@ class RenderSource:
     """A method to film, with the settings of the run being filmed."""
 
     method: CorrespondenceMethod
-    entry: str                                    # the output folder's name (a slug)
-    spec: str                                     # what the user named
+    entry: str  # the output folder's name (a slug)
+    spec: str  # what the user named
     num_demos: int | None = None
     num_proxy: int | None = None
     alpha_iterations: int = 0
     overrides: dict[str, Any] = field(default_factory=dict)
-    results: dict[str, Any] | None = None         # the leaderboard entry, if one was named
-    protocol: str = DEFAULT_PROTOCOL              # what the method is handed (an entry's: its settings')
+    results: dict[str, Any] | None = None  # the leaderboard entry, if one was named
+    protocol: str = DEFAULT_PROTOCOL  # what the method is handed (an entry's: its settings')
 
 
 def slug(name: str) -> str:
@@ -87,10 +88,17 @@ def resolve_source(name: str, board: Path = LEADERBOARD, protocol: str | None = 
         recorded = settings_protocol(settings)
         if protocol is not None and check_protocol(protocol) != recorded:
             raise RenderError(f"--protocol {protocol}: the entry {name!r} was run in the {recorded} protocol")
-        return RenderSource(resolve_method(results["method_spec"]), slug(name), name,
-                            settings.get("num_demos"), settings.get("num_proxy"),
-                            int(settings.get("alpha_iterations") or 0), dict(settings.get("overrides") or {}),
-                            results, recorded)
+        return RenderSource(
+            resolve_method(results["method_spec"]),
+            slug(name),
+            name,
+            settings.get("num_demos"),
+            settings.get("num_proxy"),
+            int(settings.get("alpha_iterations") or 0),
+            dict(settings.get("overrides") or {}),
+            results,
+            recorded,
+        )
     method = resolve_method(name)
     protocol = check_protocol(protocol or DEFAULT_PROTOCOL)
     return RenderSource(method, slug(method.name) + file_suffix(protocol), name, protocol=protocol)
@@ -184,8 +192,14 @@ def write_video(frames: list[np.ndarray], mp4: Path, gif: Path, fps: int) -> Non
     import imageio.v2 as imageio
 
     mp4.parent.mkdir(parents=True, exist_ok=True)
-    with imageio.get_writer(mp4, fps=fps, codec="libx264", macro_block_size=2,
-                            ffmpeg_log_level="error", output_params=["-pix_fmt", "yuv420p"]) as writer:
+    with imageio.get_writer(
+        mp4,
+        fps=fps,
+        codec="libx264",
+        macro_block_size=2,
+        ffmpeg_log_level="error",
+        output_params=["-pix_fmt", "yuv420p"],
+    ) as writer:
         for frame in frames:
             writer.append_data(frame)
     # At most 10 frames a second in the GIF: a GIF is a preview (a 400-step episode of the legged
@@ -206,8 +220,9 @@ def task_space_path(env: Any, states: np.ndarray, start_angle: float | None = No
     return env.goal[None] - body[:, :1] * np.array([[math.cos(angle), math.sin(angle)]])
 
 
-def plot_paths(path: Path, task: CrossDomainTask, split: str, agent_env: Any,
-               paths: dict[str, np.ndarray], title: str) -> None:
+def plot_paths(
+    path: Path, task: CrossDomainTask, split: str, agent_env: Any, paths: dict[str, np.ndarray], title: str
+) -> None:
     """The paths of the expert demo, the mapped demo and the policy over the task's goals."""
     import matplotlib
 
@@ -216,8 +231,11 @@ def plot_paths(path: Path, task: CrossDomainTask, split: str, agent_env: Any,
 
     fig, ax = plt.subplots(figsize=(5.2, 5.2), dpi=100)
     # Widest first: where a map is exact the three paths coincide and all stay visible.
-    styles = {"expert demo": ("tab:blue", "-", 4.0, 0.45), "mapped demo": ("tab:orange", "--", 2.2, 0.9),
-              "BCO policy": ("tab:green", "-", 1.1, 1.0)}
+    styles = {
+        "expert demo": ("tab:blue", "-", 4.0, 0.45),
+        "mapped demo": ("tab:orange", "--", 2.2, 0.9),
+        "BCO policy": ("tab:green", "-", 1.1, 1.0),
+    }
     for name, xy in paths.items():
         colour, line, width, alpha = styles[name]
         ax.plot(xy[:, 0], xy[:, 1], line, color=colour, lw=width, alpha=alpha, label=name)
@@ -237,10 +255,13 @@ def plot_paths(path: Path, task: CrossDomainTask, split: str, agent_env: Any,
         goal, r = agent_env.goal, agent_env.goal_radius
         ax.add_patch(matplotlib.patches.Circle(goal, r, color="tab:red", alpha=0.3, label="goal"))
         arc = math.radians(agent_env.arc_center_deg)
-        ax.plot(*(goal + agent_env.start_radius * np.array([math.cos(arc), math.sin(arc)])), "^",
-                color="grey", label="start (arc centre)")
-        ax.add_patch(matplotlib.patches.Circle(goal, agent_env.start_radius, fill=False, color="grey",
-                                               lw=0.6, ls=":"))
+        ax.plot(
+            *(goal + agent_env.start_radius * np.array([math.cos(arc), math.sin(arc)])),
+            "^",
+            color="grey",
+            label="start (arc centre)",
+        )
+        ax.add_patch(matplotlib.patches.Circle(goal, agent_env.start_radius, fill=False, color="grey", lw=0.6, ls=":"))
         lim = agent_env.start_radius + 1.0
         ax.set_xlim(goal[0] - lim, goal[0] + lim)
         ax.set_ylim(goal[1] - lim, goal[1] + lim)
@@ -267,8 +288,7 @@ class RenderedSplit:
     seconds: float
 
 
-def _recorded_return(source: RenderSource, task: CrossDomainTask, seed: int, split: str,
-                     episode: int) -> float | None:
+def _recorded_return(source: RenderSource, task: CrossDomainTask, seed: int, split: str, episode: int) -> float | None:
     for run in (source.results or {}).get("runs", []):
         if run.get("task") == task.env_id and run.get("seed") == seed and run.get("status") == "ok":
             returns = run.get("inference", {}).get(split, {}).get("returns", [])
@@ -276,10 +296,19 @@ def _recorded_return(source: RenderSource, task: CrossDomainTask, seed: int, spl
     return None
 
 
-def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
-           splits: Sequence[str] | None = None, size: int = 240, fps: int | None = None, episode: int = 0,
-           config: BCOConfig | None = None,
-           progress: Callable[[str], None] | None = None) -> list[RenderedSplit]:
+def render(
+    source: RenderSource,
+    task_name: str,
+    seed: int,
+    out: Path,
+    *,
+    splits: Sequence[str] | None = None,
+    size: int = 240,
+    fps: int | None = None,
+    episode: int = 0,
+    config: BCOConfig | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> list[RenderedSplit]:
     """Film ``source``'s run on ``task_name`` with ``seed`` (see the module docstring); return
     what was written per split. ``config`` overrides the run's BCO configuration (a smaller
     budget for a quick look; the policy is then not the one eval scored)."""
@@ -295,8 +324,9 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
         splits = list(task.inference_splits)
     for s in splits:
         if s not in task.inference_splits:
-            raise RenderError(f"unknown inference split {s!r} for {task.env_id}; valid: "
-                              f"{', '.join(task.inference_splits)}, all")
+            raise RenderError(
+                f"unknown inference split {s!r} for {task.env_id}; valid: {', '.join(task.inference_splits)}, all"
+            )
     if size < 64 or size % 2:
         raise RenderError(f"--size must be an even number of pixels >= 64, got {size}")
     if fps is None:
@@ -325,8 +355,9 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
 
     rendered = []
     name = f"{task.key}-seed{seed}"
-    for imitation in imitate(task, problem, hidden, state_map, source.method.name, seed, config, inverse,
-                             oracle=oracle):
+    for imitation in imitate(
+        task, problem, hidden, state_map, source.method.name, seed, config, inverse, oracle=oracle
+    ):
         if imitation.split not in splits:  # trained only to advance BC's generator as eval does
             imitation.env.close()
             continue
@@ -341,42 +372,68 @@ def render(source: RenderSource, task_name: str, seed: int, out: Path, *,
         say(f"rendering {split}")
         expert_env = make_render_env(task, "expert", split, size)
         agent_env = make_render_env(task, "agent", split, size)
-        panels = [replay_frames(expert_env, expert_demo), replay_frames(agent_env, mapped_demo),
-                  replay_frames(agent_env, rollout.states)]
-        labels = (f"(a) expert demo: {task.expert}",
-                  f"(b) {'own demo' if oracle else 'mapped demo'}: {task.agent}",
-                  f"(c) BCO policy: {task.agent}")
+        panels = [
+            replay_frames(expert_env, expert_demo),
+            replay_frames(agent_env, mapped_demo),
+            replay_frames(agent_env, rollout.states),
+        ]
+        labels = (
+            f"(a) expert demo: {task.expert}",
+            f"(b) {'own demo' if oracle else 'mapped demo'}: {task.agent}",
+            f"(c) BCO policy: {task.agent}",
+        )
         frames = compose(panels, labels, hold=fps)
-        files = {"mp4": out / source.entry / f"{name}-{split}.mp4",
-                 "gif": out / source.entry / f"{name}-{split}.gif",
-                 "paths": out / source.entry / f"{name}-{split}-paths.png",
-                 "json": out / source.entry / f"{name}-{split}.json"}
+        files = {
+            "mp4": out / source.entry / f"{name}-{split}.mp4",
+            "gif": out / source.entry / f"{name}-{split}.gif",
+            "paths": out / source.entry / f"{name}-{split}-paths.png",
+            "json": out / source.entry / f"{name}-{split}.json",
+        }
         write_video(frames, files["mp4"], files["gif"], fps)
 
         error = None if oracle else map_error(expert_env, agent_env, expert_demo, mapped_demo)
-        paths = {"expert demo": task_space_path(expert_env, expert_demo),
-                 "mapped demo": task_space_path(agent_env, mapped_demo),
-                 "BCO policy": task_space_path(agent_env, rollout.states, start_angle)}
-        title = (f"{source.entry} on {task.key} {split} ({task.domain_task(split)}), seed {seed}\n"
-                 f"demo {episode}; policy episode {episode}: return {rollout.episode_return:.2f}, "
-                 f"{'success' if rollout.success else 'no success'}")
+        paths = {
+            "expert demo": task_space_path(expert_env, expert_demo),
+            "mapped demo": task_space_path(agent_env, mapped_demo),
+            "BCO policy": task_space_path(agent_env, rollout.states, start_angle),
+        }
+        title = (
+            f"{source.entry} on {task.key} {split} ({task.domain_task(split)}), seed {seed}\n"
+            f"demo {episode}; policy episode {episode}: return {rollout.episode_return:.2f}, "
+            f"{'success' if rollout.success else 'no success'}"
+        )
         plot_paths(files["paths"], task, split, agent_env, paths, title)
         expert_env.close()
         agent_env.close()
         seconds = time.perf_counter() - t0
         recorded = _recorded_return(source, task, seed, split, episode) if own_config else None
-        atomic_write_json(files["json"], {
-            "method": source.method.name, "method_spec": source.spec, "entry": source.entry,
-            "task": task.env_id, "seed": seed, "split": split, "domain_task": task.domain_task(split),
-            "episode": episode, "size": size, "fps": fps, "frames": len(frames),
-            "panels": list(PANEL_TITLES), "panel_lengths": [len(p) for p in panels],
-            "policy_return": rollout.episode_return, "policy_success": rollout.success,
-            "recorded_return": recorded, "map_error_m": error, "bco": config.to_dict(),
-            "setup_seconds": setup_seconds, "render_seconds": seconds,
-            "files": {k: p.name for k, p in files.items() if k != "json"},
-        })
-        rendered.append(RenderedSplit(split, files, len(frames), rollout.episode_return, recorded, error,
-                                      seconds))
+        atomic_write_json(
+            files["json"],
+            {
+                "method": source.method.name,
+                "method_spec": source.spec,
+                "entry": source.entry,
+                "task": task.env_id,
+                "seed": seed,
+                "split": split,
+                "domain_task": task.domain_task(split),
+                "episode": episode,
+                "size": size,
+                "fps": fps,
+                "frames": len(frames),
+                "panels": list(PANEL_TITLES),
+                "panel_lengths": [len(p) for p in panels],
+                "policy_return": rollout.episode_return,
+                "policy_success": rollout.success,
+                "recorded_return": recorded,
+                "map_error_m": error,
+                "bco": config.to_dict(),
+                "setup_seconds": setup_seconds,
+                "render_seconds": seconds,
+                "files": {k: p.name for k, p in files.items() if k != "json"},
+            },
+        )
+        rendered.append(RenderedSplit(split, files, len(frames), rollout.episode_return, recorded, error, seconds))
         if all(s in {r.split for r in rendered} for s in splits):
             break
     return rendered

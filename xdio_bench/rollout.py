@@ -10,8 +10,9 @@ its seed alone.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
-from typing import Any, Callable, Iterable, Protocol, Union, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -20,10 +21,10 @@ Act = Callable[[np.ndarray], np.ndarray]
 
 @dataclass
 class Episode:
-    states: np.ndarray   # (T + 1, state_dim): every state, the reset state and the last included
+    states: np.ndarray  # (T + 1, state_dim): every state, the reset state and the last included
     actions: np.ndarray  # (T, action_dim): the actions as applied (clipped to the action space)
     rewards: np.ndarray  # (T,)
-    success: bool        # terminated at the goal (rather than truncated or fallen)
+    success: bool  # terminated at the goal (rather than truncated or fallen)
 
     @property
     def episode_return(self) -> float:
@@ -41,7 +42,7 @@ class EpisodePolicy(Protocol):
     def for_episode(self, seed: int) -> Act: ...
 
 
-Policy = Union[Act, EpisodePolicy]
+Policy = Act | EpisodePolicy
 
 
 def run_episode(env, policy: Act, seed: int) -> Episode:
@@ -74,10 +75,12 @@ def evaluate(env, policy: Policy, seeds: Iterable[int]) -> list[Episode]:
 def summarise(episodes: list[Episode]) -> dict[str, float]:
     """Success rate, mean return and mean steps to goal (over the successes; NaN if none)."""
     steps = [e.length for e in episodes if e.success]
-    return {"success_rate": float(np.mean([e.success for e in episodes])),
-            "mean_return": float(np.mean([e.episode_return for e in episodes])),
-            "mean_steps_to_goal": float(np.mean(steps)) if steps else float("nan"),
-            "n_episodes": len(episodes)}
+    return {
+        "success_rate": float(np.mean([e.success for e in episodes])),
+        "mean_return": float(np.mean([e.episode_return for e in episodes])),
+        "mean_steps_to_goal": float(np.mean(steps)) if steps else float("nan"),
+        "n_episodes": len(episodes),
+    }
 
 
 def random_policy(env, seed: int) -> Act:

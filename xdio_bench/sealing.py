@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
-from typing import Iterator
+from collections.abc import Iterator
 
 # What is sealed now: "data" (dataset files and references) or "data+tasks" (and the task table).
 _SEALED: contextvars.ContextVar[tuple[str, str] | None] = contextvars.ContextVar("xdio_sealed", default=None)
@@ -37,5 +37,7 @@ def check_unsealed(what: str, *, task_lookup: bool = False) -> None:
     state = _SEALED.get()
     if state is None or (task_lookup and state[1] != "data+tasks"):
         return
-    raise SealedError(f"{state[0]} read {what} from inside fit: the protocol hands a method its "
-                      "AlignmentProblem and nothing else (docs/specification.md §5)")
+    raise SealedError(
+        f"{state[0]} read {what} from inside fit: the protocol hands a method its "
+        "AlignmentProblem and nothing else (docs/specification.md §5)"
+    )

@@ -24,35 +24,35 @@ import numpy as np
 # -- episode seeds ---------------------------------------------------------------------------------
 RUN_STRIDE = 10_000  # room for each run seed's episodes inside one band
 
-REFERENCE_SEED = 1_000_000          # reference returns (random policy, noisy expert): 1e6 + i
+REFERENCE_SEED = 1_000_000  # reference returns (random policy, noisy expert): 1e6 + i
 EXPERT_EVALUATION_SEED = 2_000_000  # an expert's success bar (`xdio-bench experts evaluate`): 2e6 + i
 # PPO candidates are ranked on other episodes than the bar's, so that the reported bar is not
 # biased by the selection (a candidate picked on the bar's own episodes looks a few points better).
-EXPERT_SELECTION_SEED = 3_000_000   # 3e6 + i
+EXPERT_SELECTION_SEED = 3_000_000  # 3e6 + i
 # BCO's evaluation of a run with seed s: 3e6 + 10 000 s + i. For s = 0 these are the selection's
 # episodes of the same start states, in the agent domain; why that is harmless and why it stays:
 # docs/specification.md §7.
 BCO_EVALUATION_SEED = 3_000_000
-BCO_EXPLORATION_SEED = 4_000_000    # BCO's random exploration, run seed s: 4e6 + 10 000 s + i
-BCO_ALPHA_OFFSET = 5_000            # BCO(α) round r's episodes: exploration band + 5 000 + 100 r + i
+BCO_EXPLORATION_SEED = 4_000_000  # BCO's random exploration, run seed s: 4e6 + 10 000 s + i
+BCO_ALPHA_OFFSET = 5_000  # BCO(α) round r's episodes: exploration band + 5 000 + 100 r + i
 BCO_ALPHA_ROUND_STRIDE = 100
-EXPERT_TRAINING_STRIDE = 1_000      # PPO training env `rank` of training seed s: 1 000 s + rank
+EXPERT_TRAINING_STRIDE = 1_000  # PPO training env `rank` of training seed s: 1 000 s + rank
 
 # -- salts of the per-run streams ------------------------------------------------------------------
-SALT_PROXY_SELECTION = 0x5EED     # which proxy tasks (M) and inference demos (K) a run sees
-SALT_ANONYMOUS_ORDER = 0xA7       # the anonymous protocol's order of each domain's body dims
-SALT_INVERSE_MODEL = 0x1D         # the inverse dynamics model's weights and minibatches
+SALT_PROXY_SELECTION = 0x5EED  # which proxy tasks (M) and inference demos (K) a run sees
+SALT_ANONYMOUS_ORDER = 0xA7  # the anonymous protocol's order of each domain's body dims
+SALT_INVERSE_MODEL = 0x1D  # the inverse dynamics model's weights and minibatches
 SALT_BEHAVIOURAL_CLONING = 0xBC0  # behavioural cloning's weights and minibatches
-SALT_BCO_ALPHA_NOISE = 0xA1FA     # BCO(α)'s action noise (with the round: [seed, round, salt])
+SALT_BCO_ALPHA_NOISE = 0xA1FA  # BCO(α)'s action noise (with the round: [seed, round, salt])
 # reference methods and baselines: their own stream, whatever else drew from the run seed
-SALT_RANDOM_MAP = 0xBAD           # the `random` reference's mixing matrix
-SALT_XDIO = 0xD10                 # xDIO's minibatches
-SALT_CCA = 0xCCA                  # CCA's time pairing
-SALT_INVARIANT_FEATURES = 0x1F    # IF's pairing and minibatches
-SALT_GW = 0x6E0                   # gw's trajectory pairs and its map's regression
-SALT_TCC = 0x7CC                  # tcc's encoders, frame samples and its map's regression
-SALT_GROUND_TRUTH_FIT = 0xA11     # the legs' ceiling: its regression on hidden time-aligned pairs
-SALT_TOLERANCE_NOISE = 0x70E      # `xdio-bench diagnose`: the noise its noise-F distortions add
+SALT_RANDOM_MAP = 0xBAD  # the `random` reference's mixing matrix
+SALT_XDIO = 0xD10  # xDIO's minibatches
+SALT_CCA = 0xCCA  # CCA's time pairing
+SALT_INVARIANT_FEATURES = 0x1F  # IF's pairing and minibatches
+SALT_GW = 0x6E0  # gw's trajectory pairs and its map's regression
+SALT_TCC = 0x7CC  # tcc's encoders, frame samples and its map's regression
+SALT_GROUND_TRUTH_FIT = 0xA11  # the legs' ceiling: its regression on hidden time-aligned pairs
+SALT_TOLERANCE_NOISE = 0x70E  # `xdio-bench diagnose`: the noise its noise-F distortions add
 
 SALTS: dict[str, int] = {name: value for name, value in globals().items() if name.startswith("SALT_")}
 
@@ -122,13 +122,24 @@ def host() -> dict[str, str | None]:
     import torch
     from threadpoolctl import threadpool_info
 
-    blas = sorted({f"{i['internal_api']} {i.get('version') or '?'} {i.get('architecture') or '?'}"
-                   for i in threadpool_info() if i.get("user_api") == "blas"})
+    blas = sorted(
+        {
+            f"{i['internal_api']} {i.get('version') or '?'} {i.get('architecture') or '?'}"
+            for i in threadpool_info()
+            if i.get("user_api") == "blas"
+        }
+    )
     vendor, model = cpu_identity()
-    return {"cpu_capability": cpu_capability(), "cpu_vendor": vendor, "cpu_model": model,
-            "blas": "; ".join(blas) or None,
-            "machine": platform.machine(), "torch": torch.__version__, "numpy": numpy.__version__,
-            "mujoco": mujoco.__version__}
+    return {
+        "cpu_capability": cpu_capability(),
+        "cpu_vendor": vendor,
+        "cpu_model": model,
+        "blas": "; ".join(blas) or None,
+        "machine": platform.machine(),
+        "torch": torch.__version__,
+        "numpy": numpy.__version__,
+        "mujoco": mujoco.__version__,
+    }
 
 
 def cpu_capability() -> str:

@@ -13,28 +13,68 @@ from __future__ import annotations
 
 import importlib
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Literal, Mapping
+from typing import Any, Literal
 
 import gymnasium
 
+from xdio_bench.families import FamilyName, get_family
 from xdio_bench.sealing import check_unsealed
 
 NAMESPACE = "xDIO"
 
 
+DEMOS_PER_FILE = 200  # successful expert demonstrations a dataset file holds (docs/specification.md §4)
+
+
+@dataclass(frozen=True)
+class ExpertSpec:
+    """Who demonstrates a domain (docs/specification.md §4): the analytic controller, or PPO
+    weights (``xdio_bench/experts/weights/<policy>.safetensors``) observing ``features``, behind
+    a safety filter if it has one; and how many demos a dataset file of each task holds."""
+
+    kind: Literal["analytic", "ppo"] = "analytic"
+    policy: str | None = None  # the weights' name (ppo)
+    features: Literal["ant", "cheetah"] | None = None  # what the policy observes (experts.locomotion.FEATURES)
+    # SafetyFilter fields (experts.locomotion): the policy acts behind it on every task ...
+    safety_filter: Mapping[str, Any] | None = None
+    # ... or, on the tasks with a waypoint only, behind this one
+    route_safety_filter: Mapping[str, Any] | None = None
+    route_policy: str | None = None  # the weights that act on tasks with a waypoint, if not ``policy``
+    demos: Mapping[str, int] = field(default_factory=dict)  # demos a file holds, where not DEMOS_PER_FILE
+
+    def __post_init__(self) -> None:
+        if (self.kind == "ppo") != (self.policy is not None and self.features is not None):
+            raise ValueError(f"an expert of kind {self.kind!r} has weights and features exactly when it is ppo")
+
+    def demos_per_file(self, task: str) -> int:
+        return self.demos.get(task, DEMOS_PER_FILE)
+
+
+ANALYTIC = ExpertSpec()
+
+
 @dataclass(frozen=True)
 class Domain:
-    """A body: which env class builds it, with which arguments, and the tasks it can be set."""
+    """A body: which env class builds it, with which arguments, the tasks it can be set, and its
+    expert."""
 
     name: str
-    family: Literal["reacher", "locomotion"]
+    family: FamilyName
     entry_point: str
     kwargs: Mapping[str, Any]
     tasks: Mapping[str, Mapping[str, Any]]
     description: str
     version: int = 0
+    expert: ExpertSpec = ANALYTIC
+
+    def __post_init__(self) -> None:
+        # the family's fixed exploration task (docs/protocol.md) must be one of the body's
+        explore = get_family(self.family).exploration_task
+        if explore not in self.tasks:
+            raise ValueError(f"domain {self.name}: no task {explore!r}, its family's exploration task")
 
     @property
     def env_id(self) -> str:
@@ -44,9 +84,7 @@ class Domain:
         """Build the unwrapped env of this domain on ``task`` (default: its first task)."""
         task = task if task is not None else next(iter(self.tasks))
         if task not in self.tasks:
-            raise ValueError(
-                f"unknown task {task!r} for domain {self.name}; valid: {', '.join(self.tasks)}"
-            )
+            raise ValueError(f"unknown task {task!r} for domain {self.name}; valid: {', '.join(self.tasks)}")
         module, cls = self.entry_point.split(":")
         env_cls = getattr(importlib.import_module(module), cls)
         return env_cls(**{**self.kwargs, **self.tasks[task], **overrides})
@@ -93,9 +131,7 @@ class CrossDomainTask:
     def domain_task(self, split: str) -> str:
         splits = self.splits
         if split not in splits:
-            raise ValueError(
-                f"unknown task {split!r} for {self.env_id}; valid: {', '.join(splits)}"
-            )
+            raise ValueError(f"unknown task {split!r} for {self.env_id}; valid: {', '.join(splits)}")
         return splits[split]
 
     def make(self, domain: str = "agent", task: str | None = None, **overrides: Any) -> gymnasium.Env:
@@ -173,8 +209,7 @@ LOCOMOTION_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
 DETOUR_VIA = (2.5, 60.0)
 DETOURS = tuple(f"detour-{arc.split('-')[1]}" for arc in INFERENCE_ARCS)
 DETOUR_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
-    {name: {"arc_center_deg": float(name.split("-")[1]), "via": DETOUR_VIA, "via_tolerance": 1.0}
-     for name in DETOURS}
+    {name: {"arc_center_deg": float(name.split("-")[1]), "via": DETOUR_VIA, "via_tolerance": 1.0} for name in DETOURS}
 )
 # ... and M-A2C-v1's: from the inference arcs' starts, through the goal to a waypoint 2.5 m past
 # it (passed within 1 m), then back to the goal. The planar cheetah can do it only by running
@@ -182,12 +217,17 @@ DETOUR_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
 OVERSHOOT_VIA = (2.5, 180.0)
 OVERSHOOTS = tuple(f"overshoot-{arc.split('-')[1]}" for arc in INFERENCE_ARCS)
 OVERSHOOT_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType(
-    {name: {"arc_center_deg": float(name.split("-")[1]), "via": OVERSHOOT_VIA, "via_tolerance": 1.0}
-     for name in OVERSHOOTS}
+    {
+        name: {"arc_center_deg": float(name.split("-")[1]), "via": OVERSHOOT_VIA, "via_tolerance": 1.0}
+        for name in OVERSHOOTS
+    }
 )
-ANT_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType({**LOCOMOTION_TASKS, **DETOUR_TASKS,
-                                                                **OVERSHOOT_TASKS})
+ANT_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType({**LOCOMOTION_TASKS, **DETOUR_TASKS, **OVERSHOOT_TASKS})
 CHEETAH_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType({**LOCOMOTION_TASKS, **OVERSHOOT_TASKS})
+
+# M-A2A-v1's detour files (both ants) hold twice the demos: BCO on Ant4's own detour demos
+# reaches the self-demo bar with 400, not with 200 (docs/headroom.md)
+DETOUR_DEMOS: Mapping[str, int] = MappingProxyType({task: 2 * DEMOS_PER_FILE for task in DETOURS})
 
 _ANT = "xdio_bench.envs.locomotion:AntEnv"
 _CHEETAH = "xdio_bench.envs.locomotion:HalfCheetahEnv"
@@ -195,33 +235,109 @@ _CHEETAH = "xdio_bench.envs.locomotion:HalfCheetahEnv"
 DOMAINS: dict[str, Domain] = {
     d.name: d
     for d in (
-        Domain("Reacher2", "reacher", _REACHER, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
-               "planar 2-link arm, links 0.15 m + 0.15 m"),
-        Domain("Reacher3", "reacher", _REACHER, {"xml_file": "reacher3.xml"}, REACHER_TASKS,
-               "planar 3-link arm, links 0.1 m x 3"),
-        Domain("Reacher2Friction", "reacher", _REACHER,
-               {"xml_file": "reacher2.xml", "joint_damping": 2.0}, REACHER_TASKS,
-               "Reacher2 with joint damping doubled (1 -> 2)"),
-        Domain("Reacher2ThirdPerson", "reacher", _REACHER,
-               {"xml_file": "reacher2.xml", "base_angle_offset": math.pi}, REACHER_TASKS,
-               "Reacher2 seen from a 180-degree planar offset: theta1 reported as theta1 + pi"),
-        Domain("Reacher2Camera", "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
-               "Reacher2 seen by a tilted, rolled pinhole camera: image-plane elbow and fingertip"),
+        Domain(
+            "Reacher2",
+            "reacher",
+            _REACHER,
+            {"xml_file": "reacher2.xml"},
+            REACHER_TASKS,
+            "planar 2-link arm, links 0.15 m + 0.15 m",
+        ),
+        Domain(
+            "Reacher3",
+            "reacher",
+            _REACHER,
+            {"xml_file": "reacher3.xml"},
+            REACHER_TASKS,
+            "planar 3-link arm, links 0.1 m x 3",
+        ),
+        Domain(
+            "Reacher2Friction",
+            "reacher",
+            _REACHER,
+            {"xml_file": "reacher2.xml", "joint_damping": 2.0},
+            REACHER_TASKS,
+            "Reacher2 with joint damping doubled (1 -> 2)",
+        ),
+        Domain(
+            "Reacher2ThirdPerson",
+            "reacher",
+            _REACHER,
+            {"xml_file": "reacher2.xml", "base_angle_offset": math.pi},
+            REACHER_TASKS,
+            "Reacher2 seen from a 180-degree planar offset: theta1 reported as theta1 + pi",
+        ),
+        Domain(
+            "Reacher2Camera",
+            "reacher",
+            _REACHER_CAMERA,
+            {"xml_file": "reacher2.xml"},
+            REACHER_TASKS,
+            "Reacher2 seen by a tilted, rolled pinhole camera: image-plane elbow and fingertip",
+        ),
         # The morphology dial's arms (docs/dials.md): equal links, Reacher2's 0.3 m reach.
-        Domain("Reacher2Twin", "reacher", _REACHER, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
-               "Reacher2 itself under another name (its datasets are other episodes)"),
-        *(Domain(f"Reacher{n}", "reacher", _REACHER, {"xml_file": f"reacher{n}.xml"}, REACHER_TASKS,
-                 f"planar {n}-link arm, links {0.3 / n:g} m x {n}") for n in (4, 5, 6)),
-        *(Domain(_camera_level(k), "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml", "camera": dict(camera)},
-                 REACHER_TASKS, f"Reacher2 through the viewpoint dial's camera {k}: Reacher2Camera's with "
-                 + ", ".join(f"{field} {value:g}" for field, value in camera.items()))
-          for k, camera in enumerate(CAMERA_LEVELS) if k != VC_LEVEL),
-        Domain("Ant4", "locomotion", _ANT, {"xml_file": "ant4.xml"}, ANT_TASKS,
-               "gymnasium's 4-legged ant"),
-        Domain("Ant6", "locomotion", _ANT, {"xml_file": "ant4.xml", "n_legs": 6}, ANT_TASKS,
-               "the ant with two more legs along +-x (same joint ranges, 12 actuators)"),
-        Domain("HalfCheetah", "locomotion", _CHEETAH, {"xml_file": "halfcheetah.xml"},
-               CHEETAH_TASKS, "gymnasium's planar half-cheetah on a track along the radius"),
+        Domain(
+            "Reacher2Twin",
+            "reacher",
+            _REACHER,
+            {"xml_file": "reacher2.xml"},
+            REACHER_TASKS,
+            "Reacher2 itself under another name (its datasets are other episodes)",
+        ),
+        *(
+            Domain(
+                f"Reacher{n}",
+                "reacher",
+                _REACHER,
+                {"xml_file": f"reacher{n}.xml"},
+                REACHER_TASKS,
+                f"planar {n}-link arm, links {0.3 / n:g} m x {n}",
+            )
+            for n in (4, 5, 6)
+        ),
+        *(
+            Domain(
+                _camera_level(k),
+                "reacher",
+                _REACHER_CAMERA,
+                {"xml_file": "reacher2.xml", "camera": dict(camera)},
+                REACHER_TASKS,
+                f"Reacher2 through the viewpoint dial's camera {k}: Reacher2Camera's with "
+                + ", ".join(f"{field} {value:g}" for field, value in camera.items()),
+            )
+            for k, camera in enumerate(CAMERA_LEVELS)
+            if k != VC_LEVEL
+        ),
+        # The legged experts (docs/experts_locomotion.md says why each filter and count is what it is).
+        Domain(
+            "Ant4",
+            "locomotion",
+            _ANT,
+            {"xml_file": "ant4.xml"},
+            ANT_TASKS,
+            "gymnasium's 4-legged ant",
+            expert=ExpertSpec(
+                "ppo", "Ant4", "ant", route_safety_filter=MappingProxyType({"horizon": 30}), demos=DETOUR_DEMOS
+            ),
+        ),
+        Domain(
+            "Ant6",
+            "locomotion",
+            _ANT,
+            {"xml_file": "ant4.xml", "n_legs": 6},
+            ANT_TASKS,
+            "the ant with two more legs along +-x (same joint ranges, 12 actuators)",
+            expert=ExpertSpec("ppo", "Ant6", "ant", safety_filter=MappingProxyType({}), demos=DETOUR_DEMOS),
+        ),
+        Domain(
+            "HalfCheetah",
+            "locomotion",
+            _CHEETAH,
+            {"xml_file": "halfcheetah.xml"},
+            CHEETAH_TASKS,
+            "gymnasium's planar half-cheetah on a track along the radius",
+            expert=ExpertSpec("ppo", "HalfCheetah", "cheetah", route_policy="HalfCheetah-routes"),
+        ),
     )
 }
 
@@ -234,45 +350,105 @@ _OVERSHOOTS = {f"inference-{j}": t for j, t in enumerate(OVERSHOOTS)}
 TASKS: dict[str, CrossDomainTask] = {
     t.key: t
     for t in (
-        CrossDomainTask("D-R2R", "Reacher2Friction", "Reacher2", _WALLS, _CORNERS,
-                        "dynamics: doubled joint friction -> nominal arm"),
-        CrossDomainTask("V-R2R", "Reacher2ThirdPerson", "Reacher2", _WALLS, _CORNERS,
-                        "viewpoint: third-person (theta1 + pi) -> first-person arm"),
-        CrossDomainTask("V-R2W", "Reacher2ThirdPerson", "Reacher2", _WALLS, {"write-C": "write-C"},
-                        "viewpoint, reach -> write the letter C"),
-        CrossDomainTask("VC-R2R", "Reacher2Camera", "Reacher2", _WALLS, _CORNERS,
-                        "viewpoint as a camera sees it: image-plane keypoints -> first-person arm"),
-        CrossDomainTask("VC-R2W", "Reacher2Camera", "Reacher2", _WALLS, {"write-C": "write-C"},
-                        "camera viewpoint, reach -> write the letter C"),
-        CrossDomainTask("M-R2R", "Reacher3", "Reacher2", _WALLS, _CORNERS,
-                        "morphology: 3-link arm -> 2-link arm"),
-        CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _ARCS,
-                        "morphology: 6-legged ant -> 4-legged ant"),
-        CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _ARCS,
-                        "morphology: 4-legged ant -> planar half-cheetah"),
+        CrossDomainTask(
+            "D-R2R", "Reacher2Friction", "Reacher2", _WALLS, _CORNERS, "dynamics: doubled joint friction -> nominal arm"
+        ),
+        CrossDomainTask(
+            "V-R2R",
+            "Reacher2ThirdPerson",
+            "Reacher2",
+            _WALLS,
+            _CORNERS,
+            "viewpoint: third-person (theta1 + pi) -> first-person arm",
+        ),
+        CrossDomainTask(
+            "V-R2W",
+            "Reacher2ThirdPerson",
+            "Reacher2",
+            _WALLS,
+            {"write-C": "write-C"},
+            "viewpoint, reach -> write the letter C",
+        ),
+        CrossDomainTask(
+            "VC-R2R",
+            "Reacher2Camera",
+            "Reacher2",
+            _WALLS,
+            _CORNERS,
+            "viewpoint as a camera sees it: image-plane keypoints -> first-person arm",
+        ),
+        CrossDomainTask(
+            "VC-R2W",
+            "Reacher2Camera",
+            "Reacher2",
+            _WALLS,
+            {"write-C": "write-C"},
+            "camera viewpoint, reach -> write the letter C",
+        ),
+        CrossDomainTask("M-R2R", "Reacher3", "Reacher2", _WALLS, _CORNERS, "morphology: 3-link arm -> 2-link arm"),
+        CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _ARCS, "morphology: 6-legged ant -> 4-legged ant"),
+        CrossDomainTask(
+            "M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _ARCS, "morphology: 4-legged ant -> planar half-cheetah"
+        ),
         # v1: the same bodies and proxy arcs, inference tasks no proxy task is a symmetric image
         # of; plain BCO (walking the mapped demos at the agent's pace, BCOConfig.match_pace, was
         # measured not to raise the ceiling here: docs/headroom.md)
-        CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _DETOURS,
-                        "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1),
+        CrossDomainTask(
+            "M-A2A",
+            "Ant6",
+            "Ant4",
+            PROXY_ARCS,
+            _DETOURS,
+            "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint",
+            version=1,
+        ),
         # v1: overshoot the goal and come back; plain BCO: on the overshoots the two experts take
         # about as many steps (Ant4 103-106, HalfCheetah's route policy 102-105)
-        CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _OVERSHOOTS,
-                        "morphology: 4-legged ant -> planar half-cheetah, overshoot the goal and come back",
-                        version=1),
+        CrossDomainTask(
+            "M-A2C",
+            "Ant4",
+            "HalfCheetah",
+            PROXY_ARCS,
+            _OVERSHOOTS,
+            "morphology: 4-legged ant -> planar half-cheetah, overshoot the goal and come back",
+            version=1,
+        ),
         # The viewpoint dial's other levels (docs/dials.md): VC-R2R and VC-R2W through camera k.
-        *(CrossDomainTask(f"{name}-L{k}", _camera_level(k), "Reacher2", _WALLS, inference,
-                          f"the viewpoint dial, level {k}: {what}", board=False)
-          for name, inference, what in (("VC-R2R", _CORNERS, "reach the corners"),
-                                        ("VC-R2W", {"write-C": "write-C"}, "write the letter C"))
-          for k in range(len(CAMERA_LEVELS)) if k != VC_LEVEL),
+        *(
+            CrossDomainTask(
+                f"{name}-L{k}",
+                _camera_level(k),
+                "Reacher2",
+                _WALLS,
+                inference,
+                f"the viewpoint dial, level {k}: {what}",
+                board=False,
+            )
+            for name, inference, what in (
+                ("VC-R2R", _CORNERS, "reach the corners"),
+                ("VC-R2W", {"write-C": "write-C"}, "write the letter C"),
+            )
+            for k in range(len(CAMERA_LEVELS))
+            if k != VC_LEVEL
+        ),
         # The morphology dial's other levels: an expert arm of n links (n = 3 is M-R2R).
-        *(CrossDomainTask(f"M-R2R-N{n}", expert, "Reacher2", _WALLS, _CORNERS,
-                          f"the morphology dial, level {n} links: {what}", board=False)
-          for n, expert, what in ((2, "Reacher2Twin", "the agent's own arm (identity solves it)"),
-                                  (4, "Reacher4", "4-link arm -> 2-link arm"),
-                                  (5, "Reacher5", "5-link arm -> 2-link arm"),
-                                  (6, "Reacher6", "6-link arm -> 2-link arm"))),
+        *(
+            CrossDomainTask(
+                f"M-R2R-N{n}",
+                expert,
+                "Reacher2",
+                _WALLS,
+                _CORNERS,
+                f"the morphology dial, level {n} links: {what}",
+                board=False,
+            )
+            for n, expert, what in (
+                (2, "Reacher2Twin", "the agent's own arm (identity solves it)"),
+                (4, "Reacher4", "4-link arm -> 2-link arm"),
+                (5, "Reacher5", "5-link arm -> 2-link arm"),
+                (6, "Reacher6", "6-link arm -> 2-link arm"),
+            )
+        ),
     )
 }
 
@@ -315,8 +491,9 @@ def get_domain(name: str) -> Domain:
     return DOMAINS[name]
 
 
-def make_cross_domain_env(benchmark_task: str, domain: str = "agent", task: str | None = None,
-                          **overrides: Any) -> gymnasium.Env:
+def make_cross_domain_env(
+    benchmark_task: str, domain: str = "agent", task: str | None = None, **overrides: Any
+) -> gymnasium.Env:
     """Entry point of every ``xDIO/<task>-v0`` id."""
     return TASKS[benchmark_task].make(domain=domain, task=task, **overrides)
 
@@ -334,9 +511,12 @@ def register_envs() -> None:
     """
     for t in TASKS.values():
         if t.env_id not in gymnasium.registry:
-            gymnasium.register(t.env_id, entry_point=f"{__name__}:make_cross_domain_env",
-                               kwargs={"benchmark_task": t.key}, disable_env_checker=False)
+            gymnasium.register(
+                t.env_id,
+                entry_point=f"{__name__}:make_cross_domain_env",
+                kwargs={"benchmark_task": t.key},
+                disable_env_checker=False,
+            )
     for d in DOMAINS.values():
         if d.env_id not in gymnasium.registry:
-            gymnasium.register(d.env_id, entry_point=f"{__name__}:make_domain_env",
-                               kwargs={"domain_name": d.name})
+            gymnasium.register(d.env_id, entry_point=f"{__name__}:make_domain_env", kwargs={"domain_name": d.name})

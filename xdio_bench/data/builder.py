@@ -8,8 +8,9 @@ for byte on the same platform (same numpy, MuJoCo and zlib): episodes are seeded
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
 import numpy as np
 
@@ -19,27 +20,25 @@ from xdio_bench.data.store import MANIFEST, REFERENCES, data_root, file_key, loa
 from xdio_bench.experts import get_expert
 from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, run_episode
 from xdio_bench.seeding import REFERENCE_SEED, cpu_capability, cpu_identity, dataset_seed, host_label, reference_seeds
-from xdio_bench.tasks import DETOURS, TASKS, get_domain
+from xdio_bench.tasks import DEMOS_PER_FILE, TASKS, get_domain
 
-N_TRAJECTORIES = 200
-# M-A2A-v1's detour files (both bodies) hold twice as many: with 200 demos a detour, BCO on the
-# Ant4's own demos scores 0.875, 100 give 0.765 and 400 give the self-demo bar (docs/headroom.md)
-TRAJECTORIES_PER_TASK = {task: 400 for task in DETOURS}
 N_REFERENCE_EPISODES = 100
-MAX_ATTEMPT_FACTOR = 3      # give up when fewer than 1 in 3 demonstrations succeed
+MAX_ATTEMPT_FACTOR = 3  # give up when fewer than 1 in 3 demonstrations succeed
 
 
-def trajectories_per_file(task: str) -> int:
-    """How many successful demonstrations a file of domain task ``task`` holds (every domain alike).
-    On one host a larger count keeps a smaller one's demos as its first ones: a file's episode
-    seeds are the children of one ``SeedSequence``, drawn in order."""
-    return TRAJECTORIES_PER_TASK.get(task, N_TRAJECTORIES)
+def trajectories_per_file(domain: str, task: str) -> int:
+    """How many successful demonstrations the file of ``domain``'s ``task`` holds (its expert's
+    ``demos``, in the domain's row). On one host a larger count keeps a smaller one's demos as its
+    first ones: a file's episode seeds are the children of one ``SeedSequence``, drawn in order."""
+    return get_domain(domain).expert.demos_per_file(task)
+
 
 Progress = Callable[[str, int, int], None]
 
 
-def generate(domain: str, task: str, seed: int, n_trajectories: int = N_TRAJECTORIES,
-             progress: Progress | None = None) -> tuple[bytes, dict[str, Any]]:
+def generate(
+    domain: str, task: str, seed: int, n_trajectories: int = DEMOS_PER_FILE, progress: Progress | None = None
+) -> tuple[bytes, dict[str, Any]]:
     """``n_trajectories`` successful expert episodes of ``task`` in ``domain``, as npz bytes."""
     env = get_domain(domain).make(task)
     expert = get_expert(domain)
@@ -52,21 +51,25 @@ def generate(domain: str, task: str, seed: int, n_trajectories: int = N_TRAJECTO
         attempts += 1
         noise = np.random.default_rng(child)
         reset_seed = int(child.generate_state(1)[0] & 0x7FFFFFFF)
-        episode = run_episode(env, lambda obs: expert.act(env.unwrapped, noise), reset_seed)
+        episode = run_episode(env, lambda obs, noise=noise: expert.act(env.unwrapped, noise), reset_seed)
         if episode.success:
             kept.append(episode)
             if progress:
                 progress(f"{domain}/{task}", len(kept), n_trajectories)
     env.close()
     if len(kept) < n_trajectories:
-        raise RuntimeError(f"{domain}/{task}: only {len(kept)} of {attempts} expert episodes "
-                           f"succeeded; the expert does not meet its bar")
+        raise RuntimeError(
+            f"{domain}/{task}: only {len(kept)} of {attempts} expert episodes "
+            f"succeeded; the expert does not meet its bar"
+        )
     lengths = np.array([e.length for e in kept], dtype=np.int64)
-    payload = npz_bytes({
-        "states": np.concatenate([e.states for e in kept]).astype(np.float32),
-        "actions": np.concatenate([e.actions for e in kept]).astype(np.float32),
-        "lengths": lengths,
-    })
+    payload = npz_bytes(
+        {
+            "states": np.concatenate([e.states for e in kept]).astype(np.float32),
+            "actions": np.concatenate([e.actions for e in kept]).astype(np.float32),
+            "lengths": lengths,
+        }
+    )
     spec = get_domain(domain)
     entry = {
         "sha256": sha256_bytes(payload),
@@ -116,25 +119,31 @@ def _update_json(path: Path, update: Callable[[dict], None], default: dict) -> N
         atomic_write_json(path, table)
 
 
-def build_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
-                progress: Progress | None = None) -> dict[str, dict[str, Any]]:
+def build_files(
+    pairs: Iterable[tuple[str, str]], root: Path | None = None, progress: Progress | None = None
+) -> dict[str, dict[str, Any]]:
     """Regenerate the given (domain, task) files under ``root``; each is written atomically and
     entered into the manifest as soon as it is done, so an interrupted build loses nothing."""
     root = root or data_root()
     written = {}
     for domain, task in pairs:
-        payload, entry = generate(domain, task, dataset_seed(domain, task), trajectories_per_file(task),
-                                  progress=progress)
+        payload, entry = generate(
+            domain, task, dataset_seed(domain, task), trajectories_per_file(domain, task), progress=progress
+        )
         key = file_key(domain, task)
         atomic_write_bytes(root / key, payload)
-        _update_json(root / MANIFEST, lambda m: m["files"].__setitem__(key, entry),
-                     {"format": "xdio-bench-manifest-v1", "files": {}})
+        _update_json(
+            root / MANIFEST,
+            lambda m, key=key, entry=entry: m["files"].__setitem__(key, entry),
+            {"format": "xdio-bench-manifest-v1", "files": {}},
+        )
         written[key] = entry
     return written
 
 
-def check_files(pairs: Iterable[tuple[str, str]], root: Path | None = None,
-                progress: Progress | None = None) -> dict[str, str]:
+def check_files(
+    pairs: Iterable[tuple[str, str]], root: Path | None = None, progress: Progress | None = None
+) -> dict[str, str]:
     """Regenerate the given (domain, task) files in memory from their recorded seeds; return the
     keys whose sha256 differs from the manifest's, each with the build host its entry records
     (``seeding.host_label``: "a host not recorded" for files built before entries held it; empty:
@@ -156,13 +165,20 @@ def reference_returns(task_name: str, split: str) -> dict[str, Any]:
     task = TASKS[task_name]
     env = task.make(domain="agent", task=split)
     expert = get_expert(task.agent)
-    out: dict[str, Any] = {"agent_domain": task.agent, "domain_task": task.domain_task(split),
-                           "n_episodes": N_REFERENCE_EPISODES, "seed": REFERENCE_SEED}
+    out: dict[str, Any] = {
+        "agent_domain": task.agent,
+        "domain_task": task.domain_task(split),
+        "n_episodes": N_REFERENCE_EPISODES,
+        "seed": REFERENCE_SEED,
+    }
     for name, policy in (("random", RandomPolicy(env)), ("expert", ActorPolicy(expert, env))):
         episodes = evaluate(env, policy, reference_seeds(N_REFERENCE_EPISODES))
         returns, successes = [e.episode_return for e in episodes], [e.success for e in episodes]
-        out[name] = {"mean_return": float(np.mean(returns)), "std_return": float(np.std(returns)),
-                     "success_rate": float(np.mean(successes))}
+        out[name] = {
+            "mean_return": float(np.mean(returns)),
+            "std_return": float(np.std(returns)),
+            "success_rate": float(np.mean(successes)),
+        }
     env.close()
     return out
 
@@ -171,8 +187,11 @@ def build_references(task_names: Iterable[str], root: Path | None = None) -> Non
     root = root or data_root()
     for name in task_names:
         refs = {split: reference_returns(name, split) for split in TASKS[name].inference_splits}
-        _update_json(root / REFERENCES, lambda r: r["tasks"].__setitem__(TASKS[name].env_id, refs),
-                     {"format": "xdio-bench-references-v1", "tasks": {}})
+        _update_json(
+            root / REFERENCES,
+            lambda r, name=name, refs=refs: r["tasks"].__setitem__(TASKS[name].env_id, refs),
+            {"format": "xdio-bench-references-v1", "tasks": {}},
+        )
         pin_references(root)
 
 
@@ -181,12 +200,14 @@ def pin_references(root: Path | None = None) -> None:
     root = root or data_root()
     path = root / REFERENCES
     pin = {"sha256": sha256_file(path), "bytes": path.stat().st_size}
-    _update_json(root / MANIFEST, lambda m: m.__setitem__("references", pin),
-                 {"format": "xdio-bench-manifest-v1", "files": {}})
+    _update_json(
+        root / MANIFEST, lambda m: m.__setitem__("references", pin), {"format": "xdio-bench-manifest-v1", "files": {}}
+    )
 
 
-def build_domain(domain: str, root: Path | None = None, progress: Progress | None = None,
-                 tasks: Iterable[str] | None = None) -> None:
+def build_domain(
+    domain: str, root: Path | None = None, progress: Progress | None = None, tasks: Iterable[str] | None = None
+) -> None:
     """Rebuild every file of ``domain`` (only those of ``tasks``, its domain tasks, if given)
     and the references of the cross-domain tasks it is the agent of (those using ``tasks``);
     a task it is the expert of gets its references built where it has none yet (a new dial
@@ -196,6 +217,12 @@ def build_domain(domain: str, root: Path | None = None, progress: Progress | Non
     build_files([p for p in required_files(domain) if only is None or p[1] in only], root, progress)
     root = root or data_root()
     present = read_json(root / REFERENCES)["tasks"] if (root / REFERENCES).exists() else {}
-    build_references([t.key for t in TASKS.values()
-                      if (t.agent == domain or (t.expert == domain and t.env_id not in present))
-                      and (only is None or only & set(t.splits.values()))], root)
+    build_references(
+        [
+            t.key
+            for t in TASKS.values()
+            if (t.agent == domain or (t.expert == domain and t.env_id not in present))
+            and (only is None or only & set(t.splits.values()))
+        ],
+        root,
+    )

@@ -23,8 +23,9 @@ from __future__ import annotations
 import contextlib
 import os
 import warnings
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any
 
 import numpy as np
 
@@ -91,8 +92,11 @@ def reference_scores(domain: str, task: str, root: Path | None = None) -> dict[s
     low, high = found[0][2], found[0][3]
     if any(not (np.isclose(r, low) and np.isclose(e, high)) for _, _, r, e in found):
         raise ExportError(f"{domain}/{task}: the reference returns of {[f[:2] for f in found]} disagree")
-    return {"ref_min_score": float(low), "ref_max_score": float(high),
-            "tasks": [f"{task_id}:{split}" for task_id, split, _, _ in found]}
+    return {
+        "ref_min_score": float(low),
+        "ref_max_score": float(high),
+        "tasks": [f"{task_id}:{split}" for task_id, split, _, _ in found],
+    }
 
 
 def episode_buffers(domain: str, task: str, root: Path | None = None) -> list[Any]:
@@ -106,14 +110,16 @@ def episode_buffers(domain: str, task: str, root: Path | None = None) -> list[An
     for i, (states, actions) in enumerate(zip(trajectories.states, trajectories.actions)):
         rewards, terminated, truncated = env.rewards_from_states(states, actions)
         n = len(actions)
-        buffers.append(EpisodeBuffer(
-            id=i,
-            observations=states.astype(np.float64),
-            actions=actions.copy(),
-            rewards=rewards.tolist(),
-            terminations=[False] * (n - 1) + [terminated],
-            truncations=[False] * (n - 1) + [truncated],
-        ))
+        buffers.append(
+            EpisodeBuffer(
+                id=i,
+                observations=states.astype(np.float64),
+                actions=actions.copy(),
+                rewards=rewards.tolist(),
+                terminations=[False] * (n - 1) + [terminated],
+                truncations=[False] * (n - 1) + [truncated],
+            )
+        )
     env.close()
     return buffers
 
@@ -139,31 +145,36 @@ def export_file(domain: str, task: str, root: Path | None = None) -> Any:
             eval_env=env,
             algorithm_name=entry["expert_id"],
             author="xdio_bench",
-            description=(f"xDIO benchmark demonstrations of {domain} on {task}: {entry['n_trajectories']} "
-                         f"successful expert episodes, states and applied actions as shipped (xdio-bench "
-                         f"{xdio_bench.__version__}, {domain}/{task}.npz); rewards recomputed from them."),
+            description=(
+                f"xDIO benchmark demonstrations of {domain} on {task}: {entry['n_trajectories']} "
+                f"successful expert episodes, states and applied actions as shipped (xdio-bench "
+                f"{xdio_bench.__version__}, {domain}/{task}.npz); rewards recomputed from them."
+            ),
             ref_min_score=refs["ref_min_score"] if refs else None,
             ref_max_score=refs["ref_max_score"] if refs else None,
             requirements=[f"xdio-bench=={xdio_bench.__version__}"],
         )
     env.close()
-    dataset.storage.update_metadata({
-        "xdio_file": f"{domain}/{task}.npz",
-        "xdio_sha256": entry["sha256"],
-        "xdio_manifest_sha256": sha256_file(root / MANIFEST),
-        "xdio_generator_seed": int(entry["seed"]),
-        "xdio_expert_id": entry["expert_id"],
-        "xdio_env_id": entry["env_id"],
-        "xdio_env_version": int(entry["env_version"]),
-        "xdio_package_version": entry["package_version"],
-        "xdio_reference_tasks": refs["tasks"] if refs else [],
-        "xdio_rewards": "recomputed from the stored states and actions (env.rewards_from_states)",
-    })
+    dataset.storage.update_metadata(
+        {
+            "xdio_file": f"{domain}/{task}.npz",
+            "xdio_sha256": entry["sha256"],
+            "xdio_manifest_sha256": sha256_file(root / MANIFEST),
+            "xdio_generator_seed": int(entry["seed"]),
+            "xdio_expert_id": entry["expert_id"],
+            "xdio_env_id": entry["env_id"],
+            "xdio_env_version": int(entry["env_version"]),
+            "xdio_package_version": entry["package_version"],
+            "xdio_reference_tasks": refs["tasks"] if refs else [],
+            "xdio_rewards": "recomputed from the stored states and actions (env.rewards_from_states)",
+        }
+    )
     return dataset
 
 
-def export_minari(out: Path, domains: list[str] | None = None, root: Path | None = None,
-                  progress: Callable[[str], None] | None = None) -> list[str]:
+def export_minari(
+    out: Path, domains: list[str] | None = None, root: Path | None = None, progress: Callable[[str], None] | None = None
+) -> list[str]:
     """Export every shipped file (or those of ``domains``) as Minari datasets under ``out``;
     return their ids. Refuses to overwrite a dataset that exists there already."""
     _minari()
@@ -179,8 +190,10 @@ def export_minari(out: Path, domains: list[str] | None = None, root: Path | None
         for domain, task in pairs:
             dataset_id = minari_dataset_id(domain, task)
             if (path / dataset_id).exists():
-                raise ExportError(f"{path / dataset_id}: a Minari dataset exists there already "
-                                  "(Minari never overwrites one); export into another folder")
+                raise ExportError(
+                    f"{path / dataset_id}: a Minari dataset exists there already "
+                    "(Minari never overwrites one); export into another folder"
+                )
         for domain, task in pairs:
             export_file(domain, task, root)
             ids.append(minari_dataset_id(domain, task))

@@ -71,16 +71,20 @@ def verify_references(root: Path | None = None, manifest: dict[str, Any] | None 
         raise DatasetError(f"{path}: reference returns missing (`xdio-bench data build`)")
     pin = manifest.get("references")
     if not isinstance(pin, dict) or "sha256" not in pin:
-        raise DatasetError(f"{path}: not pinned by {root / MANIFEST} (no 'references' sha256; "
-                           "rebuild with `xdio-bench data build`)")
+        raise DatasetError(
+            f"{path}: not pinned by {root / MANIFEST} (no 'references' sha256; rebuild with `xdio-bench data build`)"
+        )
     size = path.stat().st_size
     if size != pin.get("bytes", size):
-        raise DatasetError(f"{path}: size {size} B, manifest says {pin['bytes']} B (the reference "
-                           "returns were modified)")
+        raise DatasetError(
+            f"{path}: size {size} B, manifest says {pin['bytes']} B (the reference returns were modified)"
+        )
     digest = sha256_file(path)
     if digest != pin["sha256"]:
-        raise DatasetError(f"{path}: sha256 {digest[:12]}… does not match the manifest's "
-                           f"{pin['sha256'][:12]}… (the reference returns were modified)")
+        raise DatasetError(
+            f"{path}: sha256 {digest[:12]}… does not match the manifest's "
+            f"{pin['sha256'][:12]}… (the reference returns were modified)"
+        )
     return path
 
 
@@ -116,8 +120,7 @@ def shipped_references_sha256() -> str:
     return load_manifest(SHIPPED_ROOT)["references"]["sha256"]
 
 
-def verify_file(domain: str, task: str, root: Path | None = None,
-                manifest: dict[str, Any] | None = None) -> Path:
+def verify_file(domain: str, task: str, root: Path | None = None, manifest: dict[str, Any] | None = None) -> Path:
     """Check one file against the manifest; return its path or raise :class:`DatasetError`."""
     root = root or data_root()
     manifest = manifest or load_manifest(root)
@@ -133,8 +136,10 @@ def verify_file(domain: str, task: str, root: Path | None = None,
         raise DatasetError(f"{path}: size {size} B, manifest says {entry['bytes']} B")
     digest = sha256_file(path)
     if digest != entry["sha256"]:
-        raise DatasetError(f"{path}: sha256 {digest[:12]}… does not match the manifest's "
-                           f"{entry['sha256'][:12]}… (corrupted or modified)")
+        raise DatasetError(
+            f"{path}: sha256 {digest[:12]}… does not match the manifest's "
+            f"{entry['sha256'][:12]}… (corrupted or modified)"
+        )
     return path
 
 
@@ -144,7 +149,7 @@ class Trajectories:
 
     domain: str
     task: str
-    states: list[np.ndarray]   # each (T_i + 1, state_dim), float32
+    states: list[np.ndarray]  # each (T_i + 1, state_dim), float32
     actions: list[np.ndarray]  # each (T_i, action_dim), float32: never handed to a method
     sha256: str
 
@@ -219,8 +224,7 @@ def available_tasks(root: Path | None = None) -> list:
     manifest, references = load_manifest(root), load_references(root)["tasks"]
     present = []
     for t in board_tasks():
-        files = {file_key(d, s) for d, s in required_files() if d in (t.expert, t.agent)
-                 and s in t.splits.values()}
+        files = {file_key(d, s) for d, s in required_files() if d in (t.expert, t.agent) and s in t.splits.values()}
         if files <= set(manifest["files"]) and t.env_id in references:
             present.append(t)
     if not present:

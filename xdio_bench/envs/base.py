@@ -9,9 +9,10 @@ one env class serves every task of its family.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import mujoco
 from gymnasium.envs.mujoco.mujoco_env import MujocoEnv

@@ -18,7 +18,8 @@ derivation is docs/specification.md §3, the tests are in ``tests/test_locomotio
 from __future__ import annotations
 
 import math
-from typing import Any, Literal, Sequence
+from collections.abc import Sequence
+from typing import Any, Literal
 
 import numpy as np
 from gymnasium import spaces
@@ -183,10 +184,13 @@ class LocomotionEnv(XDIOMujocoEnv):
         clamped = np.maximum(distance, self.goal_radius)
         fallen = self._fallen_states(states[1:])
         success = (distance[1:] < self.goal_radius) & ~fallen
-        rewards = ((clamped[:-1] - clamped[1:]) / self.dt + self.step_reward
-                   - self.ctrl_cost_weight * np.square(actions).sum(axis=1) / actions.shape[1]
-                   + np.where(success, self.success_reward, 0.0)
-                   + np.where(fallen, -(self.max_episode_steps - t) * (1.0 + self.ctrl_cost_weight), 0.0))
+        rewards = (
+            (clamped[:-1] - clamped[1:]) / self.dt
+            + self.step_reward
+            - self.ctrl_cost_weight * np.square(actions).sum(axis=1) / actions.shape[1]
+            + np.where(success, self.success_reward, 0.0)
+            + np.where(fallen, -(self.max_episode_steps - t) * (1.0 + self.ctrl_cost_weight), 0.0)
+        )
         terminated = bool(success[-1] or fallen[-1])
         return rewards, terminated, (not terminated) and len(actions) >= self.max_episode_steps
 
@@ -212,8 +216,9 @@ class LocomotionEnv(XDIOMujocoEnv):
             "reward_step": self.step_reward,
             "reward_ctrl": -self.ctrl_cost_weight * float(applied @ applied) / applied.size,
             "reward_success": self.success_reward if success else 0.0,
-            "reward_fall": (-(self.max_episode_steps - self._elapsed_steps) * (1.0 + self.ctrl_cost_weight)
-                            if fallen else 0.0),
+            "reward_fall": (
+                -(self.max_episode_steps - self._elapsed_steps) * (1.0 + self.ctrl_cost_weight) if fallen else 0.0
+            ),
         }
         reward = sum(info.values())
         self._clamped_distance = clamped
@@ -246,8 +251,7 @@ class LocomotionEnv(XDIOMujocoEnv):
         return super().reset(seed=seed, options=options)
 
     def _get_reset_info(self) -> dict[str, Any]:
-        return {"distance": self.distance(), "torso_xy": self.torso_xy(),
-                "start_angle": self.start_angle}
+        return {"distance": self.distance(), "torso_xy": self.torso_xy(), "start_angle": self.start_angle}
 
 
 def torso_up_z(qpos: np.ndarray) -> float:
@@ -273,8 +277,7 @@ def add_legs(root: Any) -> None:
         aux.add("geom", name=f"leg_{k}_geom", type="capsule", size=[0.08], fromto=[0, 0, 0, o, 0, 0])
         foot = aux.add("body", name=f"foot_{k}", pos=[o, 0, 0])
         foot.add("joint", name=f"ankle_{k}", type="hinge", axis=[0, sign, 0], pos=[0, 0, 0], range=[30, 70])
-        foot.add("geom", name=f"ankle_{k}_geom", type="capsule", size=[0.08],
-                 fromto=[0, 0, 0, 2 * o, 0, 0])
+        foot.add("geom", name=f"ankle_{k}_geom", type="capsule", size=[0.08], fromto=[0, 0, 0, 2 * o, 0, 0])
     for k in (5, 6):
         for part in ("hip", "ankle"):
             root.actuator.add("motor", joint=f"{part}_{k}", gear=[150], ctrllimited="true", ctrlrange=[-1, 1])
@@ -476,8 +479,9 @@ class HalfCheetahEnv(LocomotionEnv):
         **kwargs: Any,
     ) -> None:
         self._track_direction = np.array([1.0, 0.0])
-        super().__init__(xml_file, default_camera_config=default_camera_config or {"trackbodyid": 1, "distance": 4.0},
-                         **kwargs)
+        super().__init__(
+            xml_file, default_camera_config=default_camera_config or {"trackbodyid": 1, "distance": 4.0}, **kwargs
+        )
         joints = tuple(self.model.joint(j).name for j in range(self.model.njnt))
         names = joints + tuple(f"d{j}" for j in joints)
         # Flat track: the dynamics do not depend on rootx.
@@ -497,8 +501,10 @@ class HalfCheetahEnv(LocomotionEnv):
     # on the near side of the goal (bearing 0) or past it (bearing 180).
     def _via_point(self, radius: float, bearing_deg: float) -> np.ndarray:
         if bearing_deg % 360.0 not in (0.0, 180.0):
-            raise ValueError(f"HalfCheetah is planar: a waypoint must lie on its track (bearing 0 or 180 "
-                             f"degrees), got {bearing_deg!r}")
+            raise ValueError(
+                f"HalfCheetah is planar: a waypoint must lie on its track (bearing 0 or 180 "
+                f"degrees), got {bearing_deg!r}"
+            )
         return np.array([radius if bearing_deg % 360.0 == 180.0 else -radius])
 
     def _goal_point(self) -> np.ndarray:
@@ -522,8 +528,7 @@ class HalfCheetahEnv(LocomotionEnv):
     def _place(self, angle: float, radius: float, yaw_offset: float) -> None:
         del yaw_offset  # planar: the cheetah always faces along its track
         self._track_direction = np.array([math.cos(angle), math.sin(angle)])
-        qpos = self.init_qpos + self.np_random.uniform(-self.reset_qpos_noise, self.reset_qpos_noise,
-                                                       self.model.nq)
+        qpos = self.init_qpos + self.np_random.uniform(-self.reset_qpos_noise, self.reset_qpos_noise, self.model.nq)
         qpos[0] = -radius
         qvel = self.reset_qvel_noise * self.np_random.standard_normal(self.model.nv)
         self.set_state(qpos, qvel)

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import functools
-from typing import Any, Literal, Sequence
+from collections.abc import Sequence
+from typing import Any, Literal
 
 import mujoco
 import numpy as np
@@ -12,6 +13,7 @@ from gymnasium import spaces
 from xdio_bench.envs.base import StateStructure, XDIOMujocoEnv, closed_fraction
 
 DEFAULT_CAMERA_CONFIG = {"trackbodyid": 0, "distance": 1.2, "elevation": -90.0, "azimuth": 90.0}
+
 
 def set_joint_damping(root: Any, damping: float) -> None:
     """The ``model_edit`` of Reacher2Friction: every joint's default damping set to ``damping``."""

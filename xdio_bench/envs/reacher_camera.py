@@ -4,8 +4,9 @@ keypoints instead of joint angles (docs/camera_viewpoint.md gives the camera and
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -63,8 +64,9 @@ class PinholeCamera:
         duv = self.focal * (dp[:, :2] * z - p[:, :2] * dp[:, 2:3]) / z**2
         return uv, duv
 
-    def unproject(self, uv: np.ndarray, duv: np.ndarray,
-                  height: float = ARM_PLANE_HEIGHT) -> tuple[np.ndarray, np.ndarray]:
+    def unproject(
+        self, uv: np.ndarray, duv: np.ndarray, height: float = ARM_PLANE_HEIGHT
+    ) -> tuple[np.ndarray, np.ndarray]:
         """The inverse of :meth:`project` for points on the plane z = ``height``: world (x, y)
         positions (n, 2) and velocities (n, 2) from image coordinates and their derivatives."""
         uv, duv = np.atleast_2d(uv).astype(np.float64), np.atleast_2d(duv).astype(np.float64)
@@ -114,8 +116,7 @@ class ReacherCameraEnv(ReacherEnv):
         super().__init__(**kwargs)
         if self.n_links != 2:
             raise ValueError(f"ReacherCameraEnv is a 2-link arm; {kwargs.get('xml_file')} has {self.n_links}")
-        names = ("u_elbow", "v_elbow", "u_tip", "v_tip", "du_elbow", "dv_elbow", "du_tip", "dv_tip",
-                 "x_goal", "y_goal")
+        names = ("u_elbow", "v_elbow", "u_tip", "v_tip", "du_elbow", "dv_elbow", "du_tip", "dv_tip", "x_goal", "y_goal")
         self.state_structure = StateStructure(names)
         self.observation_space = spaces.Box(-np.inf, np.inf, (self.state_structure.dim,), np.float64)
         self._obs = np.zeros(self.state_structure.dim)

@@ -82,8 +82,10 @@ def _neutral(structure: StateStructure) -> StateStructure:
 
 
 def _relabel(trajectories: list[np.ndarray], structure: StateStructure, order: np.ndarray) -> list[np.ndarray]:
-    return [np.ascontiguousarray(np.concatenate([t[:, structure.body][:, order], t[:, structure.goal]], axis=1))
-            for t in trajectories]
+    return [
+        np.ascontiguousarray(np.concatenate([t[:, structure.body][:, order], t[:, structure.goal]], axis=1))
+        for t in trajectories
+    ]
 
 
 def anonymise(problem: AlignmentProblem, seed: int) -> tuple[AlignmentProblem, Relabelling]:
@@ -91,19 +93,26 @@ def anonymise(problem: AlignmentProblem, seed: int) -> tuple[AlignmentProblem, R
     rng = stream(seed, SALT_ANONYMOUS_ORDER)
     e, a = problem.expert_structure, problem.agent_structure
     relabelling = Relabelling(rng.permutation(e.body_dim), rng.permutation(a.body_dim))
-    inference = {f"inference-{i}": _relabel(demos, e, relabelling.expert_order)
-                 for i, demos in enumerate(problem.expert_inference.values())}
+    inference = {
+        f"inference-{i}": _relabel(demos, e, relabelling.expert_order)
+        for i, demos in enumerate(problem.expert_inference.values())
+    }
     anonymous = replace(
-        problem, task=None, protocol="anonymous",
-        expert_structure=_neutral(e), agent_structure=_neutral(a),
+        problem,
+        task=None,
+        protocol="anonymous",
+        expert_structure=_neutral(e),
+        agent_structure=_neutral(a),
         expert_proxy={s: _relabel(ts, e, relabelling.expert_order) for s, ts in problem.expert_proxy.items()},
         agent_proxy={s: _relabel(ts, a, relabelling.agent_order) for s, ts in problem.agent_proxy.items()},
-        expert_inference=inference)
+        expert_inference=inference,
+    )
     return anonymous, relabelling
 
 
-def handed_problem(problem: AlignmentProblem, protocol: str, seed: int,
-                   privileged: bool) -> tuple[AlignmentProblem, Relabelling | None]:
+def handed_problem(
+    problem: AlignmentProblem, protocol: str, seed: int, privileged: bool
+) -> tuple[AlignmentProblem, Relabelling | None]:
     """What a method is handed in ``protocol``: privileged entries (the ceilings, the oracle)
     read the task's physics or hidden data by definition, so they always get the named one."""
     if check_protocol(protocol) == "named" or privileged:
@@ -128,6 +137,7 @@ def describe(problem: AlignmentProblem, relabelling: Relabelling | None = None) 
             lengths = sorted({len(t) for t in ts})
             steps = str(lengths[0]) if len(lengths) == 1 else f"{lengths[0]}-{lengths[-1]}"
             return f"{name} {len(ts)}×({steps}, {ts[0].shape[1]}) {ts[0].dtype}"
+
         return ", ".join(one(name, ts) for name, ts in data.items())
 
     first = next(iter(problem.expert_proxy.values()))[0][0]
@@ -142,9 +152,12 @@ def describe(problem: AlignmentProblem, relabelling: Relabelling | None = None) 
         f"expert_proxy      {splits(problem.expert_proxy)}",
         f"agent_proxy       {splits(problem.agent_proxy)}",
         f"expert_inference  {splits(problem.expert_inference)}",
-        f"first expert state of {problem.proxy_splits[0]}: {np.array2string(first, precision=3, max_line_width=10_000)}",
+        f"first expert state of {problem.proxy_splits[0]}: "
+        f"{np.array2string(first, precision=3, max_line_width=10_000)}",
     ]
     if relabelling is not None:
-        lines.append("kept from the method: anonymous body column j is documented column order[j]; "
-                     f"expert order {relabelling.expert_order.tolist()}, agent order {relabelling.agent_order.tolist()}")
+        lines.append(
+            "kept from the method: anonymous body column j is documented column order[j]; "
+            f"expert order {relabelling.expert_order.tolist()}, agent order {relabelling.agent_order.tolist()}"
+        )
     return lines

@@ -9,9 +9,10 @@ saw to the inverse model's data, relabel, refit.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields, replace
 from types import MappingProxyType
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -20,6 +21,8 @@ from xdio_bench.regression import MLP, fit_regression
 from xdio_bench.rollout import Episode, evaluate, random_policy, run_episode
 from xdio_bench.seeding import (
     BCO_EXPLORATION_SEED as EXPLORATION_SEED,  # explore()'s episode i of seed s: 4e6 + 10 000 s + i
+)
+from xdio_bench.seeding import (
     SALT_BCO_ALPHA_NOISE,
     bco_alpha_seed,
     bco_evaluation_seeds,
@@ -41,9 +44,9 @@ class BCOConfig:
     policy_steps: int = 4_000
     batch_size: int = 256
     eval_episodes: int = 50
-    alpha_iterations: int = 0        # BCO(α): post-demonstration rounds (0: plain BCO)
-    alpha_steps: int = 10_000        # policy steps collected per round
-    alpha_noise: float = 0.1         # action noise while collecting them
+    alpha_iterations: int = 0  # BCO(α): post-demonstration rounds (0: plain BCO)
+    alpha_steps: int = 10_000  # policy steps collected per round
+    alpha_noise: float = 0.1  # action noise while collecting them
     # Walk mapped demos at the agent's pace: resample them in time by the ratio of the two
     # domains' proxy demo lengths before BC (docs/protocol.md, "Pace"). An option no task turns
     # on: measured on M-A2A-v1, it did not raise the ceiling.
@@ -72,6 +75,7 @@ class BCOConfig:
 # One rule per BCOConfig field, written once: BCOConfig itself, `--config` files, a suite's
 # `bco:` and the leaderboard's recomputation of an entry's configuration all check with these.
 # A rule returns what is wrong with a value, or None.
+
 
 def integer_problem(value: Any, minimum: int) -> str | None:
     """What is wrong with ``value`` as an integer >= ``minimum`` (a bool or a float never is one)."""
@@ -103,6 +107,7 @@ def _number(low: float, *, above: bool) -> Callable[[Any], str | None]:
         except ValueError:
             pass
         return problem
+
     return rule
 
 
@@ -110,20 +115,22 @@ def _flag(value: Any) -> str | None:
     return None if isinstance(value, bool) else f"must be true or false, got {value!r}"
 
 
-SETTING_RULES: Mapping[str, Callable[[Any], str | None]] = MappingProxyType({
-    "exploration_steps": _count(1),
-    "inverse_hidden": _widths,
-    "policy_hidden": _widths,
-    "learning_rate": _number(0.0, above=True),
-    "inverse_steps": _count(1),
-    "policy_steps": _count(1),
-    "batch_size": _count(1),
-    "eval_episodes": _count(1),
-    "alpha_iterations": _count(0),
-    "alpha_steps": _count(1),
-    "alpha_noise": _number(0.0, above=False),
-    "match_pace": _flag,
-})
+SETTING_RULES: Mapping[str, Callable[[Any], str | None]] = MappingProxyType(
+    {
+        "exploration_steps": _count(1),
+        "inverse_hidden": _widths,
+        "policy_hidden": _widths,
+        "learning_rate": _number(0.0, above=True),
+        "inverse_steps": _count(1),
+        "policy_steps": _count(1),
+        "batch_size": _count(1),
+        "eval_episodes": _count(1),
+        "alpha_iterations": _count(0),
+        "alpha_steps": _count(1),
+        "alpha_noise": _number(0.0, above=False),
+        "match_pace": _flag,
+    }
+)
 
 
 def check_overrides(overrides: Any, where: str = "") -> dict[str, Any]:
@@ -134,8 +141,9 @@ def check_overrides(overrides: Any, where: str = "") -> dict[str, Any]:
     far as a fit."""
     at = f"{where}: " if where else ""
     if not isinstance(overrides, Mapping):
-        raise ValueError(f"{at}BCO overrides are a mapping of setting: value, got {type(overrides).__name__} "
-                         f"{overrides!r}")
+        raise ValueError(
+            f"{at}BCO overrides are a mapping of setting: value, got {type(overrides).__name__} {overrides!r}"
+        )
     names = [f.name for f in fields(BCOConfig)]
     unknown = [k for k in overrides if k not in names]
     if unknown:
@@ -158,8 +166,6 @@ def task_config(task: Any, **settings: Any) -> BCOConfig:
     return replace(default_config(task.domain("agent").family), **check_overrides(settings, "BCO settings"))
 
 
-
-
 @dataclass
 class Transitions:
     """(s, a, s') triples of the agent's body states; the inverse model's training data."""
@@ -169,15 +175,22 @@ class Transitions:
     next_states: np.ndarray
 
     @classmethod
-    def from_episodes(cls, episodes: list[Episode], body: slice) -> "Transitions":
-        return cls(np.concatenate([e.states[:-1, body] for e in episodes]),
-                   np.concatenate([e.actions for e in episodes]),
-                   np.concatenate([e.states[1:, body] for e in episodes]))
+    def from_episodes(cls, episodes: list[Episode], body: slice) -> Transitions:
+        return cls(
+            np.concatenate([e.states[:-1, body] for e in episodes]),
+            np.concatenate([e.actions for e in episodes]),
+            np.concatenate([e.states[1:, body] for e in episodes]),
+        )
 
-    def __add__(self, other: "Transitions") -> "Transitions":
-        return Transitions(*(np.concatenate([a, b]) for a, b in
-                             zip((self.states, self.actions, self.next_states),
-                                 (other.states, other.actions, other.next_states))))
+    def __add__(self, other: Transitions) -> Transitions:
+        return Transitions(
+            *(
+                np.concatenate([a, b])
+                for a, b in zip(
+                    (self.states, self.actions, self.next_states), (other.states, other.actions, other.next_states)
+                )
+            )
+        )
 
 
 def inverse_features(states: np.ndarray, next_states: np.ndarray, invariant: Sequence[int] = ()) -> np.ndarray:
@@ -222,9 +235,15 @@ class InverseModel:
 
 def fit_inverse_model(data: Transitions, env, config: BCOConfig, rng: np.random.Generator) -> InverseModel:
     invariant = tuple(env.unwrapped.state_structure.invariant)
-    model = fit_regression(inverse_features(data.states, data.next_states, invariant), data.actions,
-                           config.inverse_hidden, config.inverse_steps, config.learning_rate,
-                           config.batch_size, rng)
+    model = fit_regression(
+        inverse_features(data.states, data.next_states, invariant),
+        data.actions,
+        config.inverse_hidden,
+        config.inverse_steps,
+        config.learning_rate,
+        config.batch_size,
+        rng,
+    )
     return InverseModel(model, data, env.action_space.low, env.action_space.high, invariant)
 
 
@@ -239,14 +258,16 @@ class Policy:
         return np.clip(self.model.numpy_forward(obs[None])[0], self.low, self.high)
 
 
-def behavioural_cloning(demos: list[np.ndarray], inverse: InverseModel, body: slice,
-                        config: BCOConfig, rng: np.random.Generator) -> Policy:
+def behavioural_cloning(
+    demos: list[np.ndarray], inverse: InverseModel, body: slice, config: BCOConfig, rng: np.random.Generator
+) -> Policy:
     """Label each demo transition with I_A and regress the policy s -> a on the full state."""
     states = np.concatenate([d[:-1] for d in demos]).astype(np.float64)
     next_states = np.concatenate([d[1:] for d in demos]).astype(np.float64)
     actions = inverse.label(states[:, body], next_states[:, body])
-    model = fit_regression(states, actions, config.policy_hidden, config.policy_steps,
-                           config.learning_rate, config.batch_size, rng)
+    model = fit_regression(
+        states, actions, config.policy_hidden, config.policy_steps, config.learning_rate, config.batch_size, rng
+    )
     return Policy(model, inverse.low, inverse.high)
 
 
@@ -255,14 +276,21 @@ def evaluate_policy(env, policy, n_episodes: int, seed: int) -> list[Episode]:
     return evaluate(env, policy, bco_evaluation_seeds(seed, n_episodes))
 
 
-def bco(env, demos: list[np.ndarray], inverse: InverseModel, body: slice, config: BCOConfig,
-        seed: int, rng: np.random.Generator) -> tuple[Policy, InverseModel]:
+def bco(
+    env,
+    demos: list[np.ndarray],
+    inverse: InverseModel,
+    body: slice,
+    config: BCOConfig,
+    seed: int,
+    rng: np.random.Generator,
+) -> tuple[Policy, InverseModel]:
     """BCO, or BCO(α) with ``config.alpha_iterations`` post-demonstration rounds."""
     policy = behavioural_cloning(demos, inverse, body, config, rng)
     for round_ in range(config.alpha_iterations):
         noise = np.random.default_rng([seed, round_, SALT_BCO_ALPHA_NOISE])
 
-        def noisy(obs, policy=policy):
+        def noisy(obs, policy=policy, noise=noise, inverse=inverse):
             return policy(obs) + noise.normal(0.0, config.alpha_noise, inverse.low.shape)
 
         episodes, total, i = [], 0, 0

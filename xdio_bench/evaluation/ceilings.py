@@ -11,12 +11,11 @@ from __future__ import annotations
 import numpy as np
 
 from xdio_bench.data.store import load_trajectories
-from xdio_bench.regression import fit_regression
 from xdio_bench.methods import AlignmentProblem, MethodError, StateMap
 from xdio_bench.references import replay_map
+from xdio_bench.regression import fit_regression
 from xdio_bench.seeding import SALT_GROUND_TRUTH_FIT, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
-
 
 # The agent arms' base angle stays in about [-2.9, 2.5] rad on every arm task (the shipped
 # Reacher2 data); a recovered angle is wrapped into the 2π window centred on that range's gap.
@@ -58,13 +57,15 @@ class GroundTruthMap:
         expert, agent = task.domain("expert").make(), task.domain("agent").make()
         if not all(hasattr(env, "joint_states") for env in (expert, agent)):
             raise MethodError(f"{self.name}: {problem.task}'s domains are not arms (no exact map)")
-        same_arm = (expert.n_links == agent.n_links
-                    and np.allclose(expert.link_lengths, agent.link_lengths))
+        same_arm = expert.n_links == agent.n_links and np.allclose(expert.link_lengths, agent.link_lengths)
         if not same_arm and agent.n_links != 2:
-            raise MethodError(f"{self.name}: {problem.task}'s agent arm has {agent.n_links} links; "
-                              "the inverse-kinematics map is for 2-link agents")
+            raise MethodError(
+                f"{self.name}: {problem.task}'s agent arm has {agent.n_links} links; "
+                "the inverse-kinematics map is for 2-link agents"
+            )
 
         if same_arm:
+
             def to_agent_joints(body_states: np.ndarray) -> np.ndarray:
                 return expert.joint_states(body_states)
         else:
@@ -87,11 +88,12 @@ class GroundTruthMap:
         return ground_truth
 
 
-def arm_fingertip_motion(angles: np.ndarray, velocities: np.ndarray,
-                         lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def arm_fingertip_motion(
+    angles: np.ndarray, velocities: np.ndarray, lengths: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Fingertip position and velocity (n, 2) each of a planar arm at joint ``angles`` (n, k)
     moving with joint ``velocities`` (n, k): forward kinematics and its Jacobian."""
-    absolute = np.cumsum(angles, axis=1)           # each link's angle in the world
+    absolute = np.cumsum(angles, axis=1)  # each link's angle in the world
     absolute_rate = np.cumsum(velocities, axis=1)
     cos, sin = np.cos(absolute) * lengths, np.sin(absolute) * lengths
     tip = np.stack([cos.sum(1), sin.sum(1)], axis=1)
@@ -108,8 +110,9 @@ _IK_DAMPING = 1e-2
 _IK_BENT = 0.2
 
 
-def two_link_inverse_kinematics(tip: np.ndarray, tip_velocity: np.ndarray, lengths: np.ndarray,
-                                elbow: float) -> np.ndarray:
+def two_link_inverse_kinematics(
+    tip: np.ndarray, tip_velocity: np.ndarray, lengths: np.ndarray, elbow: float
+) -> np.ndarray:
     """Joint angles and velocities (n, 4) of a 2-link arm whose fingertip is at ``tip`` (n, 2)
     moving with ``tip_velocity`` (n, 2); ``elbow`` (+1 or -1) is the sign of theta2. Points out
     of reach are pulled onto the reachable annulus."""

@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -36,8 +37,19 @@ from xdio_bench.pace import retime
 from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_TOLERANCE_NOISE, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
 
-DISTORTIONS = ("as-is", "tempo-0.65", "tempo-0.8", "tempo-1.25", "tempo-1.5",
-               "noise-0.05", "noise-0.1", "noise-0.2", "single-demo", "own-proxy", "own-proxy-rotated")
+DISTORTIONS = (
+    "as-is",
+    "tempo-0.65",
+    "tempo-0.8",
+    "tempo-1.25",
+    "tempo-1.5",
+    "noise-0.05",
+    "noise-0.1",
+    "noise-0.2",
+    "single-demo",
+    "own-proxy",
+    "own-proxy-rotated",
+)
 _PATTERN = re.compile(r"^(as-is|single-demo|own-proxy|own-proxy-rotated|tempo-(\d+(\.\d+)?)|noise-(\d+(\.\d+)?))$")
 
 
@@ -48,17 +60,22 @@ class DistortionError(ValueError):
 def check_distortion(name: str) -> str:
     match = _PATTERN.match(name)
     if match is None:
-        raise DistortionError(f"unknown distortion {name!r}; valid: as-is, single-demo, own-proxy, "
-                              f"own-proxy-rotated, tempo-F, noise-F "
-                              f"(e.g. {', '.join(DISTORTIONS)})")
+        raise DistortionError(
+            f"unknown distortion {name!r}; valid: as-is, single-demo, own-proxy, "
+            f"own-proxy-rotated, tempo-F, noise-F "
+            f"(e.g. {', '.join(DISTORTIONS)})"
+        )
     tempo, noise = match.group(2), match.group(4)
-    if (tempo is not None and not 0.1 <= float(tempo) <= 10.0) or (noise is not None and not 0.0 < float(noise) <= 10.0):
+    if (tempo is not None and not 0.1 <= float(tempo) <= 10.0) or (
+        noise is not None and not 0.0 < float(noise) <= 10.0
+    ):
         raise DistortionError(f"distortion {name!r}: factor out of range (tempo 0.1–10, noise above 0 up to 10)")
     return name
 
 
-def distort(demos: list[np.ndarray], name: str, structure: StateStructure,
-            rng: np.random.Generator) -> list[np.ndarray]:
+def distort(
+    demos: list[np.ndarray], name: str, structure: StateStructure, rng: np.random.Generator
+) -> list[np.ndarray]:
     """The demos as distortion ``name`` hands them to BCO (module docstring)."""
     check_distortion(name)
     if name.startswith("own-proxy"):
@@ -115,9 +132,15 @@ def profile_dataset_keys(task: CrossDomainTask, seed: int) -> set[str]:
     return {k for k in dataset_keys(task, seed, None) if k.startswith(f"{task.agent}/")}
 
 
-def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
-                      distortions: Sequence[str] = DISTORTIONS, splits: Sequence[str] | None = None,
-                      config: BCOConfig | None = None, on_done=None) -> dict[str, Any]:
+def tolerance_profile(
+    task: str | CrossDomainTask,
+    *,
+    seed: int = 0,
+    distortions: Sequence[str] = DISTORTIONS,
+    splits: Sequence[str] | None = None,
+    config: BCOConfig | None = None,
+    on_done=None,
+) -> dict[str, Any]:
     """Score self-demo under each distortion on ``splits`` (default: every inference task).
 
     Returns ``{"task", "seed", "splits", "config", "distortions": {name: {split: {"returns",
@@ -131,8 +154,9 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
     splits = list(splits or task.inference_splits)
     for split in splits:
         if split not in task.inference_splits:
-            raise ValueError(f"unknown inference split {split!r} for {task.env_id}; valid: "
-                             f"{', '.join(task.inference_splits)}")
+            raise ValueError(
+                f"unknown inference split {split!r} for {task.env_id}; valid: {', '.join(task.inference_splits)}"
+            )
     for name in distortions:
         check_distortion(name)
     config = config or task_config(task)
@@ -140,9 +164,14 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
     problem, hidden = build_problem(task, seed=seed)
     inverse = inverse_model_for(task, seed, config)
     structure = problem.agent_structure
-    profile: dict[str, Any] = {"task": task.env_id, "seed": seed, "splits": splits,
-                               "config": config.to_dict(), "distortions": {},
-                               "dataset_hashes": {k: hidden.dataset_hashes[k] for k in sorted(profile_dataset_keys(task, seed))}}
+    profile: dict[str, Any] = {
+        "task": task.env_id,
+        "seed": seed,
+        "splits": splits,
+        "config": config.to_dict(),
+        "distortions": {},
+        "dataset_hashes": {k: hidden.dataset_hashes[k] for k in sorted(profile_dataset_keys(task, seed))},
+    }
     for name in distortions:
         rng = stream(seed, SALT_BEHAVIOURAL_CLONING)  # BC's own stream, as in the protocol
         noise = stream(seed, SALT_TOLERANCE_NOISE)
@@ -160,9 +189,11 @@ def tolerance_profile(task: str | CrossDomainTask, *, seed: int = 0,
                 demos = distort(hidden.agent_inference[split], name, structure, noise)
             policy, _ = bco(env, demos, inverse, structure.body, config, seed, rng)
             episodes = evaluate_policy(env, policy, config.eval_episodes, seed)
-            rows[split] = {"returns": [e.episode_return for e in episodes],
-                           "successes": [e.success for e in episodes],
-                           "progress": [env.episode_progress(e.states) for e in episodes]}
+            rows[split] = {
+                "returns": [e.episode_return for e in episodes],
+                "successes": [e.success for e in episodes],
+                "progress": [env.episode_progress(e.states) for e in episodes],
+            }
             env.close()
             if on_done:
                 on_done(name, split)
@@ -180,9 +211,20 @@ def profile_rows(profile: dict[str, Any]) -> list[dict[str, Any]]:
     for name, by_split in profile["distortions"].items():
         if not by_split:
             continue
-        scores = [normalised_score(float(np.mean(r["returns"])), references[s]["random"]["mean_return"],
-                                   references[s]["expert"]["mean_return"]) for s, r in by_split.items()]
-        rows.append({"distortion": name, "score": float(np.mean(scores)),
-                     "success_rate": float(np.mean([np.mean(r["successes"]) for r in by_split.values()])),
-                     "progress": float(np.mean([np.mean(r["progress"]) for r in by_split.values()]))})
+        scores = [
+            normalised_score(
+                float(np.mean(r["returns"])),
+                references[s]["random"]["mean_return"],
+                references[s]["expert"]["mean_return"],
+            )
+            for s, r in by_split.items()
+        ]
+        rows.append(
+            {
+                "distortion": name,
+                "score": float(np.mean(scores)),
+                "success_rate": float(np.mean([np.mean(r["successes"]) for r in by_split.values()])),
+                "progress": float(np.mean([np.mean(r["progress"]) for r in by_split.values()])),
+            }
+        )
     return rows

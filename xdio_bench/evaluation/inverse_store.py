@@ -59,8 +59,11 @@ def code_digest() -> str:
     h = hashlib.sha256()
     for entry in _SOURCES:
         path = root / entry
-        files = sorted(p for p in path.rglob("*") if p.is_file() and p.suffix in (".py", ".xml")) \
-            if path.is_dir() else [path]
+        files = (
+            sorted(p for p in path.rglob("*") if p.is_file() and p.suffix in (".py", ".xml"))
+            if path.is_dir()
+            else [path]
+        )
         for f in files:
             h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()
@@ -74,19 +77,36 @@ def _environment() -> dict[str, str]:
 
     from xdio_bench.seeding import cpu_capability, cpu_identity
 
-    return {"torch": torch.__version__, "numpy": np.__version__, "mujoco": mujoco.__version__,
-            "gymnasium": gymnasium.__version__, "python": platform.python_version(),
-            "machine": platform.machine(), "byteorder": sys.byteorder,
-            "cpu_capability": cpu_capability(), "cpu": list(cpu_identity())}
+    return {
+        "torch": torch.__version__,
+        "numpy": np.__version__,
+        "mujoco": mujoco.__version__,
+        "gymnasium": gymnasium.__version__,
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "byteorder": sys.byteorder,
+        "cpu_capability": cpu_capability(),
+        "cpu": list(cpu_identity()),
+    }
 
 
 def inverse_key(agent: str, explore_task: str, seed: int, config: Any) -> dict[str, Any]:
     """Everything an inverse model's weights depend on (``config``: a BCOConfig)."""
-    return {"format": FORMAT, "agent": agent, "explore_task": explore_task, "seed": int(seed),
-            "bco": {"exploration_steps": config.exploration_steps, "inverse_hidden": list(config.inverse_hidden),
-                    "inverse_steps": config.inverse_steps, "learning_rate": config.learning_rate,
-                    "batch_size": config.batch_size},
-            "code": code_digest(), "environment": _environment()}
+    return {
+        "format": FORMAT,
+        "agent": agent,
+        "explore_task": explore_task,
+        "seed": int(seed),
+        "bco": {
+            "exploration_steps": config.exploration_steps,
+            "inverse_hidden": list(config.inverse_hidden),
+            "inverse_steps": config.inverse_steps,
+            "learning_rate": config.learning_rate,
+            "batch_size": config.batch_size,
+        },
+        "code": code_digest(),
+        "environment": _environment(),
+    }
 
 
 def key_hash(key: dict[str, Any]) -> str:
@@ -101,8 +121,7 @@ def _digest(tensors: dict[str, Any]) -> str:
     h = hashlib.sha256()
     for name in sorted(tensors):
         t = tensors[name].contiguous()
-        h.update(name.encode() + b"\0" + str(t.dtype).encode() + str(tuple(t.shape)).encode()
-                 + t.numpy().tobytes())
+        h.update(name.encode() + b"\0" + str(t.dtype).encode() + str(tuple(t.shape)).encode() + t.numpy().tobytes())
     return h.hexdigest()
 
 
@@ -126,12 +145,13 @@ def load_inverse(path: Path, key: dict[str, Any]) -> tuple[dict[str, Any], dict[
         # The header from the same bytes (safetensors: u64 little-endian length, then JSON), so
         # a file replaced between two opens cannot pair one file's tensors with another's key.
         n = int.from_bytes(payload[:8], "little")
-        header = json.loads(json.loads(payload[8:8 + n])["__metadata__"][_META])
+        header = json.loads(json.loads(payload[8 : 8 + n])["__metadata__"][_META])
     except (KeyboardInterrupt, SystemExit):
         raise
     except BaseException as err:  # safetensors raises its own errors, and pyo3 panics (BaseException), on bad bytes
-        raise InverseStoreError(f"{path}: not a readable stored inverse model "
-                                f"({type(err).__name__}: {' '.join(str(err).split())[:200]})") from None
+        raise InverseStoreError(
+            f"{path}: not a readable stored inverse model ({type(err).__name__}: {' '.join(str(err).split())[:200]})"
+        ) from None
     if not isinstance(header, dict) or header.get("key") != key:
         raise InverseStoreError(f"{path}: stored under another key (not this inverse model's)")
     if header.get("sha256") != _digest(tensors):

@@ -44,8 +44,9 @@ def dataset_keys(task: CrossDomainTask, seed: int, num_proxy: int | None) -> set
     return {file_key(d, task.domain_task(s)) for s in splits for d in (task.expert, task.agent)}
 
 
-def build_problem(task: str | CrossDomainTask, *, seed: int, num_proxy: int | None = None,
-                  num_demos: int | None = None) -> tuple[AlignmentProblem, HiddenData]:
+def build_problem(
+    task: str | CrossDomainTask, *, seed: int, num_proxy: int | None = None, num_demos: int | None = None
+) -> tuple[AlignmentProblem, HiddenData]:
     task = get_task(task) if isinstance(task, str) else task
     n_proxy_total = len(task.proxy)
     num_proxy = n_proxy_total if num_proxy is None else int(num_proxy)

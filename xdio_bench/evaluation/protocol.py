@@ -10,9 +10,10 @@ import time
 import traceback
 import warnings
 from collections import OrderedDict
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any
 
 import numpy as np
 
@@ -40,7 +41,6 @@ from xdio_bench.rollout import Episode
 from xdio_bench.sealing import SealedError, sealed
 from xdio_bench.seeding import SALT_BEHAVIOURAL_CLONING, SALT_INVERSE_MODEL, host, seed_everything, stream
 from xdio_bench.tasks import CrossDomainTask, get_task
-
 
 FLOAT32_MAX = float(np.finfo(np.float32).max)
 
@@ -112,8 +112,9 @@ def method_code() -> Iterator[None]:
         raise KeyboardInterrupt
 
 
-def apply_map(state_map: StateMap, problem: AlignmentProblem, trajectories: list[np.ndarray],
-              method: str) -> list[np.ndarray]:
+def apply_map(
+    state_map: StateMap, problem: AlignmentProblem, trajectories: list[np.ndarray], method: str
+) -> list[np.ndarray]:
     """Map the body dims of each expert trajectory; pass the goal dims through. Checks the map:
     its values must be real numbers (a complex map is refused, never cast to its real part),
     finite, and of the agent's shape."""
@@ -128,19 +129,23 @@ def apply_map(state_map: StateMap, problem: AlignmentProblem, trajectories: list
         raised = exc.raised if isinstance(exc, MethodExit) else exc
         raise MapError(f"{method} on {problem.task}: the map raised {describe(raised)}") from exc
     if mapped.dtype.kind not in "iuf":
-        raise MapError(f"{method} on {problem.task}: the map returned {mapped.dtype} values, expected real "
-                       "numbers (float or int)")
+        raise MapError(
+            f"{method} on {problem.task}: the map returned {mapped.dtype} values, expected real numbers (float or int)"
+        )
     mapped = mapped.astype(np.float64, copy=False)
     if mapped.shape != (len(states), a.body_dim):
-        raise MapError(f"{method} on {problem.task}: the map returned shape {mapped.shape}, "
-                       f"expected {(len(states), a.body_dim)}")
+        raise MapError(
+            f"{method} on {problem.task}: the map returned shape {mapped.shape}, expected {(len(states), a.body_dim)}"
+        )
     if not np.all(np.isfinite(mapped)):
         raise MapError(f"{method} on {problem.task}: the map returned NaN or inf")
     if np.abs(mapped).max(initial=0.0) > FLOAT32_MAX:
         # finite in float64 but not in the float32 the states are stored as: the imitation step's
         # statistics overflow to NaN, so the run could not be scored
-        raise MapError(f"{method} on {problem.task}: the map returned values beyond float32 range "
-                       f"(|x| up to {np.abs(mapped).max():.3g})")
+        raise MapError(
+            f"{method} on {problem.task}: the map returned values beyond float32 range "
+            f"(|x| up to {np.abs(mapped).max():.3g})"
+        )
     full = np.concatenate([mapped, states[:, e.goal]], axis=1)
     return np.split(full, np.cumsum(lengths)[:-1])
 
@@ -179,8 +184,15 @@ def use_inverse_store(root: str | Path | None) -> None:
 
 
 def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> InverseModel:
-    key = (task.agent, seed, config.exploration_steps, config.inverse_hidden, config.inverse_steps,
-           config.learning_rate, config.batch_size)
+    key = (
+        task.agent,
+        seed,
+        config.exploration_steps,
+        config.inverse_hidden,
+        config.inverse_steps,
+        config.learning_rate,
+        config.batch_size,
+    )
     if key in _INVERSE_CACHE:
         _INVERSE_CACHE.move_to_end(key)
         return _INVERSE_CACHE[key]
@@ -208,19 +220,22 @@ def inverse_model_for(task: CrossDomainTask, seed: int, config: BCOConfig) -> In
         model = fit_inverse_model(exploration(), env, config, rng)
         if path is not None:
             try:
-                inverse_store.save_inverse(path, stored_key, model.model.state_dict(),
-                                           {"transitions": len(model.data.actions)})
+                inverse_store.save_inverse(
+                    path, stored_key, model.model.state_dict(), {"transitions": len(model.data.actions)}
+                )
             except OSError as e:  # a cache: an unwritable store costs later runs a fit, not this run
-                warnings.warn(f"{path}: inverse model not stored ({e})", inverse_store.InverseStoreWarning,
-                              stacklevel=2)
+                warnings.warn(
+                    f"{path}: inverse model not stored ({e})", inverse_store.InverseStoreWarning, stacklevel=2
+                )
     _INVERSE_CACHE[key] = model
     while len(_INVERSE_CACHE) > _INVERSE_CACHE_SIZE:
         _INVERSE_CACHE.popitem(last=False)
     return model
 
 
-def stored_inverse_model(path: Path, stored_key: dict[str, Any], env: Any, config: BCOConfig,
-                         exploration: Callable[[], Transitions]) -> InverseModel:
+def stored_inverse_model(
+    path: Path, stored_key: dict[str, Any], env: Any, config: BCOConfig, exploration: Callable[[], Transitions]
+) -> InverseModel:
     """An inverse model read from the store (its weights bit for bit as fitted; its data
     re-explored only if BCO(α) asks for them). InverseStoreError if it does not fit ``env``."""
     structure = env.unwrapped.state_structure
@@ -233,14 +248,15 @@ def stored_inverse_model(path: Path, stored_key: dict[str, Any], env: Any, confi
         net.load_state_dict(tensors, strict=True)
     except RuntimeError as e:
         raise inverse_store.InverseStoreError(
-            f"{path}: its tensors do not fit this agent's inverse model ({str(e).splitlines()[0]})") from None
+            f"{path}: its tensors do not fit this agent's inverse model ({str(e).splitlines()[0]})"
+        ) from None
     net.eval()
-    return InverseModel(net, None, env.action_space.low, env.action_space.high, invariant,
-                        explore_again=exploration)
+    return InverseModel(net, None, env.action_space.low, env.action_space.high, invariant, explore_again=exploration)
 
 
-def fit_map(method: CorrespondenceMethod, problem: AlignmentProblem, seed: int,
-            protocol: str = DEFAULT_PROTOCOL) -> StateMap | None:
+def fit_map(
+    method: CorrespondenceMethod, problem: AlignmentProblem, seed: int, protocol: str = DEFAULT_PROTOCOL
+) -> StateMap | None:
     """Seed everything and fit ``method``'s state map on what ``protocol`` hands it (None for an
     oracle: it has no map). The map returned acts on the documented layout (an anonymous one is
     relabelled back); while the method fits and while its map runs, the package's dataset
@@ -281,9 +297,18 @@ class Imitation:
     mapped: list[np.ndarray] | None = None  # the map's output, state for state (demos before pacing)
 
 
-def imitate(task: CrossDomainTask, problem: AlignmentProblem, hidden: HiddenData,
-            state_map: StateMap | None, method_name: str, seed: int, config: BCOConfig,
-            inverse: InverseModel, *, oracle: bool = False) -> Iterator[Imitation]:
+def imitate(
+    task: CrossDomainTask,
+    problem: AlignmentProblem,
+    hidden: HiddenData,
+    state_map: StateMap | None,
+    method_name: str,
+    seed: int,
+    config: BCOConfig,
+    inverse: InverseModel,
+    *,
+    oracle: bool = False,
+) -> Iterator[Imitation]:
     """BCO on every inference task in order, from one generator seeded by ``seed``: split j's
     policy depends on the splits before it, so this is the one way to reproduce any of them
     (``xdio-bench eval`` scores them, ``xdio-bench render`` films one)."""
@@ -338,17 +363,25 @@ def inference_record(env, episodes: list[Episode], reference: dict[str, Any]) ->
         "successes": [e.success for e in episodes],
         "mean_return": float(np.mean(returns)),
         "success_rate": float(np.mean([e.success for e in episodes])),
-        "score": normalised_score(float(np.mean(returns)), reference["random"]["mean_return"],
-                                  reference["expert"]["mean_return"]),
+        "score": normalised_score(
+            float(np.mean(returns)), reference["random"]["mean_return"], reference["expert"]["mean_return"]
+        ),
         "progress": progress,
         "mean_progress": float(np.mean(progress)),
     }
 
 
-def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
-        num_proxy: int | None = None, num_demos: int | None = None, config: BCOConfig | None = None,
-        on_inference_done: Callable[[str], None] | None = None,
-        protocol: str = DEFAULT_PROTOCOL) -> RunResult:
+def run(
+    method: CorrespondenceMethod,
+    task: str | CrossDomainTask,
+    seed: int,
+    *,
+    num_proxy: int | None = None,
+    num_demos: int | None = None,
+    config: BCOConfig | None = None,
+    on_inference_done: Callable[[str], None] | None = None,
+    protocol: str = DEFAULT_PROTOCOL,
+) -> RunResult:
     """Fit ``method`` on ``task`` with ``seed`` (on what ``protocol`` hands it) and score the
     imitation of every inference task.
 
@@ -360,8 +393,9 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
     task = get_task(task) if isinstance(task, str) else task
     config = config or task_config(task)
     start = time.perf_counter()
-    result = RunResult(method.name, task.env_id, seed, protocol=handed_protocol(method, protocol),
-                       protocol_version=PROTOCOL_VERSION)
+    result = RunResult(
+        method.name, task.env_id, seed, protocol=handed_protocol(method, protocol), protocol_version=PROTOCOL_VERSION
+    )
     problem, hidden = build_problem(task, seed=seed, num_proxy=num_proxy, num_demos=num_demos)
     result.dataset_hashes = hidden.dataset_hashes
     references = load_references()["tasks"][task.env_id]
@@ -376,20 +410,22 @@ def run(method: CorrespondenceMethod, task: str | CrossDomainTask, seed: int, *,
         errors = []
         # Built once per run: compiling a model (Ant6's through mjcf) is not free.
         position_envs = (task.domain("expert").make(), task.domain("agent").make())
-        for imitation in imitate(task, problem, hidden, state_map, method.name, seed, config, inverse,
-                                 oracle=oracle):
-            split, demos, env = imitation.split, imitation.demos, imitation.env
+        for imitation in imitate(task, problem, hidden, state_map, method.name, seed, config, inverse, oracle=oracle):
+            split, env = imitation.split, imitation.env
             if not oracle:  # the map's own error, state for state (before any pacing)
-                err = map_error(*position_envs, np.concatenate(problem.expert_inference[split]),
-                                np.concatenate(imitation.mapped))
+                err = map_error(
+                    *position_envs, np.concatenate(problem.expert_inference[split]), np.concatenate(imitation.mapped)
+                )
                 if err is not None:
                     errors.append(err)
             episodes = evaluate_policy(env, imitation.policy, config.eval_episodes, seed)
             record = inference_record(env, episodes, references[split])
             env.close()
             if not all(np.isfinite(record["returns"])):
-                raise MapError(f"{method.name} on {task.env_id}: the imitation of the mapped demos "
-                               f"gave a non-finite return on {split}")
+                raise MapError(
+                    f"{method.name} on {task.env_id}: the imitation of the mapped demos "
+                    f"gave a non-finite return on {split}"
+                )
             result.inference[split] = record
             if on_inference_done:
                 on_inference_done(split)

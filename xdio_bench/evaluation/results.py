@@ -16,10 +16,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-import xdio_bench
 from filelock import FileLock
 
+import xdio_bench
 from xdio_bench._io import atomic_write_json, git_commit, read_json, sha256_file
 from xdio_bench.data.store import REFERENCES, data_root
 from xdio_bench.evaluation.protocol import RunResult
@@ -43,8 +42,7 @@ def setting_of(results: dict[str, Any]) -> tuple[Any, Any, Any]:
     """(method, method spec, settings in JSON form) of a results file: two files (or a file and
     a run about to be added) hold the same entry exactly when these are equal. The spec counts:
     two methods may share a ``name`` and not their code."""
-    return (results.get("method"), results.get("method_spec"),
-            normalise(results.get("config", {}).get("settings")))
+    return (results.get("method"), results.get("method_spec"), normalise(results.get("config", {}).get("settings")))
 
 
 def safe_name(name: str) -> str:
@@ -103,9 +101,17 @@ def summarise_runs(runs: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
 
 
 def new_results(method: str, method_spec: str, config: dict[str, Any]) -> dict[str, Any]:
-    return {"format": FORMAT, "method": method, "method_spec": method_spec, "config": config,
-            "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-            "provenance": provenance(), "dataset_hashes": {}, "runs": [], "summary": {}}
+    return {
+        "format": FORMAT,
+        "method": method,
+        "method_spec": method_spec,
+        "config": config,
+        "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "provenance": provenance(),
+        "dataset_hashes": {},
+        "runs": [],
+        "summary": {},
+    }
 
 
 def load_results(path: Path) -> dict[str, Any]:
@@ -127,8 +133,9 @@ def add_run(results: dict[str, Any], run: RunResult | None, path: Path) -> None:
         if Path(path).exists():
             on_disk = load_results(path)
             if setting_of(on_disk) != setting_of(results):
-                raise ResultsError(f"{path}: now holds results of another configuration "
-                                   f"({on_disk.get('method')}); not overwritten")
+                raise ResultsError(
+                    f"{path}: now holds results of another configuration ({on_disk.get('method')}); not overwritten"
+                )
             ours = {(r["task"], r["seed"]) for r in results["runs"]}
             results["runs"] += [r for r in on_disk["runs"] if (r["task"], r["seed"]) not in ours]
             for task, bco in on_disk["config"].get("bco", {}).items():
@@ -150,8 +157,11 @@ def finished(results: dict[str, Any], current_hashes: dict[str, str] | None = No
     With ``current_hashes`` (file key -> sha256 of the data now installed), a run built from a
     file whose hash has changed since (a rebuilt dataset) is stale and is not counted: resuming
     reruns it instead of mixing old-data and new-data runs in one file."""
-    return {(r["task"], r["seed"]) for r in results["runs"] if r["status"] == "ok"
-            and (current_hashes is None or not stale(r, current_hashes))}
+    return {
+        (r["task"], r["seed"])
+        for r in results["runs"]
+        if r["status"] == "ok" and (current_hashes is None or not stale(r, current_hashes))
+    }
 
 
 def stale(run: dict[str, Any], current_hashes: dict[str, str]) -> bool:
@@ -171,7 +181,9 @@ def provenance_by_run(results: dict[str, Any], where: Any = "results") -> dict[t
                     raise TypeError
                 by_run[(task, seed)] = group["provenance"]
     except (TypeError, KeyError, ValueError):
-        raise ResultsError(f"{where}: run_provenance is not a list of {{provenance, runs: [[task, seed], ...]}}") from None
+        raise ResultsError(
+            f"{where}: run_provenance is not a list of {{provenance, runs: [[task, seed], ...]}}"
+        ) from None
     return by_run
 
 
@@ -183,8 +195,9 @@ def grouped_provenance(by_run: dict[tuple[str, int], dict[str, Any]]) -> list[di
     return [{"provenance": json.loads(p), "runs": runs} for p, runs in groups.items()]
 
 
-def merge_results(paths: list[Path], later_wins: bool = False,
-                  current_hashes: dict[str, str] | None = None) -> dict[str, Any]:
+def merge_results(
+    paths: list[Path], later_wins: bool = False, current_hashes: dict[str, str] | None = None
+) -> dict[str, Any]:
     """One results file from several runs of the same method and settings (e.g. tasks or seeds
     evaluated by parallel processes). Runs are keyed by (task, seed); a key held twice must hold
     the same run, unless ``later_wins`` (a rerun part updates an older file). The provenance of
@@ -196,8 +209,9 @@ def merge_results(paths: list[Path], later_wins: bool = False,
         raise ResultsError("nothing to merge")
     parts = [load_results(p) for p in paths]
     first = parts[0]
-    merged = new_results(first["method"], first["method_spec"], {"settings": first["config"].get("settings"),
-                                                                 "bco": {}})
+    merged = new_results(
+        first["method"], first["method_spec"], {"settings": first["config"].get("settings"), "bco": {}}
+    )
     runs: dict[tuple[str, int], dict[str, Any]] = {}
     run_provenance: dict[tuple[str, int], dict[str, Any]] = {}
     for path, part in zip(paths, parts):

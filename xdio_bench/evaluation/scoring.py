@@ -12,6 +12,8 @@ class ReferenceGapError(ValueError):
 def normalised_score(episode_return: float, random_return: float, expert_return: float) -> float:
     gap = expert_return - random_return
     if not math.isfinite(gap) or abs(gap) < 1e-12:
-        raise ReferenceGapError(f"reference gap is {gap!r} (expert {expert_return!r}, random "
-                                f"{random_return!r}); the task's references are broken")
+        raise ReferenceGapError(
+            f"reference gap is {gap!r} (expert {expert_return!r}, random "
+            f"{random_return!r}); the task's references are broken"
+        )
     return (episode_return - random_return) / gap

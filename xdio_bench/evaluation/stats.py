@@ -11,8 +11,9 @@ def iqm(values: np.ndarray) -> float:
     return float(_stats.trim_mean(np.asarray(values, dtype=np.float64).ravel(), 0.25))
 
 
-def stratified_bootstrap_ci(scores: np.ndarray, statistic=iqm, n_resamples: int = 2000,
-                            confidence: float = 0.95, seed: int = 0) -> tuple[float, float]:
+def stratified_bootstrap_ci(
+    scores: np.ndarray, statistic=iqm, n_resamples: int = 2000, confidence: float = 0.95, seed: int = 0
+) -> tuple[float, float]:
     """Percentile interval of ``statistic`` under a bootstrap that resamples runs (rows: seeds)
     independently within each stratum (columns: inference tasks)."""
     scores = np.asarray(scores, dtype=np.float64)
@@ -37,5 +38,11 @@ def summarise(scores: np.ndarray) -> dict[str, float]:
     scores = np.asarray(scores, dtype=np.float64)
     per_seed = scores.mean(axis=1) if scores.ndim == 2 else scores
     lo, hi = stratified_bootstrap_ci(scores)
-    return {"mean": float(per_seed.mean()), "std": float(per_seed.std()), "iqm": iqm(scores),
-            "iqm_ci_low": lo, "iqm_ci_high": hi, "n_seeds": int(len(per_seed))}
+    return {
+        "mean": float(per_seed.mean()),
+        "std": float(per_seed.std()),
+        "iqm": iqm(scores),
+        "iqm_ci_low": lo,
+        "iqm_ci_high": hi,
+        "n_seeds": int(len(per_seed)),
+    }

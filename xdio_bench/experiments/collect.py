@@ -25,7 +25,7 @@ class CollectError(ValueError):
 class CollectReport:
     written: dict[str, Path] = field(default_factory=dict)  # entry name -> file
     stale: list[StoredRun] = field(default_factory=list)
-    missing: dict[str, int] = field(default_factory=dict)   # entry name -> units not in the store
+    missing: dict[str, int] = field(default_factory=dict)  # entry name -> units not in the store
 
 
 def build_results(name: str, runs: list[StoredRun]) -> dict[str, Any]:
@@ -41,12 +41,15 @@ def build_results(name: str, runs: list[StoredRun]) -> dict[str, Any]:
     by_run: dict[tuple[str, int], dict[str, Any]] = {}
     for r in runs:
         if (r.method, r.method_name, r.settings) != (first.method, first.method_name, first.settings):
-            raise CollectError(f"entry {name}: {r.path} is of {r.method} {r.settings}, "
-                               f"not {first.method} {first.settings}")
+            raise CollectError(
+                f"entry {name}: {r.path} is of {r.method} {r.settings}, not {first.method} {first.settings}"
+            )
         task_id = get_task(r.task).env_id
         if results["config"]["bco"].setdefault(task_id, r.bco) != r.bco:
-            raise CollectError(f"entry {name}: {r.path} ran another BCO config on {r.task} than "
-                               "other runs of it (rerun them, or collect into another folder)")
+            raise CollectError(
+                f"entry {name}: {r.path} ran another BCO config on {r.task} than "
+                "other runs of it (rerun them, or collect into another folder)"
+            )
         by_run[(task_id, r.seed)] = r.provenance
     results["runs"] = sorted((r.run for r in runs), key=lambda run: (run["task"], run["seed"]))
     results["dataset_hashes"] = {k: v for run in results["runs"] for k, v in run.get("dataset_hashes", {}).items()}
@@ -56,8 +59,9 @@ def build_results(name: str, runs: list[StoredRun]) -> dict[str, Any]:
     return results
 
 
-def group_runs(store: RunStore, units: list[Unit] | None, any_task: bool = False
-               ) -> tuple[dict[str, list[StoredRun]], dict[str, int]]:
+def group_runs(
+    store: RunStore, units: list[Unit] | None, any_task: bool = False
+) -> tuple[dict[str, list[StoredRun]], dict[str, int]]:
     """Entry name -> its stored runs; and entry name -> how many of its units are not stored.
 
     An entry is (method spec, settings, the tasks of its units): it holds every stored run of
@@ -74,15 +78,19 @@ def group_runs(store: RunStore, units: list[Unit] | None, any_task: bool = False
             for r in runs:
                 owner = (r.method, json.dumps(r.settings, sort_keys=True))
                 if owners.setdefault(name, owner) != owner:
-                    raise CollectError(f"entry {name}: runs of {owners[name][0]} {owners[name][1]} and of "
-                                       f"{owner[0]} {owner[1]} share a name; collect with --suite")
+                    raise CollectError(
+                        f"entry {name}: runs of {owners[name][0]} {owners[name][1]} and of "
+                        f"{owner[0]} {owner[1]} share a name; collect with --suite"
+                    )
         return groups, missing
     specs: dict[str, tuple[str, str, set[str]]] = {}
     for unit in units:
         method, settings, tasks = specs.setdefault(unit.entry, (unit.method, unit.settings_json, set()))
         if (method, settings) != (unit.method, unit.settings_json):
-            raise CollectError(f"entry {unit.entry}: both {method} {settings} and {unit.method} "
-                               f"{unit.settings_json}; give the suite's groups distinct entry names")
+            raise CollectError(
+                f"entry {unit.entry}: both {method} {settings} and {unit.method} "
+                f"{unit.settings_json}; give the suite's groups distinct entry names"
+            )
         tasks.add(unit.task)
         if not store.path(unit).exists():
             missing[unit.entry] = missing.get(unit.entry, 0) + 1
@@ -94,8 +102,13 @@ def group_runs(store: RunStore, units: list[Unit] | None, any_task: bool = False
     return groups, missing
 
 
-def collect(store: RunStore, out_dir: Path, units: list[Unit] | None = None,
-            current_hashes: dict[str, str] | None = None, any_task: bool = False) -> CollectReport:
+def collect(
+    store: RunStore,
+    out_dir: Path,
+    units: list[Unit] | None = None,
+    current_hashes: dict[str, str] | None = None,
+    any_task: bool = False,
+) -> CollectReport:
     """Write one results file per entry into ``out_dir`` from ``store`` (stale runs left out);
     entries as :func:`group_runs` makes them."""
     from xdio_bench.data.store import installed_hashes
@@ -129,15 +142,20 @@ def _check_replaceable(path: Path, built: dict[str, Any], stored: set[tuple[str,
         old = load_results(path)
     except ResultsError as e:
         raise CollectError(f"{path}: exists and is not a results file to rebuild ({e}); move it") from None
-    same = (setting_of(old) == setting_of(built)
-            and all(normalise(old.get("config", {}).get("bco", {}).get(t, bco)) == normalise(bco)
-                    for t, bco in built["config"]["bco"].items()))
+    same = setting_of(old) == setting_of(built) and all(
+        normalise(old.get("config", {}).get("bco", {}).get(t, bco)) == normalise(bco)
+        for t, bco in built["config"]["bco"].items()
+    )
     if not same:
-        raise CollectError(f"{path}: holds results of another method or configuration than the store's "
-                           f"entry {built['method']} {built['config']['settings']}; collect into another "
-                           "--out-dir, or move the file")
+        raise CollectError(
+            f"{path}: holds results of another method or configuration than the store's "
+            f"entry {built['method']} {built['config']['settings']}; collect into another "
+            "--out-dir, or move the file"
+        )
     lost = sorted((r["task"], r["seed"]) for r in old["runs"] if (r["task"], r["seed"]) not in stored)
     if lost:
         task, seed = lost[0]
-        raise CollectError(f"{path}: holds {len(lost)} run(s) the store lacks ({task} seed {seed}, …); "
-                           f"`xdio-bench store-import {path}` them into the store first")
+        raise CollectError(
+            f"{path}: holds {len(lost)} run(s) the store lacks ({task} seed {seed}, …); "
+            f"`xdio-bench store-import {path}` them into the store first"
+        )

@@ -14,16 +14,22 @@ import itertools
 import json
 import os
 import sys
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 from xdio_bench.experiments.store import RunStore, StoredRun
 from xdio_bench.experiments.suites import Unit
 
 # One thread per run: the protocol's networks are small, and N runs on N cores must not fight
 # over them (xdio_bench.seeding sets torch's own count; these reach BLAS before torch loads).
-THREAD_VARS = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
-               "NUMEXPR_NUM_THREADS": "1", "VECLIB_MAXIMUM_THREADS": "1"}
+THREAD_VARS = {
+    "OMP_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "NUMEXPR_NUM_THREADS": "1",
+    "VECLIB_MAXIMUM_THREADS": "1",
+}
 # Forwarded from the driver's environment to Ray workers when set.
 FORWARDED_VARS = ("XDIO_BENCH_DATA", "MUJOCO_GL")
 MAX_RETRIES = 3
@@ -84,10 +90,16 @@ def execute(payload: dict[str, Any]) -> dict[str, Any]:
     task = get_task(payload["task"])
     settings = payload["settings"]
     config = bco_config(task, settings)
-    result = run(method, task, payload["seed"], num_proxy=settings.get("num_proxy"),
-                 num_demos=settings.get("num_demos"), config=config, protocol=settings_protocol(settings))
-    return {"run": asdict(result), "method_name": method.name, "bco": config.to_dict(),
-            "provenance": provenance}
+    result = run(
+        method,
+        task,
+        payload["seed"],
+        num_proxy=settings.get("num_proxy"),
+        num_demos=settings.get("num_demos"),
+        config=config,
+        protocol=settings_protocol(settings),
+    )
+    return {"run": asdict(result), "method_name": method.name, "bco": config.to_dict(), "provenance": provenance}
 
 
 def _order(units: list[Unit], interleave: bool = False) -> list[Unit]:
@@ -116,9 +128,17 @@ def _order(units: list[Unit], interleave: bool = False) -> list[Unit]:
 Callback = Callable[[Unit, "dict[str, Any] | None", "str | None"], None]
 
 
-def run_units(units: list[Unit], store: RunStore, *, workers: int | None = None, address: str | None = None,
-              current_hashes: dict[str, str] | None = None, on_start: Callable[[int], None] | None = None,
-              on_done: Callback | None = None, max_retries: int = MAX_RETRIES) -> SweepReport:
+def run_units(
+    units: list[Unit],
+    store: RunStore,
+    *,
+    workers: int | None = None,
+    address: str | None = None,
+    current_hashes: dict[str, str] | None = None,
+    on_start: Callable[[int], None] | None = None,
+    on_done: Callback | None = None,
+    max_retries: int = MAX_RETRIES,
+) -> SweepReport:
     """Run every unit that ``store`` lacks (or holds stale or failed) and store each result.
 
     ``workers=None`` and ``address=None``: in this process, one after another. Otherwise Ray:
@@ -165,8 +185,14 @@ def ray_runtime_env(local: bool) -> dict[str, Any]:
     return {"env_vars": env}
 
 
-def _run_on_ray(todo: list[Unit], finish: Callable[[Unit, Any, Any], None], workers: int | None,
-                address: str | None, max_retries: int, inverse_root: os.PathLike | None = None) -> None:
+def _run_on_ray(
+    todo: list[Unit],
+    finish: Callable[[Unit, Any, Any], None],
+    workers: int | None,
+    address: str | None,
+    max_retries: int,
+    inverse_root: os.PathLike | None = None,
+) -> None:
     import logging
 
     try:
@@ -179,14 +205,24 @@ def _run_on_ray(todo: list[Unit], finish: Callable[[Unit, Any, Any], None], work
     if not ray.is_initialized():
         if address is not None:
             try:
-                ray.init(address=address, runtime_env=ray_runtime_env(local=False), logging_level=logging.WARNING,
-                         log_to_driver=False)
+                ray.init(
+                    address=address,
+                    runtime_env=ray_runtime_env(local=False),
+                    logging_level=logging.WARNING,
+                    log_to_driver=False,
+                )
             except (ConnectionError, ValueError, RuntimeError) as e:
                 raise ExecutorError(f"--address {address}: no Ray cluster there ({' '.join(str(e).split())})") from None
         else:
             # address="local": a new Ray of our own, even where `ray start` left a cluster running
-            ray.init(address="local", num_cpus=workers, include_dashboard=False, runtime_env=ray_runtime_env(local=True),
-                     logging_level=logging.WARNING, log_to_driver=False)
+            ray.init(
+                address="local",
+                num_cpus=workers,
+                include_dashboard=False,
+                runtime_env=ray_runtime_env(local=True),
+                logging_level=logging.WARNING,
+                log_to_driver=False,
+            )
         started = True
     try:
         remote = ray.remote(num_cpus=1, max_retries=max_retries, retry_exceptions=False)(execute)

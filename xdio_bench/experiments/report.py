@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Optional
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+from xdio_bench import entries
 
 if TYPE_CHECKING:
     from xdio_bench.leaderboard import Board
@@ -20,7 +22,7 @@ if TYPE_CHECKING:
 TASKS = ["V-R2R", "V-R2W", "D-R2R", "M-R2R", "M-A2A", "M-A2C"]
 # The legged tasks a correct map can solve (docs/headroom.md, "v1"); the paper never ran them.
 V1_TASKS = ["M-A2A-v1", "M-A2C-v1"]
-V1_ENTRIES = ["ground-truth", "self-demo", "proxy-replay", "shared-parts", "random", "xdio", "cca", "if", "cyclegan"]
+V1_ENTRIES = ["ground-truth", "self-demo", "proxy-replay", "shared-parts", "random", *entries.PAPER_METHODS]
 # docs/specification.md §6: the paper's Table 1 (normalised by expert).
 PAPER = {
     "xdio": [0.95, 0.93, 0.99, 0.96, 0.78, 1.00],
@@ -28,12 +30,20 @@ PAPER = {
     "cca": [0.16, 0.86, 0.47, 0.16, 0.30, 0.75],
     "cyclegan": [0.17, 0.72, 0.13, 0.12, 0.22, 0.80],
 }
-MAIN_ENTRIES = ["self-demo", "identity", "moment-matching", "shared-parts", "random", "xdio", "cca", "if",
-                "cyclegan", "xdio-no-adaptation", "xdio-no-mi", "xdio-no-temporal"]
+# The main table's rows: the oracle, the learning-free maps that apply to every v0 task, the
+# paper's methods and the ablations (xdio_bench/entries.py)
+MAIN_ENTRIES = [
+    *entries.names("oracle"),
+    "identity",
+    "moment-matching",
+    "shared-parts",
+    "random",
+    *entries.names("paper", "ablation"),
+]
 Entries = dict[str, dict[str, Any]]
 
 
-def checked_board(board: Path) -> "Board":
+def checked_board(board: Path) -> Board:
     """The board of ``board`` (``leaderboard/results``), every entry checked as ``submit`` checks
     it (an invalid entry is an error)."""
     from xdio_bench.evaluation.results import ResultsError
@@ -46,7 +56,7 @@ def checked_board(board: Path) -> "Board":
     return checked
 
 
-def board_entries(checked: "Board") -> Entries:
+def board_entries(checked: Board) -> Entries:
     """Entry name -> results, with every summary the recomputed one."""
     return {name: {**e.results, "summary": e.summary} for name, e in sorted(checked.entries.items())}
 
@@ -67,14 +77,18 @@ def dial_figure_path(dial: str) -> str:
     return f"figures/dial-{dial}.svg"
 
 
-def dials_section(checked: "Board") -> str:
+def dials_section(checked: Board) -> str:
     """The generated dials part of docs/results.md: every dial in the ranked track."""
     from xdio_bench.leaderboard.dials import dial_markdown, dial_tables
 
-    parts = ["## The dials (docs/dials.md)", "",
-             "Every level of every dial in the ranked (anonymous) track, recomputed from the entries' "
-             "runs on the dials' levels (`xdio-bench dials` prints the same; `--protocol named` the "
-             "named track).", ""]
+    parts = [
+        "## The dials (docs/dials.md)",
+        "",
+        "Every level of every dial in the ranked (anonymous) track, recomputed from the entries' "
+        "runs on the dials' levels (`xdio-bench dials` prints the same; `--protocol named` the "
+        "named track).",
+        "",
+    ]
     parts += [dial_markdown(t, dial_figure_path(name)) for name, t in dial_tables(checked).items()]
     return "\n".join(parts) + "\n"
 
@@ -85,8 +99,11 @@ def named_track(entries: Entries) -> Entries:
     privileged ceilings and the oracle, named by definition, keep their names."""
     from xdio_bench.evaluation.anonymity import settings_protocol
 
-    return {name.removesuffix("-named"): e for name, e in entries.items()
-            if settings_protocol(e["config"]["settings"]) == "named"}
+    return {
+        name.removesuffix("-named"): e
+        for name, e in entries.items()
+        if settings_protocol(e["config"]["settings"]) == "named"
+    }
 
 
 def leaderboard_table(board: Path) -> str:
@@ -96,7 +113,7 @@ def leaderboard_table(board: Path) -> str:
     return render_markdown(collect(Path(board).parent))
 
 
-def _entry(entries: Entries, name: str) -> Optional[dict[str, Any]]:
+def _entry(entries: Entries, name: str) -> dict[str, Any] | None:
     """An entry; self-demo's main row joins its reacher (K = 200) and locomotion entries."""
     if name == "self-demo":
         parts = [entries[n] for n in ("self-demo-k200", "self-demo-locomotion") if n in entries]
@@ -104,7 +121,7 @@ def _entry(entries: Entries, name: str) -> Optional[dict[str, Any]]:
     return entries.get(name)
 
 
-def cell(entry: Optional[dict[str, Any]], task: str, what: str = "score") -> str:
+def cell(entry: dict[str, Any] | None, task: str, what: str = "score") -> str:
     from xdio_bench.tasks import get_task
 
     if entry is None:
@@ -129,8 +146,9 @@ def cell(entry: Optional[dict[str, Any]], task: str, what: str = "score") -> str
     raise ValueError(what)
 
 
-def table(title: str, rows: list[tuple[str, Optional[dict[str, Any]]]], what: str, paper: bool = False,
-          tasks: list[str] = TASKS) -> str:
+def table(
+    title: str, rows: list[tuple[str, dict[str, Any] | None]], what: str, paper: bool = False, tasks: list[str] = TASKS
+) -> str:
     """One table of docs/results.md: an entry a row, a task a column; ``paper`` adds the paper's
     number under each of its methods (on a v1 task: its number on the v0 task of that name)."""
     from xdio_bench.tasks import get_task
@@ -149,8 +167,12 @@ def table(title: str, rows: list[tuple[str, Optional[dict[str, Any]]]], what: st
 def sweep_times(entries: Entries) -> str:
     """Wall time of every run of every entry (each run's total_seconds: data, fit, BCO,
     evaluation), summed per file: what the sweeps cost on the machine that ran them."""
-    out = ["### Sweep time (sum of the runs' wall time per results file)", "",
-           "| results file | runs | hours | mean minutes per run |", "|---|---|---|---|"]
+    out = [
+        "### Sweep time (sum of the runs' wall time per results file)",
+        "",
+        "| results file | runs | hours | mean minutes per run |",
+        "|---|---|---|---|",
+    ]
     total = 0.0
     for name in sorted(entries, key=lambda n: f"{n}.json"):
         runs = [r for r in entries[name]["runs"] if r.get("total_seconds")]
@@ -165,10 +187,21 @@ def sweep_times(entries: Entries) -> str:
 def settings_table(entries: Entries, task: str, methods: list[str]) -> str:
     """Score on ``task`` vs inference demos K and proxy tasks M (the two figures' numbers); the
     full setting (K = 200, M = 4) is the method's main entry."""
-    columns = [("K=5", "-k5"), ("K=20", "-k20"), ("K=200", ""), ("M=1", "-m1"), ("M=2", "-m2"),
-               ("M=3", "-m3"), ("M=4", "")]
-    out = [f"### {task}: score vs inference demos K and proxy tasks M", "",
-           "| entry | " + " | ".join(c for c, _ in columns) + " |", "|---|" + "---|" * len(columns)]
+    columns = [
+        ("K=5", "-k5"),
+        ("K=20", "-k20"),
+        ("K=200", ""),
+        ("M=1", "-m1"),
+        ("M=2", "-m2"),
+        ("M=3", "-m3"),
+        ("M=4", ""),
+    ]
+    out = [
+        f"### {task}: score vs inference demos K and proxy tasks M",
+        "",
+        "| entry | " + " | ".join(c for c, _ in columns) + " |",
+        "|---|" + "---|" * len(columns),
+    ]
     for method in methods:
         cells = []
         for _, suffix in columns:
@@ -188,31 +221,39 @@ def results_tables(entries: Entries) -> str:
     demos = [d for d in demos if d[1]]
     v1 = [(n, _entry(entries, n)) for n in V1_ENTRIES]
     v1 = [(n, e) for n, e in v1 if e is not None and any(get_task(t).env_id in e["summary"] for t in V1_TASKS)]
-    parts = [table("Normalised score, mean ± std over seeds", rows, "score", paper=True),
-             table("IQM [95 % stratified bootstrap CI]", rows, "iqm"),
-             table("Success rate", rows, "success"),
-             table("Map error (cm; fingertip for the arms, torso for the ants)", rows, "map"),
-             table("Fit time per task-seed (s)", rows, "fit"),
-             sweep_times(entries),
-             settings_table(entries, "M-R2R", ["self-demo", "xdio", "cca", "if"]),
-             table("self-demo vs number of inference demos K", demos, "score"),
-             table("self-demo success vs K", demos, "success"),
-             table("v1 legged tasks: normalised score, mean ± std over seeds", v1, "score", paper=True,
-                   tasks=V1_TASKS),
-             table("v1 legged tasks: success rate", v1, "success", tasks=V1_TASKS),
-             table("v1 legged tasks: fraction of the route closed", v1, "progress", tasks=V1_TASKS)]
+    parts = [
+        table("Normalised score, mean ± std over seeds", rows, "score", paper=True),
+        table("IQM [95 % stratified bootstrap CI]", rows, "iqm"),
+        table("Success rate", rows, "success"),
+        table("Map error (cm; fingertip for the arms, torso for the ants)", rows, "map"),
+        table("Fit time per task-seed (s)", rows, "fit"),
+        sweep_times(entries),
+        settings_table(entries, "M-R2R", ["self-demo", "xdio", "cca", "if"]),
+        table("self-demo vs number of inference demos K", demos, "score"),
+        table("self-demo success vs K", demos, "success"),
+        table("v1 legged tasks: normalised score, mean ± std over seeds", v1, "score", paper=True, tasks=V1_TASKS),
+        table("v1 legged tasks: success rate", v1, "success", tasks=V1_TASKS),
+        table("v1 legged tasks: fraction of the route closed", v1, "progress", tasks=V1_TASKS),
+    ]
     return "".join(p + "\n" for p in parts)
 
 
-def results_doc(checked: "Board", docs: Path) -> str:
+def results_doc(checked: Board, docs: Path) -> str:
     """docs/results.md: the intro, a blank line, the tables, the dials, the analysis."""
     entries = named_track(board_entries(checked))
     docs = Path(docs)
-    return (docs / "results_intro.md").read_text() + "\n" + results_tables(entries) + \
-        dials_section(checked) + (docs / "results_analysis.md").read_text()
+    return (
+        (docs / "results_intro.md").read_text()
+        + "\n"
+        + results_tables(entries)
+        + dials_section(checked)
+        + (docs / "results_analysis.md").read_text()
+    )
 
 
-def curves(entries: Entries, letter: str, full_value: int) -> dict[tuple[str, str], list[tuple[int, float, float, int]]]:
+def curves(
+    entries: Entries, letter: str, full_value: int
+) -> dict[tuple[str, str], list[tuple[int, float, float, int]]]:
     """(method, task) -> [(K or M, mean, std, seeds)] from the entries that vary that setting
     (``<method>-k<K>``, ``<method>-m<M>``; the full setting is the method's main entry). Each
     curve uses only the seeds every one of its points holds."""
@@ -231,13 +272,14 @@ def curves(entries: Entries, letter: str, full_value: int) -> dict[tuple[str, st
     for key, by_value in scores.items():
         common = set.intersection(*(set(s) for s in by_value.values()))
         if len(by_value) > 1 and common:
-            points[key] = sorted((value, float(np.mean([s[i] for i in common])),
-                                  float(np.std([s[i] for i in common])), len(common))
-                                 for value, s in by_value.items())
+            points[key] = sorted(
+                (value, float(np.mean([s[i] for i in common])), float(np.std([s[i] for i in common])), len(common))
+                for value, s in by_value.items()
+            )
     return points
 
 
-def _self_demo_score(entries: Entries, task: str) -> Optional[float]:
+def _self_demo_score(entries: Entries, task: str) -> float | None:
     for name in ("self-demo-k200", "self-demo-locomotion"):
         if name in entries:
             row = entries[name]["summary"].get(f"xDIO/{task}")
@@ -246,11 +288,13 @@ def _self_demo_score(entries: Entries, task: str) -> Optional[float]:
     return None
 
 
-FIGURES = (("k", 200, "inference demos K", "score_vs_num_demos.png"),
-           ("m", 4, "proxy tasks M", "score_vs_num_proxy.png"))
+FIGURES = (
+    ("k", 200, "inference demos K", "score_vs_num_demos.png"),
+    ("m", 4, "proxy tasks M", "score_vs_num_proxy.png"),
+)
 
 
-def plot(entries: Entries, letter: str, full_value: int, xlabel: str, path: Path) -> Optional[Path]:
+def plot(entries: Entries, letter: str, full_value: int, xlabel: str, path: Path) -> Path | None:
     """One of the paper's figures (matplotlib, Agg) into ``path``; None without data."""
     import matplotlib
 
@@ -309,7 +353,7 @@ def write_report(board: Path, docs: Path, leaderboard_readme: Path | None, figur
     return written
 
 
-def dial_figures(checked: "Board", docs: Path) -> list[Path]:
+def dial_figures(checked: Board, docs: Path) -> list[Path]:
     """Every dial's figure (the web board's, ranked track) under docs/figures/."""
     from xdio_bench._io import atomic_write_bytes
     from xdio_bench.leaderboard.dials import dial_tables
@@ -325,8 +369,9 @@ def dial_figures(checked: "Board", docs: Path) -> list[Path]:
     return written
 
 
-def paired_difference(a: dict[int, float], b: dict[int, float], n_resamples: int = 10_000,
-                      seed: int = 0) -> dict[str, float]:
+def paired_difference(
+    a: dict[int, float], b: dict[int, float], n_resamples: int = 10_000, seed: int = 0
+) -> dict[str, float]:
     """Mean per-seed difference A − B over the seeds both hold (same seed: same demos, same
     inverse models), its 95 % bootstrap interval over seeds, and on how many seeds A wins."""
     from xdio_bench.evaluation.stats import stratified_bootstrap_ci
@@ -336,8 +381,13 @@ def paired_difference(a: dict[int, float], b: dict[int, float], n_resamples: int
         raise ValueError("the two entries share no seed on this task")
     diff = np.array([a[s] - b[s] for s in seeds])
     lo, hi = stratified_bootstrap_ci(diff, np.mean, n_resamples, seed=seed)
-    return {"n_seeds": len(seeds), "mean": float(diff.mean()), "ci_low": float(lo), "ci_high": float(hi),
-            "wins": int((diff > 0).sum())}
+    return {
+        "n_seeds": len(seeds),
+        "mean": float(diff.mean()),
+        "ci_low": float(lo),
+        "ci_high": float(hi),
+        "wins": int((diff > 0).sum()),
+    }
 
 
 def per_seed_scores(board: Path, entry: str, task: str) -> dict[int, float]:

@@ -13,9 +13,10 @@ and BCO budgets; xdio_bench.evaluation.inverse_store): a cache, rebuilt on deman
 from __future__ import annotations
 
 import datetime as _dt
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 from xdio_bench._io import atomic_write_json, read_json
 from xdio_bench.experiments.suites import Unit, make_unit, method_slug, settings_hash
@@ -34,9 +35,9 @@ class StoredRun:
     """One stored run: its key fields, the per-run dict of a results file, and how it was made."""
 
     path: Path
-    method: str          # the method spec (what ``--method`` was given)
-    method_name: str     # the method's own ``name``
-    task: str            # short task name
+    method: str  # the method spec (what ``--method`` was given)
+    method_name: str  # the method's own ``name``
+    task: str  # short task name
     seed: int
     settings: dict[str, Any]
     run: dict[str, Any]  # dataclasses.asdict(RunResult), as in a results file's "runs"
@@ -75,8 +76,7 @@ class RunStore:
         return self.root.resolve() / "inverse"
 
     def path(self, unit: Unit) -> Path:
-        return (self.root / "runs" / method_slug(unit.method) / unit.task / unit.settings_hash
-                / f"seed-{unit.seed}.json")
+        return self.root / "runs" / method_slug(unit.method) / unit.task / unit.settings_hash / f"seed-{unit.seed}.json"
 
     def get(self, unit: Unit) -> StoredRun | None:
         """The stored run of ``unit``, or None. Its path is the method spec's slug: where two
@@ -87,32 +87,53 @@ class RunStore:
             return None
         stored = self._read(path)
         if stored.method != unit.method:
-            raise StoreError(f"{path}: holds a run of method spec {stored.method!r}, not {unit.method!r} "
-                             "(the two share a folder name); use another --store")
+            raise StoreError(
+                f"{path}: holds a run of method spec {stored.method!r}, not {unit.method!r} "
+                "(the two share a folder name); use another --store"
+            )
         return stored
 
-    def put(self, unit: Unit, run: dict[str, Any], method_name: str, bco: dict[str, Any],
-            provenance: dict[str, Any]) -> Path:
+    def put(
+        self, unit: Unit, run: dict[str, Any], method_name: str, bco: dict[str, Any], provenance: dict[str, Any]
+    ) -> Path:
         """Store one run (atomically; replaces an earlier copy of the same key)."""
         path = self.path(unit)
-        atomic_write_json(path, {
-            "format": FORMAT,
-            "key": {"method": unit.method, "task": unit.task, "seed": unit.seed,
-                    "settings": unit.settings, "settings_hash": unit.settings_hash},
-            "method_name": method_name, "run": run, "bco": bco, "provenance": provenance,
-            "stored": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        })
+        atomic_write_json(
+            path,
+            {
+                "format": FORMAT,
+                "key": {
+                    "method": unit.method,
+                    "task": unit.task,
+                    "seed": unit.seed,
+                    "settings": unit.settings,
+                    "settings_hash": unit.settings_hash,
+                },
+                "method_name": method_name,
+                "run": run,
+                "bco": bco,
+                "provenance": provenance,
+                "stored": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            },
+        )
         return path
 
-    def runs(self, method: str | None = None, settings: dict[str, Any] | None = None,
-             task: str | None = None) -> Iterator[StoredRun]:
+    def runs(
+        self, method: str | None = None, settings: dict[str, Any] | None = None, task: str | None = None
+    ) -> Iterator[StoredRun]:
         """Every stored run, or those of one method spec / settings / task (read from their
         folders only). Temp files of writes in progress start with '.' and are skipped."""
         base = self.root / "runs"
         if not base.is_dir():
             return
-        pattern = "/".join((method_slug(method) if method else "*", task or "*",
-                            settings_hash(settings) if settings is not None else "*", "seed-*.json"))
+        pattern = "/".join(
+            (
+                method_slug(method) if method else "*",
+                task or "*",
+                settings_hash(settings) if settings is not None else "*",
+                "seed-*.json",
+            )
+        )
         for path in sorted(base.glob(pattern), key=lambda p: (p.parent, int(p.stem.split("-")[1]))):
             yield self._read(path)
 
@@ -134,8 +155,17 @@ class RunStore:
             if record.get("format") != FORMAT:
                 raise ValueError(f"format is not {FORMAT}")
             key = record["key"]
-            stored = StoredRun(path, key["method"], record["method_name"], key["task"], int(key["seed"]),
-                               key["settings"], record["run"], record["bco"], record["provenance"])
+            stored = StoredRun(
+                path,
+                key["method"],
+                record["method_name"],
+                key["task"],
+                int(key["seed"]),
+                key["settings"],
+                record["run"],
+                record["bco"],
+                record["provenance"],
+            )
         except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
             raise StoreError(f"{path}: not a readable stored run ({e})") from None
         if settings_hash(stored.settings) != key.get("settings_hash") or path != self.path(stored.unit()):
@@ -160,7 +190,8 @@ def import_results(paths: list[Path], store: RunStore, overwrite: bool = False) 
             if not overwrite and store.path(unit).exists():
                 kept += 1
                 continue
-            store.put(unit, run, results["method"], results["config"]["bco"].get(run["task"], {}),
-                      results["provenance"])
+            store.put(
+                unit, run, results["method"], results["config"]["bco"].get(run["task"], {}), results["provenance"]
+            )
             added += 1
     return added, kept

@@ -13,7 +13,7 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal, Optional, Union
+from typing import Any, Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, field_validator
@@ -34,8 +34,8 @@ class Setting(BaseModel):
     as BCO settings are: "5", 5.0 and true are refused, not coerced."""
 
     model_config = ConfigDict(extra="forbid")
-    num_demos: Optional[StrictInt] = Field(None, ge=1)  # at most the task's demos a file: checked in make_unit
-    num_proxy: Optional[StrictInt] = Field(None, ge=1, le=4)
+    num_demos: StrictInt | None = Field(None, ge=1)  # at most the task's demos a file: checked in make_unit
+    num_proxy: StrictInt | None = Field(None, ge=1, le=4)
     alpha_iterations: StrictInt = Field(0, ge=0)
     protocol: Literal["anonymous", "named"] = "anonymous"  # what the method is handed
 
@@ -47,8 +47,8 @@ class Group(BaseModel):
     model_config = ConfigDict(extra="forbid")
     description: str = ""
     methods: list[str] = Field(min_length=1)
-    tasks: Union[Literal["all"], list[str]] = "all"
-    seeds: Union[StrictInt, list[StrictInt]] = 10
+    tasks: Literal["all"] | list[str] = "all"
+    seeds: StrictInt | list[StrictInt] = 10
     settings: list[Setting] = Field(default_factory=lambda: [Setting()], min_length=1)
     bco: dict[str, Any] = Field(default_factory=dict)
     entry: str = "{method}{suffix}"
@@ -56,7 +56,7 @@ class Group(BaseModel):
 
     @field_validator("seeds")
     @classmethod
-    def _seeds(cls, v: Union[int, list[int]]) -> Union[int, list[int]]:
+    def _seeds(cls, v: int | list[int]) -> int | list[int]:
         if isinstance(v, int) and v < 1:
             raise ValueError("a seed count must be at least 1")
         if isinstance(v, list) and (not v or any(s < 0 for s in v)):
@@ -100,10 +100,13 @@ def check_overrides(overrides: dict[str, Any]) -> dict[str, Any]:
 
 def settings_dict(setting: Setting, overrides: dict[str, Any]) -> dict[str, Any]:
     """The ``config.settings`` of a results file (what ``eval`` writes), in JSON form."""
-    return {"num_demos": setting.num_demos, "num_proxy": setting.num_proxy,
-            "alpha_iterations": setting.alpha_iterations,
-            "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in sorted(overrides.items())},
-            **protocol_setting(setting.protocol)}
+    return {
+        "num_demos": setting.num_demos,
+        "num_proxy": setting.num_proxy,
+        "alpha_iterations": setting.alpha_iterations,
+        "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in sorted(overrides.items())},
+        **protocol_setting(setting.protocol),
+    }
 
 
 def settings_hash(settings: dict[str, Any]) -> str:
@@ -115,8 +118,11 @@ def entry_suffix(settings: dict[str, Any]) -> str:
     """-k<K>, -m<M>, -alpha<N>: the file-name suffix ``sweep`` has always used; BCO overrides add
     -bco<hash>, so that an entry off the protocol's budgets never shares a file name with the
     method's own (``eval``'s ``results/<method>.json``); the named protocol adds -named."""
-    pairs = (("k", settings.get("num_demos")), ("m", settings.get("num_proxy")),
-             ("alpha", settings.get("alpha_iterations") or None))
+    pairs = (
+        ("k", settings.get("num_demos")),
+        ("m", settings.get("num_proxy")),
+        ("alpha", settings.get("alpha_iterations") or None),
+    )
     suffix = "".join(f"-{k}{v}" for k, v in pairs if v is not None)
     if settings.get("overrides"):
         digest = sha256_json(settings["overrides"])[:8]
@@ -160,7 +166,10 @@ def make_unit(method: str, task: str, seed: int, settings: dict[str, Any], entry
     from xdio_bench.tasks import get_task
 
     known = get_task(task)  # an unknown task: ValueError naming it
-    k, most = settings.get("num_demos"), min(trajectories_per_file(known.domain_task(s)) for s in known.inference_splits)
+    k, most = (
+        settings.get("num_demos"),
+        min(trajectories_per_file(known.expert, known.domain_task(s)) for s in known.inference_splits),
+    )
     if k is not None and k > most:
         raise ValueError(f"num_demos {k}: {known.key}'s files hold {most} demos a task")
     task = known.key
@@ -191,8 +200,10 @@ def _suite_path(name: str, base: Path | None = None) -> Path:
         return path
     path = SUITES_DIR / f"{name}.yaml"
     if not path.exists():
-        raise SuiteError(f"unknown suite {name!r}; valid: {', '.join(p.stem for p in sorted(SUITES_DIR.glob('*.yaml')))}"
-                         ", or a YAML file")
+        raise SuiteError(
+            f"unknown suite {name!r}; valid: {', '.join(p.stem for p in sorted(SUITES_DIR.glob('*.yaml')))}"
+            ", or a YAML file"
+        )
     return path
 
 
@@ -211,8 +222,7 @@ def load_suite(name: str | Path, _seen: tuple[Path, ...] = ()) -> Suite:
     try:
         suite = Suite.model_validate(raw)
     except ValidationError as e:
-        problems = "; ".join(f"{'.'.join(str(p) for p in err['loc']) or 'suite'}: {err['msg']}"
-                             for err in e.errors())
+        problems = "; ".join(f"{'.'.join(str(p) for p in err['loc']) or 'suite'}: {err['msg']}" for err in e.errors())
         raise SuiteError(f"{path}: {problems}") from None
     from xdio_bench.tasks import get_task
 
@@ -229,19 +239,29 @@ def load_suite(name: str | Path, _seen: tuple[Path, ...] = ()) -> Suite:
     return suite.model_copy(update={"groups": groups + suite.groups})
 
 
-def _seeds(spec: Union[int, list[int]]) -> list[int]:
+def _seeds(spec: int | list[int]) -> list[int]:
     return list(range(spec)) if isinstance(spec, int) else sorted(set(spec))
 
 
 def in_protocol(suite: Suite, protocol: str) -> Suite:
     """``suite`` with every setting of every group in ``protocol`` (``--protocol named``)."""
-    return suite.model_copy(update={"groups": [
-        g.model_copy(update={"settings": [st.model_copy(update={"protocol": protocol}) for st in g.settings]})
-        for g in suite.groups]})
+    return suite.model_copy(
+        update={
+            "groups": [
+                g.model_copy(update={"settings": [st.model_copy(update={"protocol": protocol}) for st in g.settings]})
+                for g in suite.groups
+            ]
+        }
+    )
 
 
-def expand(suite: Suite, methods: list[str] | None = None, tasks: list[str] | None = None,
-           seeds: list[int] | None = None, overrides: dict[str, Any] | None = None) -> list[Unit]:
+def expand(
+    suite: Suite,
+    methods: list[str] | None = None,
+    tasks: list[str] | None = None,
+    seeds: list[int] | None = None,
+    overrides: dict[str, Any] | None = None,
+) -> list[Unit]:
     """The suite's runs, in order and without duplicates. ``methods`` replaces every new-methods
     group's methods (reference groups are left out); ``tasks`` keeps only those tasks; ``seeds``
     replaces every group's seeds; ``overrides`` (BCO) are laid over every group's."""
@@ -266,8 +286,9 @@ def expand(suite: Suite, methods: list[str] | None = None, tasks: list[str] | No
     return list(units.values())
 
 
-def grid(methods: list[str], tasks: list[str], seeds: list[int], setting: Setting,
-         overrides: dict[str, Any] | None = None) -> list[Unit]:
+def grid(
+    methods: list[str], tasks: list[str], seeds: list[int], setting: Setting, overrides: dict[str, Any] | None = None
+) -> list[Unit]:
     """An ad-hoc grid (``sweep --method … --task …`` without ``--suite``) as units."""
     try:
         group = Group(methods=methods, tasks=tasks, seeds=seeds, settings=[setting], bco=overrides or {})
@@ -287,8 +308,14 @@ class Plan:
     any_task: bool
 
 
-def plan(suite: str | Path | None, methods: list[str] | None, tasks: list[str] | None,
-         seeds: list[int] | None, setting: Setting, overrides: dict[str, Any]) -> Plan:
+def plan(
+    suite: str | Path | None,
+    methods: list[str] | None,
+    tasks: list[str] | None,
+    seeds: list[int] | None,
+    setting: Setting,
+    overrides: dict[str, Any],
+) -> Plan:
     """A sweep's plan: a suite (narrowed by ``tasks`` / ``seeds``, its methods replaced by
     ``methods``), or the ad-hoc grid methods × tasks × seeds at ``setting``."""
     if suite is None:

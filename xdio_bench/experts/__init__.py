@@ -7,7 +7,7 @@ legged bodies' a trained PPO policy (:mod:`.locomotion` runs it, :mod:`.training
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 from xdio_bench.experts.base import DEMO_NOISE_STD, Expert
 from xdio_bench.rollout import ActorPolicy, RandomPolicy, evaluate, summarise
@@ -17,13 +17,12 @@ __all__ = ["DEMO_NOISE_STD", "Expert", "evaluate_expert", "get_expert", "safety_
 
 
 def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety_filter: bool = True) -> Expert:
-    """The expert of ``domain``; ``noise_std`` is its demonstration action noise.
-    ``safety_filter=False`` gives a locomotion expert's policy without its domain's safety filter
-    (``locomotion.SAFETY_FILTERS``), to measure what the filter adds."""
-    from xdio_bench.families import get_family
+    """The expert of ``domain`` (its row's ``ExpertSpec``); ``noise_std`` is its demonstration
+    action noise. ``safety_filter=False`` gives a PPO expert's policy without its safety filters,
+    to measure what they add."""
     from xdio_bench.tasks import get_domain
 
-    if get_family(get_domain(domain).family).expert == "analytic":
+    if get_domain(domain).expert.kind == "analytic":
         from xdio_bench.experts.arm import ArmExpert
 
         return ArmExpert(noise_std=noise_std)
@@ -34,20 +33,27 @@ def get_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety_filter: bo
 
 def safety_filter_id(domain: str) -> str | None:
     """The id of the safety filter ``domain``'s expert acts through (None: the policy alone)."""
-    from xdio_bench.families import get_family
     from xdio_bench.tasks import get_domain
 
-    if get_family(get_domain(domain).family).expert != "ppo":
+    if get_domain(domain).expert.kind != "ppo":
         return None
-    from xdio_bench.experts.locomotion import SAFETY_FILTERS
+    from xdio_bench.experts.locomotion import safety_filter
 
-    return SAFETY_FILTERS[domain].filter_id if domain in SAFETY_FILTERS else None
+    guard = safety_filter(domain)
+    return guard.filter_id if guard is not None else None
 
 
-def evaluate_expert(domain: str, n_episodes: int = 100, noise_std: float = 0.0,
-                    tasks: Iterable[str] | None = None, random: bool = False, safety_filter: bool = True,
-                    *, expert: Expert | None = None,
-                    seed_base: int = EXPERT_EVALUATION_SEED) -> dict[str, dict[str, float]]:
+def evaluate_expert(
+    domain: str,
+    n_episodes: int = 100,
+    noise_std: float = 0.0,
+    tasks: Iterable[str] | None = None,
+    random: bool = False,
+    safety_filter: bool = True,
+    *,
+    expert: Expert | None = None,
+    seed_base: int = EXPERT_EVALUATION_SEED,
+) -> dict[str, dict[str, float]]:
     """Per task of ``domain``: success rate, mean return and mean steps to goal of its expert
     (``expert``: another one, e.g. a training candidate; ``random``: the uniform random policy)
     over ``n_episodes`` episodes reset with seeds ``seed_base + i``, the noise drawn from the

@@ -33,9 +33,9 @@ def inverse_kinematics(goal: np.ndarray, link_lengths: np.ndarray) -> np.ndarray
         shoulder = heading - np.arctan2(l2 * np.sin(elbow), l1 + l2 * np.cos(elbow))
         return np.array([shoulder, elbow])
     if len(link_lengths) == 3 and np.allclose(link_lengths, link_lengths[0]):
-        l = link_lengths[0]
-        r = np.clip(r, 1e-6, 3 * l - 1e-6)
-        bend = np.arccos(np.clip((r / l - 1.0) / 2.0, -1.0, 1.0))
+        link = link_lengths[0]
+        r = np.clip(r, 1e-6, 3 * link - 1e-6)
+        bend = np.arccos(np.clip((r / link - 1.0) / 2.0, -1.0, 1.0))
         return np.array([heading - bend, bend, bend])
     if len(link_lengths) > 3 and np.allclose(link_lengths, link_lengths[0]):
         return equal_bends_inverse_kinematics(r, heading, len(link_lengths), float(link_lengths[0]))
@@ -50,7 +50,10 @@ def equal_bends_inverse_kinematics(r: float, heading: float, n: int, length: flo
     from scipy.optimize import brentq
 
     r = float(np.clip(r, 1e-6, n * length - 1e-6))
-    reach = lambda beta: length * np.sin(n * beta / 2) / np.sin(beta / 2) - r
+
+    def reach(beta):
+        return length * np.sin(n * beta / 2) / np.sin(beta / 2) - r
+
     bend = brentq(reach, 1e-9, 2 * np.pi / n - 1e-9, xtol=1e-12)
     return np.array([heading - (n - 1) * bend / 2, *[bend] * (n - 1)])
 

@@ -12,6 +12,7 @@ DEMO_NOISE_STD = 0.1
 
 
 class Expert(Protocol):
-    expert_id: str
+    @property
+    def expert_id(self) -> str: ...
 
     def act(self, env: Any, rng: np.random.Generator | None = None) -> np.ndarray: ...

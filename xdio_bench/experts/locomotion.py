@@ -4,8 +4,9 @@ One goal-conditioned PPO policy per domain (Ant4, Ant6, HalfCheetah) solves all 
 not observe the state the datasets record but egocentric features computed from the physics
 (:func:`features`; an expert may observe whatever helps, docs/specification.md §4), the same on
 every arc, which is what lets one policy serve them all. The policy ships as safetensors weights
-with a JSON sidecar (``weights/<Domain>.safetensors``), checked against its sha256 on load and
-run through numpy. Ant6's expert acts through a :class:`SafetyFilter`. Training them:
+with a JSON sidecar (``weights/<name>.safetensors``), checked against its sha256 on load and
+run through numpy. Which weights, which features and which :class:`SafetyFilter` a domain's
+expert uses is its ``ExpertSpec``, in its row of ``xdio_bench.tasks.DOMAINS``. Training them:
 :mod:`xdio_bench.experts.training` (``xdio-bench experts train``); the model card:
 docs/experts_locomotion.md.
 """
@@ -13,6 +14,7 @@ docs/experts_locomotion.md.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,24 +24,21 @@ import torch
 from torch import nn
 
 from xdio_bench._io import read_json, sha256_bytes
-from xdio_bench.envs.locomotion import AntEnv, HalfCheetahEnv, torso_up_z
+from xdio_bench.envs.locomotion import AntEnv, torso_up_z
 from xdio_bench.experts.base import DEMO_NOISE_STD
+from xdio_bench.tasks import get_domain
 
 WEIGHTS_DIR = Path(__file__).parent / "weights"
 FEATURES_VERSION = 1
 OBS_CLIP = 10.0
 OBS_EPS = 1e-8
 
+
 # -- what the expert observes ----------------------------------------------------------------
-def features(env: Any) -> np.ndarray:
-    """The expert's egocentric observation of the unwrapped locomotion ``env``."""
-    if isinstance(env, AntEnv):
-        return ant_features(env.data, env.target)  # the goal, or the waypoint until it is passed
-    if isinstance(env, HalfCheetahEnv):
-        data = env.data
-        ahead = float(np.clip(env.target[0] - data.qpos[0], -2.0, 7.0))  # the goal is rootx = 0
-        return np.concatenate([data.qpos[1:], data.qvel, [ahead]])
-    raise TypeError(f"no expert features for {type(env).__name__}")
+def features(env: Any, kind: str) -> np.ndarray:
+    """The expert's egocentric observation of the unwrapped locomotion ``env``, of the ``kind``
+    its domain's ``ExpertSpec.features`` names (a key of :data:`FEATURES`)."""
+    return FEATURES[kind](env)
 
 
 def ant_features(data: Any, goal: np.ndarray) -> np.ndarray:
@@ -52,10 +51,30 @@ def ant_features(data: Any, goal: np.ndarray) -> np.ndarray:
     c, s = math.cos(yaw), math.sin(yaw)
     gx, gy = c * dx + s * dy, -s * dx + c * dy  # the goal in the heading frame
     d = math.hypot(gx, gy)
-    return np.concatenate([
-        [data.qpos[2]], -rot[2], rot.T @ data.qvel[:3], data.qvel[3:6],
-        data.qpos[7:], data.qvel[6:], [gx / max(d, 1e-6), gy / max(d, 1e-6), min(d, 6.0)],
-    ])
+    return np.concatenate(
+        [
+            [data.qpos[2]],
+            -rot[2],
+            rot.T @ data.qvel[:3],
+            data.qvel[3:6],
+            data.qpos[7:],
+            data.qvel[6:],
+            [gx / max(d, 1e-6), gy / max(d, 1e-6), min(d, 6.0)],
+        ]
+    )
+
+
+def _cheetah_features(env: Any) -> np.ndarray:
+    data = env.data
+    ahead = float(np.clip(env.target[0] - data.qpos[0], -2.0, 7.0))  # the goal is rootx = 0
+    return np.concatenate([data.qpos[1:], data.qvel, [ahead]])
+
+
+# the goal, or the waypoint until it is passed, is ``env.target``
+FEATURES: dict[str, Callable[[Any], np.ndarray]] = {
+    "ant": lambda env: ant_features(env.data, env.target),
+    "cheetah": _cheetah_features,
+}
 
 
 # -- the exported policy ---------------------------------------------------------------------
@@ -96,6 +115,7 @@ class PolicyNet(nn.Module):
         layers = [(m.weight.detach().numpy().copy(), m.bias.detach().numpy().copy()) for m in linears]
         self._np = (layers, self.obs_mean.numpy().copy(), np.sqrt(self.obs_var.numpy() + OBS_EPS))
 
+
 def load_policy(path: Path) -> tuple[PolicyNet, dict[str, Any]]:
     """Load an exported policy. Its sidecar's ``sha256`` (written at export) is checked first: a
     corrupted byte inside a tensor would otherwise load silently as a different policy."""
@@ -108,8 +128,10 @@ def load_policy(path: Path) -> tuple[PolicyNet, dict[str, Any]]:
     payload = path.read_bytes()
     meta.setdefault("sha256", sha256_bytes(payload))  # candidates exported before sidecars recorded it
     if sha256_bytes(payload) != meta["sha256"]:
-        raise ValueError(f"{path}: sha256 does not match its sidecar {path.with_suffix('.json').name} "
-                         "(corrupted or replaced weights)")
+        raise ValueError(
+            f"{path}: sha256 does not match its sidecar {path.with_suffix('.json').name} "
+            "(corrupted or replaced weights)"
+        )
     net = PolicyNet(meta["in_dim"], meta["out_dim"], meta["hidden"])
     try:
         net.load_state_dict(load(payload))
@@ -135,10 +157,11 @@ class SafetyFilter:
     torso is within the success radius, it tries the next scale; it returns the first scaled
     action with no predicted fall, else the one whose fall comes latest. The band is inside the
     benchmark's ([0.2, 1.0], up-z 0), so the demonstrator's action noise, which the look-ahead
-    does not know, rarely carries it over the real edge. Why it exists: Ant6's PPO policy alone
-    falls in up to 6 % of a task's episodes, mostly bounces just over the band's top while galloping
-    (docs/experts_locomotion.md); docs/specification.md §4 lets an expert observe whatever helps, and the physics
-    is what helps here. Deterministic: the same state gives the same action."""
+    does not know, rarely carries it over the real edge. Why it exists: the ants' policies alone
+    fall too often to meet the bar, mostly bouncing over the band's top while galloping
+    (docs/experts_locomotion.md gives the rates); docs/specification.md §4 lets an expert observe
+    whatever helps, and the physics is what helps here. Deterministic: the same state gives the
+    same action."""
 
     horizon: int = 12
     z_max: float = 0.95
@@ -148,10 +171,12 @@ class SafetyFilter:
 
     @property
     def filter_id(self) -> str:
-        return (f"lookahead(h={self.horizon},z=[{self.z_min},{self.z_max}],up={self.up_min},"
-                f"scales={','.join(str(c) for c in self.scales)})")
+        return (
+            f"lookahead(h={self.horizon},z=[{self.z_min},{self.z_max}],up={self.up_min},"
+            f"scales={','.join(str(c) for c in self.scales)})"
+        )
 
-    def steps_to_fall(self, env: AntEnv, scratch: Any, first: np.ndarray, net: "PolicyNet") -> int:
+    def steps_to_fall(self, env: AntEnv, scratch: Any, first: np.ndarray, net: PolicyNet) -> int:
         """Steps until the predicted fall when ``first`` is applied now (``horizon + 1``: none)."""
         import mujoco
 
@@ -170,7 +195,7 @@ class SafetyFilter:
             action = net.act(ant_features(scratch, env.target))
         return self.horizon + 1
 
-    def __call__(self, env: AntEnv, action: np.ndarray, net: "PolicyNet", scratch: Any) -> np.ndarray:
+    def __call__(self, env: AntEnv, action: np.ndarray, net: PolicyNet, scratch: Any) -> np.ndarray:
         best, latest = action, -1
         for c in self.scales:
             t = self.steps_to_fall(env, scratch, c * action, net)
@@ -181,22 +206,6 @@ class SafetyFilter:
         return best
 
 
-# The domains whose expert is its PPO policy behind a :class:`SafetyFilter`. Ant4 and HalfCheetah
-# meet docs/specification.md §4's bar without one on the arcs, and their datasets stay as they were built.
-SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant6": SafetyFilter()}
-# ... and on a route with a waypoint (the v1 detours and overshoots) only: Ant4 flips over in up to 8 % of the
-# detours, turning at the waypoint (detour-45 without noise: 92 % success alone, 98 % behind
-# Ant6's filter, yet 93 % on detour-225 with noise), and with a 20-step look-ahead still in up to
-# 8 % of the overshoots' 180° turn; looking 30 steps ahead it meets the bar on every route, 96-100 %
-# (docs/experts_locomotion.md). It never acts where the env has no waypoint, so Ant4's v0
-# datasets are what they were.
-ROUTE_SAFETY_FILTERS: dict[str, SafetyFilter] = {"Ant4": SafetyFilter(horizon=30)}
-# The domains whose expert drives routes with a policy of its own: the v0 HalfCheetah policy
-# only runs forward, and an overshoot (M-A2C-v1) asks it to run back. Its weights are
-# ``weights/<name>.safetensors``, trained by ``xdio-bench experts train HalfCheetah-routes``.
-ROUTE_POLICIES: dict[str, str] = {"HalfCheetah": "HalfCheetah-routes"}
-
-
 @dataclass
 class LocomotionExpert:
     """A trained PPO actor acting on the unwrapped env (its mean action, through the domain's
@@ -205,6 +214,7 @@ class LocomotionExpert:
     domain: str
     net: PolicyNet
     digest: str
+    observes: str  # the features it observes (a key of FEATURES)
     noise_std: float = 0.0
     safety: SafetyFilter | None = None
     route_safety: SafetyFilter | None = None  # the filter on routes with a waypoint, if ``safety`` is None
@@ -224,13 +234,15 @@ class LocomotionExpert:
 
     def act(self, env: Any, rng: np.random.Generator | None = None) -> np.ndarray:
         net = self.net
-        if env.via is not None and self.domain in ROUTE_POLICIES:
+        route_policy = get_domain(self.domain).expert.route_policy
+        if env.via is not None and route_policy is not None:
             if self.route_net is None:
-                raise FileNotFoundError(f"{weights_path(ROUTE_POLICIES[self.domain])}: {self.domain} has no "
-                                        f"policy for routes (train it with `xdio-bench experts train "
-                                        f"{ROUTE_POLICIES[self.domain]}`)")
+                raise FileNotFoundError(
+                    f"{weights_path(route_policy)}: {self.domain} has no policy for routes "
+                    f"(train it with `xdio-bench experts train {route_policy}`)"
+                )
             net = self.route_net
-        action = net.act(features(env))
+        action = net.act(features(env, self.observes))
         safety = self.safety if self.safety is not None or env.via is None else self.route_safety
         if safety is not None:
             import mujoco
@@ -245,15 +257,33 @@ class LocomotionExpert:
         return np.clip(action, -1.0, 1.0).astype(np.float32)
 
 
-def load_expert(path: Path, domain: str, noise_std: float = 0.0, safety: bool = True,
-                route_path: Path | None = None) -> LocomotionExpert:
+def load_expert(
+    path: Path, domain: str, noise_std: float = 0.0, safety: bool = True, route_path: Path | None = None
+) -> LocomotionExpert:
     """The policy in ``path`` as ``domain``'s expert (with the policy in ``route_path`` on routes,
     if given); ``safety=False`` leaves out the domain's safety filters (to measure the policy alone)."""
+    spec = get_domain(domain).expert
     net, meta = load_policy(path)
     route_net, route_meta = load_policy(route_path) if route_path is not None else (None, {})
-    return LocomotionExpert(domain, net, meta["sha256"], noise_std, SAFETY_FILTERS.get(domain) if safety else None,
-                            ROUTE_SAFETY_FILTERS.get(domain) if safety else None, route_net,
-                            route_meta.get("sha256", ""))
+    return LocomotionExpert(
+        domain,
+        net,
+        meta["sha256"],
+        str(spec.features),
+        noise_std,
+        safety_filter(domain) if safety else None,
+        safety_filter(domain, routes=True) if safety else None,
+        route_net,
+        route_meta.get("sha256", ""),
+    )
+
+
+def safety_filter(domain: str, routes: bool = False) -> SafetyFilter | None:
+    """The filter ``domain``'s expert acts through on every task (``routes``: the one it acts
+    through on tasks with a waypoint only), from its ``ExpertSpec``; None: the policy alone."""
+    spec = get_domain(domain).expert
+    fields = spec.route_safety_filter if routes else spec.safety_filter
+    return None if fields is None else SafetyFilter(**fields)
 
 
 def shipped_weights(name: str) -> Path:
@@ -261,16 +291,18 @@ def shipped_weights(name: str) -> Path:
     :func:`load_policy` then checks)."""
     path = weights_path(name)
     if not path.exists():
-        raise FileNotFoundError(f"{path}: no weights for {name} (train them with "
-                                f"`xdio-bench experts train {name}`)")
+        raise FileNotFoundError(f"{path}: no weights for {name} (train them with `xdio-bench experts train {name}`)")
     if "sha256" not in read_json(path.with_suffix(".json")):
         raise ValueError(f"{path}: its sidecar {path.with_suffix('.json').name} records no sha256")
     return path
 
 
 def get_locomotion_expert(domain: str, noise_std: float = DEMO_NOISE_STD, safety: bool = True) -> LocomotionExpert:
-    """The shipped expert of ``domain`` (``xdio_bench/experts/weights/<domain>.safetensors``, and
-    its route policy's where it has one)."""
-    route = ROUTE_POLICIES.get(domain)
+    """The shipped expert of ``domain`` (its ``ExpertSpec``'s weights in ``xdio_bench/experts/weights/``,
+    and its route policy's where it has one)."""
+    spec = get_domain(domain).expert
+    if spec.kind != "ppo" or spec.policy is None:
+        raise ValueError(f"{domain}'s expert is {spec.kind}, not a PPO policy")
+    route = spec.route_policy
     route_path = shipped_weights(route) if route is not None and weights_path(route).exists() else None
-    return load_expert(shipped_weights(domain), domain, noise_std, safety, route_path)
+    return load_expert(shipped_weights(spec.policy), domain, noise_std, safety, route_path)

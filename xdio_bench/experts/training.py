@@ -20,18 +20,20 @@ import json
 import math
 import shutil
 import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import gymnasium
 import numpy as np
 import torch
+from stable_baselines3.common.callbacks import BaseCallback
 from torch import nn
 
 from xdio_bench._io import atomic_write_bytes, atomic_write_json, read_json, sha256_bytes, sha256_file
-from xdio_bench.envs.locomotion import AntEnv
-from xdio_bench.experts.base import DEMO_NOISE_STD
 from xdio_bench.experts import evaluate_expert
+from xdio_bench.experts.base import DEMO_NOISE_STD
 from xdio_bench.experts.locomotion import (
     FEATURES_VERSION,
     OBS_CLIP,
@@ -43,102 +45,166 @@ from xdio_bench.experts.locomotion import (
     weights_path,
 )
 from xdio_bench.seeding import EXPERT_EVALUATION_SEED, EXPERT_SELECTION_SEED, EXPERT_TRAINING_STRIDE
+from xdio_bench.tasks import DOMAINS, get_domain
 
-# Per-domain training settings: starts, shaping, PPO sizes.
-TRAIN_CONFIG: dict[str, dict[str, Any]] = {
-    "Ant4": {"total_steps": 1_300_000, "radius": (1.0, 6.5), "wide_yaw_prob": 0.5},
-    "Ant6": {"total_steps": 1_800_000, "radius": (1.0, 6.5), "wide_yaw_prob": 0.5},
-    "HalfCheetah": {"total_steps": 400_000, "radius": (0.8, 7.0), "wide_yaw_prob": 0.0},
-    # HalfCheetah's policy on routes (M-A2C-v1's overshoots): of the training episodes 60 % run
-    # past the goal to a waypoint 1.5-3.5 m beyond it and back, 20 % start 0.8-4 m past the goal
-    # (run back from rest), 20 % are the v0 runs; it drives the cheetah wherever env.via is set.
-    "HalfCheetah-routes": {"total_steps": 1_200_000, "radius": (0.8, 7.0), "wide_yaw_prob": 0.0,
-                           "body": "HalfCheetah", "overshoot": 0.6, "behind": 0.2,
-                           "via": (1.5, 3.5), "behind_radius": (0.8, 4.0)},
+
+@dataclass(frozen=True)
+class RouteMix:
+    """A route policy's training episodes: a share ``overshoot`` runs past the goal to a waypoint
+    ``via`` m beyond it and back, a share ``behind`` starts ``behind_radius`` m past the goal
+    (runs back from rest), the rest are the body's own runs to the goal."""
+
+    overshoot: float
+    behind: float
+    via: tuple[float, float]
+    behind_radius: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class PolicyTraining:
+    """How one PPO policy (``weights/<name>.safetensors``, named by a domain's ``ExpertSpec``) is
+    trained: RL steps, the starts (radius in m; the share of starts with any yaw, the rest within
+    0.3 rad of facing the goal), and for a route policy its episode mix. ``training_band``: the
+    body's episodes also end at a fall of the training band (SHAPING's ``z_max``, ``up_min``)
+    and pay its ``height`` term (the ants: the benchmark's band is a torso height and up-vector)."""
+
+    total_steps: int
+    radius: tuple[float, float]
+    wide_yaw_prob: float
+    training_band: bool
+    routes: RouteMix | None = None
+
+
+@dataclass(frozen=True)
+class PPOSettings:
+    """SB3 PPO's sizes and schedule (the learning rate decays linearly to ``lr_final_fraction``
+    of itself), and when candidates are exported: from ``candidates_from`` of the run on (the
+    learning rate has decayed; earlier policies are not worth the evaluation time)."""
+
+    n_envs: int = 4
+    n_steps: int = 1024
+    batch_size: int = 256
+    n_epochs: int = 10
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.0
+    learning_rate: float = 3e-4
+    lr_final_fraction: float = 0.1
+    net_arch: tuple[int, ...] = (256, 256)
+    checkpoint_every: int = 100_000
+    candidates_from: float = 0.5
+
+
+# Per policy: docs/experts_locomotion.md gives why each setting is what it is.
+TRAINING: dict[str, PolicyTraining] = {
+    "Ant4": PolicyTraining(1_300_000, (1.0, 6.5), 0.5, training_band=True),
+    "Ant6": PolicyTraining(1_800_000, (1.0, 6.5), 0.5, training_band=True),
+    "HalfCheetah": PolicyTraining(400_000, (0.8, 7.0), 0.0, training_band=False),
+    # HalfCheetah's policy on routes (M-A2C-v1's overshoots); it drives the cheetah wherever env.via is set
+    "HalfCheetah-routes": PolicyTraining(
+        1_200_000, (0.8, 7.0), 0.0, training_band=False, routes=RouteMix(0.6, 0.2, (1.5, 3.5), (0.8, 4.0))
+    ),
 }
-PPO_CONFIG: dict[str, Any] = {
-    "n_envs": 4, "n_steps": 1024, "batch_size": 256, "n_epochs": 10, "gamma": 0.99,
-    "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 0.0, "learning_rate": 3e-4,
-    "lr_final_fraction": 0.1, "net_arch": [256, 256], "checkpoint_every": 100_000,
-    # candidates are exported and quick-evaluated only in the second half of training (the
-    # learning rate has decayed; earlier policies are not worth the evaluation time)
-    "candidates_from": 0.5,
-}
+PPO = PPOSettings()
+
+
+def policy_body(name: str) -> tuple[str, bool]:
+    """The domain whose expert policy ``name`` is, and whether it is its route policy."""
+    for domain in DOMAINS.values():
+        if name in (domain.expert.policy, domain.expert.route_policy):
+            return domain.name, name == domain.expert.route_policy
+    raise ValueError(f"no PPO policy {name!r}; valid: {', '.join(TRAINING)}")
+
+
 # ``height`` charges, per step, each metre the torso rises above ``height_soft``: the ants' falls
 # are mostly bounces out of the top of docs/specification.md §3's [0.2, 1.0] band while galloping, and the −20 of
 # a fall alone did not teach them to keep low (0 disables it; see docs/experts_locomotion.md).
 # ``z_max`` and ``up_min`` end a training episode as a fall inside the benchmark's band (torso
 # above ``z_max``, or its up-vector's z below ``up_min``), which leaves the policy a margin
 # (defaults: the benchmark's own 1.0 and 0.0).
-SHAPING: dict[str, float] = {"success": 20.0, "fall": -20.0, "ctrl": 0.25, "height": 0.0, "height_soft": 0.85,
-                             "z_max": 1.0, "up_min": 0.0}
-
+SHAPING: dict[str, float] = {
+    "success": 20.0,
+    "fall": -20.0,
+    "ctrl": 0.25,
+    "height": 0.0,
+    "height_soft": 0.85,
+    "z_max": 1.0,
+    "up_min": 0.0,
+}
 
 
 class TrainingEnv(gymnasium.Wrapper):
-    """A benchmark env with wider starts, the expert's features and a shaped reward."""
+    """A benchmark env with ``training``'s starts, the expert's features (of kind ``observes``)
+    and a shaped reward."""
 
-    def __init__(self, env: gymnasium.Env, radius: tuple[float, float], wide_yaw_prob: float,
-                 shaping: dict[str, float] | None = None, routes: dict[str, Any] | None = None):
+    def __init__(
+        self, env: gymnasium.Env, training: PolicyTraining, observes: str, shaping: dict[str, float] | None = None
+    ):
         super().__init__(env)
-        self.routes = routes  # a route policy's episode mix (TRAIN_CONFIG's "HalfCheetah-routes")
-        self.radius = radius
-        self.wide_yaw_prob = float(wide_yaw_prob)
+        self.training, self.observes = training, observes
+        self.routes = training.routes
+        self.radius = training.radius
+        self.wide_yaw_prob = float(training.wide_yaw_prob)
         self.shaping = {**SHAPING, **(shaping or {})}
-        dim = features(env.unwrapped).shape[0]
+        dim = self._features().shape[0]
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (dim,), np.float64)
+
+    def _features(self) -> np.ndarray:
+        return features(self.env.unwrapped, self.observes)
 
     def reset(self, *, seed=None, options=None):
         if seed is not None:
             self.env.reset(seed=seed)
         rng = self.env.unwrapped.np_random
         if self.routes is not None:
-            return self._reset_route(rng)
+            return self._reset_route(rng, self.routes)
         yaw = rng.uniform(-math.pi, math.pi) if rng.random() < self.wide_yaw_prob else rng.uniform(-0.3, 0.3)
-        options = {"angle": rng.uniform(0, 2 * math.pi), "radius": rng.uniform(*self.radius),
-                   "yaw_offset": yaw}
+        options = {"angle": rng.uniform(0, 2 * math.pi), "radius": rng.uniform(*self.radius), "yaw_offset": yaw}
         _, info = self.env.reset(options=options)
-        return features(self.env.unwrapped), info
+        return self._features(), info
 
-    def _reset_route(self, rng: np.random.Generator):
+    def _reset_route(self, rng: np.random.Generator, r: RouteMix):
         """A route policy's episode: an overshoot (a waypoint past the goal, on the cheetah's
         track), a start past the goal, or a v0 run (``self.routes`` gives the mix)."""
-        body, r = self.env.unwrapped, self.routes
+        body = self.env.unwrapped
         kind = rng.random()
-        if kind < r["overshoot"]:
-            body.via, body.via_tolerance = np.array([rng.uniform(*r["via"])]), 1.0
+        if kind < r.overshoot:
+            body.via, body.via_tolerance = np.array([rng.uniform(*r.via)]), 1.0
             radius = rng.uniform(*self.radius)
-        elif kind < r["overshoot"] + r["behind"]:
-            body.via, radius = None, -rng.uniform(*r["behind_radius"])
+        elif kind < r.overshoot + r.behind:
+            body.via, radius = None, -rng.uniform(*r.behind_radius)
         else:
             body.via, radius = None, rng.uniform(*self.radius)
-        _, info = self.env.reset(options={"angle": rng.uniform(0, 2 * math.pi), "radius": radius,
-                                          "yaw_offset": 0.0})
-        return features(body), info
+        _, info = self.env.reset(options={"angle": rng.uniform(0, 2 * math.pi), "radius": radius, "yaw_offset": 0.0})
+        return self._features(), info
 
     def step(self, action):
         _, _, terminated, truncated, info = self.env.step(action)
         a = np.clip(action, -1.0, 1.0)
         k = self.shaping
-        ant = self.env.unwrapped if isinstance(self.env.unwrapped, AntEnv) else None
+        ant = self.env.unwrapped if self.training.training_band else None
         fallen = info["fallen"]
         z = float(ant.data.qpos[2]) if ant is not None else 0.0
         if ant is not None and not info["is_success"] and not fallen:
             if z > k["z_max"] or ant.up_z() < k["up_min"]:  # a fall of the training band only
                 fallen = terminated = True
                 truncated = False
-        reward = (info["reward_progress"] - k["ctrl"] * float(np.mean(np.square(a)))
-                  + (k["success"] if info["is_success"] else 0.0)
-                  + (k["fall"] if fallen else 0.0))
+        reward = (
+            info["reward_progress"]
+            - k["ctrl"] * float(np.mean(np.square(a)))
+            + (k["success"] if info["is_success"] else 0.0)
+            + (k["fall"] if fallen else 0.0)
+        )
         if k["height"] and ant is not None:
             reward -= k["height"] * max(0.0, z - k["height_soft"])
-        return features(self.env.unwrapped), reward, terminated, truncated, info
-
+        return self._features(), reward, terminated, truncated, info
 
 
 # -- export ---------------------------------------------------------------------------------
-def export_policy(policy_state: dict[str, torch.Tensor], obs_mean: np.ndarray, obs_var: np.ndarray,
-                  path: Path, meta: dict[str, Any]) -> None:
+def export_policy(
+    policy_state: dict[str, torch.Tensor], obs_mean: np.ndarray, obs_var: np.ndarray, path: Path, meta: dict[str, Any]
+) -> None:
     """Write the actor of an SB3 PPO policy (its ``state_dict``) and the observation statistics
     as safetensors, with ``meta`` (config, steps, seed) in a JSON sidecar beside it."""
     from safetensors.torch import save
@@ -162,10 +228,20 @@ def export_policy(policy_state: dict[str, torch.Tensor], obs_mean: np.ndarray, o
     payload = save(tensors)
     digest = sha256_bytes(payload)
     atomic_write_bytes(path, payload)
-    atomic_write_json(path.with_suffix(".json"), {
-        **meta, "sha256": digest, "in_dim": in_dim, "out_dim": out_dim, "hidden": hidden, "activation": "tanh",
-        "obs_clip": OBS_CLIP, "obs_eps": OBS_EPS, "features_version": FEATURES_VERSION,
-    })
+    atomic_write_json(
+        path.with_suffix(".json"),
+        {
+            **meta,
+            "sha256": digest,
+            "in_dim": in_dim,
+            "out_dim": out_dim,
+            "hidden": hidden,
+            "activation": "tanh",
+            "obs_clip": OBS_CLIP,
+            "obs_eps": OBS_EPS,
+            "features_version": FEATURES_VERSION,
+        },
+    )
 
 
 # -- resumable training checkpoints ------------------------------------------------------------
@@ -194,11 +270,21 @@ def save_checkpoint(model: Any, venv: Any, path: Path) -> None:
         tensors[f"vecnorm/{name}/mean"] = torch.as_tensor(np.asarray(rms.mean, dtype=np.float64))
         tensors[f"vecnorm/{name}/var"] = torch.as_tensor(np.asarray(rms.var, dtype=np.float64))
     tensors["vecnorm/returns"] = torch.as_tensor(np.asarray(venv.returns, dtype=np.float64))
-    header = {"format": CHECKPOINT_FORMAT, "num_timesteps": int(model.num_timesteps), "seed": model.seed,
-              "param_groups": optim["param_groups"],
-              "obs_count": float(venv.obs_rms.count), "ret_count": float(venv.ret_rms.count)}
-    atomic_write_bytes(path, save({k: v.detach().clone().contiguous() for k, v in tensors.items()},
-                                  metadata={_CHECKPOINT_KEY: json.dumps(header)}))
+    header = {
+        "format": CHECKPOINT_FORMAT,
+        "num_timesteps": int(model.num_timesteps),
+        "seed": model.seed,
+        "param_groups": optim["param_groups"],
+        "obs_count": float(venv.obs_rms.count),
+        "ret_count": float(venv.ret_rms.count),
+    }
+    atomic_write_bytes(
+        path,
+        save(
+            {k: v.detach().clone().contiguous() for k, v in tensors.items()},
+            metadata={_CHECKPOINT_KEY: json.dumps(header)},
+        ),
+    )
 
 
 def read_checkpoint(path: Path) -> tuple[dict[str, torch.Tensor], dict[str, Any]]:
@@ -218,7 +304,7 @@ def read_checkpoint(path: Path) -> tuple[dict[str, torch.Tensor], dict[str, Any]
 
 def checkpoint_policy_state(tensors: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     """The SB3 policy ``state_dict`` inside a checkpoint's tensors (their ``policy/`` entries)."""
-    return {k[len("policy/"):]: v for k, v in tensors.items() if k.startswith("policy/")}
+    return {k[len("policy/") :]: v for k, v in tensors.items() if k.startswith("policy/")}
 
 
 def load_checkpoint(model: Any, venv: Any, path: Path) -> None:
@@ -241,22 +327,19 @@ def load_checkpoint(model: Any, venv: Any, path: Path) -> None:
     model.num_timesteps = int(header["num_timesteps"])
 
 
-
 # -- training --------------------------------------------------------------------------------
-def _evaluate_candidate(path: Path, domain: str, n_episodes: int, seed_base: int) -> dict[str, dict[str, float]]:
-    """The per-task table of the policy in ``path`` as ``domain``'s noisy demonstrator (through
-    its safety filter), on episodes ``seed_base + i``; a route policy (``body`` in its config)
-    as its body's policy on routes, on the body's route tasks."""
-    from xdio_bench.tasks import get_domain
-
-    body = TRAIN_CONFIG[domain].get("body")
-    if body is None:  # a body's own policy: on the tasks without a waypoint, which it was trained for
-        arcs = [t for t, kw in get_domain(domain).tasks.items() if kw.get("via") is None]
-        return evaluate_expert(domain, n_episodes, tasks=arcs, expert=load_expert(path, domain, DEMO_NOISE_STD),
-                               seed_base=seed_base)
-    routes = [t for t, kw in get_domain(body).tasks.items() if kw.get("via") is not None]
-    expert = load_expert(shipped_weights(body), body, DEMO_NOISE_STD, route_path=path)
-    return evaluate_expert(body, n_episodes, tasks=routes, expert=expert, seed_base=seed_base)
+def _evaluate_candidate(path: Path, policy: str, n_episodes: int, seed_base: int) -> dict[str, dict[str, float]]:
+    """The per-task table of the policy in ``path`` as its body's noisy demonstrator (through its
+    safety filter), on episodes ``seed_base + i``: a body's own policy on the tasks without a
+    waypoint, which it was trained for; a route policy beside the body's own, on its route tasks."""
+    body, route = policy_body(policy)
+    spec = get_domain(body)
+    tasks = [t for t, kw in spec.tasks.items() if (kw.get("via") is not None) == route]
+    if route:
+        expert = load_expert(shipped_weights(str(spec.expert.policy)), body, DEMO_NOISE_STD, route_path=path)
+    else:
+        expert = load_expert(path, body, DEMO_NOISE_STD)
+    return evaluate_expert(body, n_episodes, tasks=tasks, expert=expert, seed_base=seed_base)
 
 
 def _score(table: dict[str, dict[str, float]]) -> tuple[float, float]:
@@ -278,138 +361,180 @@ def run_shaping(out: Path) -> dict[str, float]:
     return {**SHAPING, **_stored_shaping(out)}
 
 
-def train(domain: str, out_dir: str | Path | None = None, total_steps: int | None = None,
-          resume: bool = True, seed: int = 0, quick_episodes: int = 5, final_candidates: int = 2,
-          final_episodes: int = 100, install: bool = True, shaping: dict[str, float] | None = None,
-          log=print) -> dict[str, Any]:
-    """Train (or resume training) the PPO expert of ``domain``; return the chosen candidate's
-    summary. Checkpoints and candidates live under ``out_dir`` (default ``runs/<domain>``).
+def _record_candidate(out: Path, path: Path, policy: str, quick_episodes: int) -> tuple[float, float]:
+    """Quick-evaluate the candidate in ``path`` and append its scores to ``out/evals.jsonl``."""
+    table = _evaluate_candidate(path, policy, quick_episodes, EXPERT_SELECTION_SEED)
+    score = _score(table)
+    row = {"steps": int(path.stem.split("_")[1]), "path": path.name, "min_success": score[0], "mean_success": score[1],
+           "per_task": {k: v["success_rate"] for k, v in table.items()}}  # fmt: skip
+    with open(out / "evals.jsonl", "a") as f:
+        f.write(json.dumps(row) + "\n")
+    return score
 
-    ``shaping`` overrides entries of :data:`SHAPING` from now on (a fine-tuning stage); it is
-    kept in ``out_dir/shaping.json`` so that resuming the stage without it keeps it."""
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import BaseCallback
+
+class _Every(BaseCallback):
+    """Calls ``action`` each time the step count reaches the next multiple of ``n`` (counted from
+    where a resumed run stands, not from 0 as SB3's EveryNTimesteps does)."""
+
+    def __init__(self, n: int, action: Callable[[], None]):
+        super().__init__()
+        self.n, self.action = n, action
+
+    def _init_callback(self) -> None:
+        self.next_at = (self.model.num_timesteps // self.n + 1) * self.n
+
+    def _on_step(self) -> bool:
+        if self.model.num_timesteps >= self.next_at:
+            self.action()
+            self.next_at += self.n
+        return True
+
+
+def _ppo_model(policy: str, training: PolicyTraining, shaping: dict[str, float], seed: int) -> tuple[Any, Any]:
+    """SB3 PPO and its VecNormalize over ``PPO.n_envs`` training envs of ``policy``'s body."""
+    from stable_baselines3 import PPO as SB3PPO
     from stable_baselines3.common.utils import set_random_seed
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    from xdio_bench.tasks import get_domain
+    body = get_domain(policy_body(policy)[0])
 
+    def make_env(rank: int):
+        def thunk():
+            env = TrainingEnv(body.make(next(iter(body.tasks))), training, str(body.expert.features), shaping)
+            env.reset(seed=seed * EXPERT_TRAINING_STRIDE + rank)
+            return env
+
+        return thunk
+
+    def lr_schedule(progress_remaining: float) -> float:
+        return PPO.learning_rate * (PPO.lr_final_fraction + (1.0 - PPO.lr_final_fraction) * progress_remaining)
+
+    set_random_seed(seed)
+    venv = VecNormalize(
+        DummyVecEnv([make_env(i) for i in range(PPO.n_envs)]), norm_obs=True, norm_reward=True, clip_obs=OBS_CLIP,
+        gamma=PPO.gamma,
+    )  # fmt: skip
+    model = SB3PPO(
+        "MlpPolicy", venv, learning_rate=lr_schedule, n_steps=PPO.n_steps, batch_size=PPO.batch_size,
+        n_epochs=PPO.n_epochs, gamma=PPO.gamma, gae_lambda=PPO.gae_lambda, clip_range=PPO.clip_range,
+        ent_coef=PPO.ent_coef, seed=seed, device="cpu", verbose=0,
+        policy_kwargs={"net_arch": {"pi": list(PPO.net_arch), "vf": list(PPO.net_arch)}, "activation_fn": nn.Tanh},
+    )  # fmt: skip
+    return model, venv
+
+
+def train(
+    policy: str,
+    out_dir: str | Path | None = None,
+    total_steps: int | None = None,
+    resume: bool = True,
+    seed: int = 0,
+    quick_episodes: int = 5,
+    final_candidates: int = 2,
+    final_episodes: int = 100,
+    install: bool = True,
+    shaping: dict[str, float] | None = None,
+    log=print,
+) -> dict[str, Any]:
+    """Train (or resume training) the PPO policy ``policy`` (a key of :data:`TRAINING`); return
+    the chosen candidate's summary. Checkpoints and candidates live under ``out_dir`` (default
+    ``runs/<policy>``); every ``PPO.checkpoint_every`` steps a checkpoint is saved and, in the
+    run's second part, a candidate exported and quick-evaluated.
+
+    ``shaping`` overrides entries of :data:`SHAPING` from now on (a fine-tuning stage); it is
+    kept in ``out_dir/shaping.json`` so that resuming the stage without it keeps it."""
+    if policy not in TRAINING:
+        raise ValueError(f"no PPO policy {policy!r}; valid: {', '.join(TRAINING)}")
     torch.set_num_threads(1)
-    cfg = {**TRAIN_CONFIG[domain]}
-    total_steps = int(total_steps or cfg["total_steps"])
-    out = Path(out_dir or Path("runs") / domain)
-    cand_dir = out / "candidates"
-    cand_dir.mkdir(parents=True, exist_ok=True)
-    ppo = PPO_CONFIG
-    spec = get_domain(cfg.get("body", domain))
+    training = TRAINING[policy]
+    total_steps = int(total_steps or training.total_steps)
+    out = Path(out_dir or Path("runs") / policy)
+    (out / "candidates").mkdir(parents=True, exist_ok=True)
     if shaping:
         unknown = set(shaping) - set(SHAPING)
         if unknown:
             raise ValueError(f"unknown shaping keys {sorted(unknown)}; valid: {', '.join(SHAPING)}")
         atomic_write_json(out / SHAPING_FILE, {**_stored_shaping(out), **shaping})
     shaping = run_shaping(out)
-    log(f"[{domain}] shaping {shaping}")
-
-    def make_env(rank: int):
-        def thunk():
-            env = TrainingEnv(spec.make(next(iter(spec.tasks))), cfg["radius"], cfg["wide_yaw_prob"], shaping,
-                              cfg if "body" in cfg else None)
-            env.reset(seed=seed * EXPERT_TRAINING_STRIDE + rank)
-            return env
-        return thunk
-
-    lr0, lr_frac = ppo["learning_rate"], ppo["lr_final_fraction"]
-
-    def lr_schedule(progress_remaining: float) -> float:
-        return lr0 * (lr_frac + (1.0 - lr_frac) * progress_remaining)
-
-    set_random_seed(seed)
-    venv = VecNormalize(DummyVecEnv([make_env(i) for i in range(ppo["n_envs"])]), norm_obs=True,
-                        norm_reward=True, clip_obs=OBS_CLIP, gamma=ppo["gamma"])
-    model = PPO("MlpPolicy", venv, learning_rate=lr_schedule, n_steps=ppo["n_steps"],
-                batch_size=ppo["batch_size"], n_epochs=ppo["n_epochs"], gamma=ppo["gamma"],
-                gae_lambda=ppo["gae_lambda"], clip_range=ppo["clip_range"], ent_coef=ppo["ent_coef"],
-                policy_kwargs={"net_arch": {"pi": ppo["net_arch"], "vf": ppo["net_arch"]},
-                               "activation_fn": nn.Tanh},
-                seed=seed, device="cpu", verbose=0)
+    log(f"[{policy}] shaping {shaping}")
+    model, venv = _ppo_model(policy, training, shaping, seed)
     ckpt = out / CHECKPOINT_FILE
     if resume and not ckpt.exists() and (out / "latest.zip").exists():
-        raise ValueError(f"{out / 'latest.zip'}: a checkpoint of an older xdio_bench in SB3's pickling format, "
-                         "which this version does not load; pass --no-resume or another --out")
+        raise ValueError(
+            f"{out / 'latest.zip'}: a checkpoint of an older xdio_bench in SB3's pickling format, "
+            "which this version does not load; pass --no-resume or another --out"
+        )
     if resume and ckpt.exists():
         load_checkpoint(model, venv, ckpt)
-        log(f"[{domain}] resumed at {model.num_timesteps} steps")
-    meta = {"domain": domain, "seed": seed, "train_config": cfg, "ppo_config": ppo, "shaping": shaping,
-            "total_steps": total_steps, "sb3_algo": "PPO"}
-    evals_path = out / "evals.jsonl"
+        log(f"[{policy}] resumed at {model.num_timesteps} steps")
+    meta = {"domain": policy, "seed": seed, "train_config": asdict(training), "ppo_config": asdict(PPO),
+            "shaping": shaping, "total_steps": total_steps, "sb3_algo": "PPO"}  # fmt: skip
+    started = (time.time(), model.num_timesteps)
 
     def checkpoint() -> None:
         steps = int(model.num_timesteps)
+        log(f"[{policy}] {steps} steps, {(steps - started[1]) / (time.time() - started[0]):.0f} steps/s")
         save_checkpoint(model, venv, ckpt)
-        if steps < ppo["candidates_from"] * total_steps:
-            log(f"[{domain}] {steps} steps: checkpoint saved")
+        if steps < PPO.candidates_from * total_steps:
+            log(f"[{policy}] {steps} steps: checkpoint saved")
             return
-        path = cand_dir / f"step_{steps:08d}.safetensors"
-        export_policy(model.policy.state_dict(), venv.obs_rms.mean, venv.obs_rms.var, path,
-                      {**meta, "training_steps": steps})
+        path = out / "candidates" / f"step_{steps:08d}.safetensors"
+        export_policy(
+            model.policy.state_dict(), venv.obs_rms.mean, venv.obs_rms.var, path, {**meta, "training_steps": steps}
+        )
         t = time.time()
-        table = _evaluate_candidate(path, domain, quick_episodes, EXPERT_SELECTION_SEED)
-        score = _score(table)
-        with open(evals_path, "a") as f:
-            f.write(json.dumps({"steps": steps, "path": path.name, "min_success": score[0],
-                                "mean_success": score[1], "per_task": {k: v["success_rate"] for k, v in table.items()}}) + "\n")
-        log(f"[{domain}] {steps} steps: quick eval min {score[0]:.2f} mean {score[1]:.3f} "
-            f"({time.time() - t:.0f} s) lr {model.lr_schedule(model._current_progress_remaining):.2e}")
-
-    class Periodic(BaseCallback):
-        def __init__(self):
-            super().__init__()
-            self.next_at = (model.num_timesteps // ppo["checkpoint_every"] + 1) * ppo["checkpoint_every"]
-            self.t0, self.n0 = time.time(), model.num_timesteps
-
-        def _on_step(self) -> bool:
-            if self.model.num_timesteps >= self.next_at:
-                rate = (self.model.num_timesteps - self.n0) / (time.time() - self.t0)
-                log(f"[{domain}] {self.model.num_timesteps} steps, {rate:.0f} steps/s")
-                checkpoint()
-                self.next_at += ppo["checkpoint_every"]
-            return True
+        score = _record_candidate(out, path, policy, quick_episodes)
+        log(
+            f"[{policy}] {steps} steps: quick eval min {score[0]:.2f} mean {score[1]:.3f} "
+            f"({time.time() - t:.0f} s) lr {model.lr_schedule(model._current_progress_remaining):.2e}"
+        )
 
     remaining = total_steps - model.num_timesteps
     if remaining > 0:
-        model.learn(remaining, callback=Periodic(), reset_num_timesteps=False)
-        if model.num_timesteps % ppo["checkpoint_every"]:
+        every = _Every(PPO.checkpoint_every, checkpoint)
+        model.learn(remaining, callback=every, reset_num_timesteps=False)
+        if model.num_timesteps % PPO.checkpoint_every:
             checkpoint()
-    return select(domain, out, final_candidates, final_episodes, install, log)
+    return select(policy, out, final_candidates, final_episodes, install, log)
 
 
-def snapshot(domain: str, out_dir: str | Path | None = None, quick_episodes: int = 5, log=print) -> Path:
+def snapshot(policy: str, out_dir: str | Path | None = None, quick_episodes: int = 5, log=print) -> Path:
     """Export the latest resumable checkpoint of a run as a quick-evaluated candidate (for a run
     stopped before its candidates phase); :func:`select` can then install it."""
-    out = Path(out_dir or Path("runs") / domain)
+    out = Path(out_dir or Path("runs") / policy)
     tensors, header = read_checkpoint(out / CHECKPOINT_FILE)
     steps = int(header["num_timesteps"])
     path = out / "candidates" / f"step_{steps:08d}.safetensors"
-    meta = {"domain": domain, "seed": int(header["seed"] or 0), "train_config": TRAIN_CONFIG[domain],
-            "ppo_config": PPO_CONFIG, "shaping": run_shaping(out), "sb3_algo": "PPO", "training_steps": steps,
-            "note": "snapshot of an unfinished run"}
-    export_policy(checkpoint_policy_state(tensors), tensors["vecnorm/obs_rms/mean"].numpy(),
-                  tensors["vecnorm/obs_rms/var"].numpy(), path, meta)
-    table = _evaluate_candidate(path, domain, quick_episodes, EXPERT_SELECTION_SEED)
-    score = _score(table)
-    with open(out / "evals.jsonl", "a") as f:
-        f.write(json.dumps({"steps": steps, "path": path.name, "min_success": score[0], "mean_success": score[1],
-                            "per_task": {k: v["success_rate"] for k, v in table.items()}}) + "\n")
-    log(f"[{domain}] snapshot {path.name}: quick eval min {score[0]:.2f} mean {score[1]:.3f}")
+    meta = {"domain": policy, "seed": int(header["seed"] or 0), "train_config": asdict(TRAINING[policy]),
+            "ppo_config": asdict(PPO), "shaping": run_shaping(out), "sb3_algo": "PPO", "training_steps": steps,
+            "note": "snapshot of an unfinished run"}  # fmt: skip
+    export_policy(
+        checkpoint_policy_state(tensors),
+        tensors["vecnorm/obs_rms/mean"].numpy(),
+        tensors["vecnorm/obs_rms/var"].numpy(),
+        path,
+        meta,
+    )
+    score = _record_candidate(out, path, policy, quick_episodes)
+    log(f"[{policy}] snapshot {path.name}: quick eval min {score[0]:.2f} mean {score[1]:.3f}")
     return path
 
 
-def select(domain: str, out_dir: str | Path | None = None, n_candidates: int = 2, n_episodes: int = 100,
-           install: bool = True, log=print) -> dict[str, Any]:
+def select(
+    policy: str,
+    out_dir: str | Path | None = None,
+    n_candidates: int = 2,
+    n_episodes: int = 100,
+    install: bool = True,
+    log=print,
+) -> dict[str, Any]:
     """Evaluate the best ``n_candidates`` by quick score in full (on the selection seeds,
     ``EXPERT_SELECTION_SEED + i``); evaluate the winner on the bar's seeds and install it in weights/."""
-    out = Path(out_dir or Path("runs") / domain)
-    rows = [json.loads(line) for line in open(out / "evals.jsonl")]
+    out = Path(out_dir or Path("runs") / policy)
+    evals = out / "evals.jsonl"
+    rows = [json.loads(line) for line in open(evals)] if evals.exists() else []
+    if not rows:
+        raise ValueError(f"{evals}: no candidates to select from (train further, or `experts snapshot` one)")
     rows.sort(key=lambda r: (r["min_success"], r["mean_success"], r["steps"]), reverse=True)
     seen, best = set(), None
     for row in rows:
@@ -417,29 +542,45 @@ def select(domain: str, out_dir: str | Path | None = None, n_candidates: int = 2
             continue
         seen.add(row["path"])
         path = out / "candidates" / row["path"]
-        table = _evaluate_candidate(path, domain, n_episodes, EXPERT_SELECTION_SEED)
+        table = _evaluate_candidate(path, policy, n_episodes, EXPERT_SELECTION_SEED)
         score = _score(table)
-        log(f"[{domain}] full eval {row['path']}: min {score[0]:.2f} mean {score[1]:.3f}")
+        log(f"[{policy}] full eval {row['path']}: min {score[0]:.2f} mean {score[1]:.3f}")
         if best is None or score > best[0]:
             best = (score, path, table)
-    assert best is not None
+    if best is None:
+        raise ValueError(f"{n_candidates} candidates to evaluate: at least 1 is needed")
     score, path, selection_table = best
-    table = _evaluate_candidate(path, domain, n_episodes, EXPERT_EVALUATION_SEED)  # the bar's seeds, untouched by the selection
+    table = _evaluate_candidate(
+        path, policy, n_episodes, EXPERT_EVALUATION_SEED
+    )  # the bar's seeds, untouched by the selection
     bar = _score(table)
-    log(f"[{domain}] {path.name} on the bar's seeds: min {bar[0]:.2f} mean {bar[1]:.3f}")
-    summary = {"candidate": path.name, "min_success": bar[0], "mean_success": bar[1], "per_task": table,
-               "selection": {"seed": EXPERT_SELECTION_SEED, "min_success": score[0], "mean_success": score[1],
-                             "per_task": selection_table}}
+    log(f"[{policy}] {path.name} on the bar's seeds: min {bar[0]:.2f} mean {bar[1]:.3f}")
+    summary = {
+        "candidate": path.name,
+        "min_success": bar[0],
+        "mean_success": bar[1],
+        "per_task": table,
+        "selection": {
+            "seed": EXPERT_SELECTION_SEED,
+            "min_success": score[0],
+            "mean_success": score[1],
+            "per_task": selection_table,
+        },
+    }
     atomic_write_json(out / "selected.json", summary)
     if install:
-        weights_path(domain).parent.mkdir(parents=True, exist_ok=True)
+        weights_path(policy).parent.mkdir(parents=True, exist_ok=True)
         meta = read_json(path.with_suffix(".json"))
         meta["sha256"] = sha256_file(path)
-        meta["evaluation"] = {"n_episodes": n_episodes, "noise_std": DEMO_NOISE_STD, "seed": EXPERT_EVALUATION_SEED,
-                              "per_task": table}
-        shutil.copyfile(path, weights_path(domain))
-        atomic_write_json(weights_path(domain).with_suffix(".json"), meta)
-        log(f"[{domain}] installed {path.name} -> {weights_path(domain)}")
+        meta["evaluation"] = {
+            "n_episodes": n_episodes,
+            "noise_std": DEMO_NOISE_STD,
+            "seed": EXPERT_EVALUATION_SEED,
+            "per_task": table,
+        }
+        shutil.copyfile(path, weights_path(policy))
+        atomic_write_json(weights_path(policy).with_suffix(".json"), meta)
+        log(f"[{policy}] installed {path.name} -> {weights_path(policy)}")
     return summary
 
 
@@ -454,10 +595,3 @@ def parse_shaping(items: list[str]) -> dict[str, float]:
             raise ValueError(f"--shaping {key!r}: unknown key; valid: {', '.join(SHAPING)}")
         shaping[key] = float(value)
     return shaping
-
-
-def train_expert(domain: str, **kw: Any) -> dict[str, Any]:
-    """CLI hook: train (resuming by default) the PPO expert of ``domain``; see :func:`train`."""
-    if domain not in TRAIN_CONFIG:
-        raise ValueError(f"no PPO expert for domain {domain!r}; valid: {', '.join(TRAIN_CONFIG)}")
-    return train(domain, **kw)

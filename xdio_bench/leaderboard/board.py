@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from xdio_bench import entries
 from xdio_bench._io import atomic_write_bytes
 from xdio_bench.leaderboard.copies import shared_with
 from xdio_bench.leaderboard.schema import EntryError, check_name, parse_card
@@ -20,25 +21,21 @@ from xdio_bench.tasks import board_tasks
 
 RESULTS_DIR, CARDS_DIR = "results", "cards"
 RANKED_PROTOCOL = "anonymous"
-# Per protocol, the entries that learn nothing (xdio_bench/references.py), ``random`` (the
-# floor) among them: in the anonymous protocol what a method can build there without names
-# (identity and moment-matching act on the shuffled columns there); in the named one also the
-# maps that read state names, the documented meaning of each dimension and the task id.
-LEARNING_FREE = {
-    "anonymous": ("identity", "moment-matching", "random"),
-    "named": ("identity", "moment-matching", "shared-parts", "proxy-replay", "joint-reading",
-              "keypoint-geometry", "keypoint-angles", "random"),
-}
+# Per protocol, the entries that learn nothing (xdio_bench/entries.py), ``random`` (the floor)
+# among them: in the anonymous protocol what a method can build without names (identity and
+# moment-matching act on the shuffled columns there); in the named one also the maps that read
+# state names, the documented meaning of each dimension and the task id.
+LEARNING_FREE = entries.LEARNING_FREE
 NO_LEARNING_REFERENCES = tuple(m for m in LEARNING_FREE["named"] if m != "random")
 # The paper's four methods: a task where every one of them has an entry within SATURATION of
 # its ceiling is marked saturated in that track (it no longer separates them).
-PAPER_METHODS = ("xdio", "cca", "if", "cyclegan")
+PAPER_METHODS = entries.PAPER_METHODS
 SATURATION = 0.05
 # The one rule of what the board ranks (leaderboard/SCHEMA.md):
 # a task tests correspondence learning where the best state map (the ceiling) beats every map
 # that learns nothing by at least this much. A task that does not is shown, never ranked.
 HEADROOM_MARGIN = 0.3
-CEILING_REFERENCE = "ground-truth"
+CEILING_REFERENCE = entries.CEILING
 RANDOM_POLICY = "random policy"  # the normalised score's 0: no map, no imitation
 NOT_TESTING = "the task does not test correspondence (headroom < {margin})"
 # One mark per reason a cell is shown but not ranked, each with its legend (printed once): †
