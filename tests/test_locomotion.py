@@ -344,8 +344,7 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
     like the exported live policy."""
     import torch
 
-    from xdio_bench.experts.locomotion import load_policy
-    from xdio_bench.experts.training import (
+    from xdio_bench.experts.checkpoints import (
         CHECKPOINT_FILE,
         checkpoint_policy_state,
         export_policy,
@@ -353,6 +352,7 @@ def test_training_checkpoint_round_trips_without_pickle(tmp_path):
         read_checkpoint,
         save_checkpoint,
     )
+    from xdio_bench.experts.locomotion import load_policy
 
     model, venv = _small_ppo(seed=0)
     model.learn(128)
@@ -757,7 +757,7 @@ def test_no_waypoint_leaves_the_v0_reward_and_features_as_they_were():
     env = make("Ant4", "arc-45")
     env.reset(seed=0)
     assert env.via is None and env.target is env.goal
-    np.testing.assert_array_equal(features(env), ant_features(env.data, env.goal))
+    np.testing.assert_array_equal(features(env, "ant"), ant_features(env.data, env.goal))
     assert env.distance() == env.goal_distance()
 
 

@@ -173,7 +173,7 @@ _REACHER_CAMERA = "xdio_bench.envs.reacher_camera:ReacherCameraEnv"
 # pinhole camera with these settings (ReacherCameraEnv's PinholeCamera fields; {} is its default,
 # the VC tasks' own camera). Level 0 looks straight down (the image is a similarity transform of
 # the arm's plane); beyond level 3 the camera comes lower and nearer, so the perspective grows
-# (nearest to farthest keypoint depth over the arm's reach: 1.02, 1.6, 2.2, 3.1, 4.7, 7.8, 15).
+# (docs/dials.md tabulates each level's depth ratio).
 CAMERA_LEVELS: tuple[Mapping[str, float], ...] = (
     MappingProxyType({"elevation_deg": 90.0, "roll_deg": 0.0}),
     MappingProxyType({"elevation_deg": 70.0, "roll_deg": 10.0}),
@@ -232,114 +232,46 @@ DETOUR_DEMOS: Mapping[str, int] = MappingProxyType({task: 2 * DEMOS_PER_FILE for
 _ANT = "xdio_bench.envs.locomotion:AntEnv"
 _CHEETAH = "xdio_bench.envs.locomotion:HalfCheetahEnv"
 
+# A table: one row a domain, kept as rows (not as the formatter would lay it out)
+# fmt: off
 DOMAINS: dict[str, Domain] = {
     d.name: d
     for d in (
-        Domain(
-            "Reacher2",
-            "reacher",
-            _REACHER,
-            {"xml_file": "reacher2.xml"},
-            REACHER_TASKS,
-            "planar 2-link arm, links 0.15 m + 0.15 m",
-        ),
-        Domain(
-            "Reacher3",
-            "reacher",
-            _REACHER,
-            {"xml_file": "reacher3.xml"},
-            REACHER_TASKS,
-            "planar 3-link arm, links 0.1 m x 3",
-        ),
-        Domain(
-            "Reacher2Friction",
-            "reacher",
-            _REACHER,
-            {"xml_file": "reacher2.xml", "joint_damping": 2.0},
-            REACHER_TASKS,
-            "Reacher2 with joint damping doubled (1 -> 2)",
-        ),
-        Domain(
-            "Reacher2ThirdPerson",
-            "reacher",
-            _REACHER,
-            {"xml_file": "reacher2.xml", "base_angle_offset": math.pi},
-            REACHER_TASKS,
-            "Reacher2 seen from a 180-degree planar offset: theta1 reported as theta1 + pi",
-        ),
-        Domain(
-            "Reacher2Camera",
-            "reacher",
-            _REACHER_CAMERA,
-            {"xml_file": "reacher2.xml"},
-            REACHER_TASKS,
-            "Reacher2 seen by a tilted, rolled pinhole camera: image-plane elbow and fingertip",
-        ),
+        Domain("Reacher2", "reacher", _REACHER, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
+               "planar 2-link arm, links 0.15 m + 0.15 m"),
+        Domain("Reacher3", "reacher", _REACHER, {"xml_file": "reacher3.xml"}, REACHER_TASKS,
+               "planar 3-link arm, links 0.1 m x 3"),
+        Domain("Reacher2Friction", "reacher", _REACHER,
+               {"xml_file": "reacher2.xml", "joint_damping": 2.0}, REACHER_TASKS,
+               "Reacher2 with joint damping doubled (1 -> 2)"),
+        Domain("Reacher2ThirdPerson", "reacher", _REACHER,
+               {"xml_file": "reacher2.xml", "base_angle_offset": math.pi}, REACHER_TASKS,
+               "Reacher2 seen from a 180-degree planar offset: theta1 reported as theta1 + pi"),
+        Domain("Reacher2Camera", "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
+               "Reacher2 seen by a tilted, rolled pinhole camera: image-plane elbow and fingertip"),
         # The morphology dial's arms (docs/dials.md): equal links, Reacher2's 0.3 m reach.
-        Domain(
-            "Reacher2Twin",
-            "reacher",
-            _REACHER,
-            {"xml_file": "reacher2.xml"},
-            REACHER_TASKS,
-            "Reacher2 itself under another name (its datasets are other episodes)",
-        ),
-        *(
-            Domain(
-                f"Reacher{n}",
-                "reacher",
-                _REACHER,
-                {"xml_file": f"reacher{n}.xml"},
-                REACHER_TASKS,
-                f"planar {n}-link arm, links {0.3 / n:g} m x {n}",
-            )
-            for n in (4, 5, 6)
-        ),
-        *(
-            Domain(
-                _camera_level(k),
-                "reacher",
-                _REACHER_CAMERA,
-                {"xml_file": "reacher2.xml", "camera": dict(camera)},
-                REACHER_TASKS,
-                f"Reacher2 through the viewpoint dial's camera {k}: Reacher2Camera's with "
-                + ", ".join(f"{field} {value:g}" for field, value in camera.items()),
-            )
-            for k, camera in enumerate(CAMERA_LEVELS)
-            if k != VC_LEVEL
-        ),
-        # The legged experts (docs/experts_locomotion.md says why each filter and count is what it is).
-        Domain(
-            "Ant4",
-            "locomotion",
-            _ANT,
-            {"xml_file": "ant4.xml"},
-            ANT_TASKS,
-            "gymnasium's 4-legged ant",
-            expert=ExpertSpec(
-                "ppo", "Ant4", "ant", route_safety_filter=MappingProxyType({"horizon": 30}), demos=DETOUR_DEMOS
-            ),
-        ),
-        Domain(
-            "Ant6",
-            "locomotion",
-            _ANT,
-            {"xml_file": "ant4.xml", "n_legs": 6},
-            ANT_TASKS,
-            "the ant with two more legs along +-x (same joint ranges, 12 actuators)",
-            expert=ExpertSpec("ppo", "Ant6", "ant", safety_filter=MappingProxyType({}), demos=DETOUR_DEMOS),
-        ),
-        Domain(
-            "HalfCheetah",
-            "locomotion",
-            _CHEETAH,
-            {"xml_file": "halfcheetah.xml"},
-            CHEETAH_TASKS,
-            "gymnasium's planar half-cheetah on a track along the radius",
-            expert=ExpertSpec("ppo", "HalfCheetah", "cheetah", route_policy="HalfCheetah-routes"),
-        ),
+        Domain("Reacher2Twin", "reacher", _REACHER, {"xml_file": "reacher2.xml"}, REACHER_TASKS,
+               "Reacher2 itself under another name (its datasets are other episodes)"),
+        *(Domain(f"Reacher{n}", "reacher", _REACHER, {"xml_file": f"reacher{n}.xml"}, REACHER_TASKS,
+                 f"planar {n}-link arm, links {0.3 / n:g} m x {n}") for n in (4, 5, 6)),
+        *(Domain(_camera_level(k), "reacher", _REACHER_CAMERA, {"xml_file": "reacher2.xml", "camera": dict(camera)},
+                 REACHER_TASKS, f"Reacher2 through the viewpoint dial's camera {k}: Reacher2Camera's with "
+                 + ", ".join(f"{field} {value:g}" for field, value in camera.items()))
+          for k, camera in enumerate(CAMERA_LEVELS) if k != VC_LEVEL),
+        # The legged experts: docs/experts_locomotion.md says why each filter and count is what it is.
+        Domain("Ant4", "locomotion", _ANT, {"xml_file": "ant4.xml"}, ANT_TASKS,
+               "gymnasium's 4-legged ant",
+               expert=ExpertSpec("ppo", "Ant4", "ant", route_safety_filter=MappingProxyType({"horizon": 30}),
+                                 demos=DETOUR_DEMOS)),
+        Domain("Ant6", "locomotion", _ANT, {"xml_file": "ant4.xml", "n_legs": 6}, ANT_TASKS,
+               "the ant with two more legs along +-x (same joint ranges, 12 actuators)",
+               expert=ExpertSpec("ppo", "Ant6", "ant", safety_filter=MappingProxyType({}), demos=DETOUR_DEMOS)),
+        Domain("HalfCheetah", "locomotion", _CHEETAH, {"xml_file": "halfcheetah.xml"},
+               CHEETAH_TASKS, "gymnasium's planar half-cheetah on a track along the radius",
+               expert=ExpertSpec("ppo", "HalfCheetah", "cheetah", route_policy="HalfCheetah-routes")),
     )
 }
+# fmt: on
 
 _WALLS = tuple(WALL_GOALS)
 _CORNERS = {f"inference-{j}": t for j, t in enumerate(CORNER_GOALS)}
@@ -347,110 +279,52 @@ _ARCS = {f"inference-{j}": t for j, t in enumerate(INFERENCE_ARCS)}
 _DETOURS = {f"inference-{j}": t for j, t in enumerate(DETOURS)}
 _OVERSHOOTS = {f"inference-{j}": t for j, t in enumerate(OVERSHOOTS)}
 
+# A table: one row a task
+# fmt: off
 TASKS: dict[str, CrossDomainTask] = {
     t.key: t
     for t in (
-        CrossDomainTask(
-            "D-R2R", "Reacher2Friction", "Reacher2", _WALLS, _CORNERS, "dynamics: doubled joint friction -> nominal arm"
-        ),
-        CrossDomainTask(
-            "V-R2R",
-            "Reacher2ThirdPerson",
-            "Reacher2",
-            _WALLS,
-            _CORNERS,
-            "viewpoint: third-person (theta1 + pi) -> first-person arm",
-        ),
-        CrossDomainTask(
-            "V-R2W",
-            "Reacher2ThirdPerson",
-            "Reacher2",
-            _WALLS,
-            {"write-C": "write-C"},
-            "viewpoint, reach -> write the letter C",
-        ),
-        CrossDomainTask(
-            "VC-R2R",
-            "Reacher2Camera",
-            "Reacher2",
-            _WALLS,
-            _CORNERS,
-            "viewpoint as a camera sees it: image-plane keypoints -> first-person arm",
-        ),
-        CrossDomainTask(
-            "VC-R2W",
-            "Reacher2Camera",
-            "Reacher2",
-            _WALLS,
-            {"write-C": "write-C"},
-            "camera viewpoint, reach -> write the letter C",
-        ),
-        CrossDomainTask("M-R2R", "Reacher3", "Reacher2", _WALLS, _CORNERS, "morphology: 3-link arm -> 2-link arm"),
-        CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _ARCS, "morphology: 6-legged ant -> 4-legged ant"),
-        CrossDomainTask(
-            "M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _ARCS, "morphology: 4-legged ant -> planar half-cheetah"
-        ),
+        CrossDomainTask("D-R2R", "Reacher2Friction", "Reacher2", _WALLS, _CORNERS,
+                        "dynamics: doubled joint friction -> nominal arm"),
+        CrossDomainTask("V-R2R", "Reacher2ThirdPerson", "Reacher2", _WALLS, _CORNERS,
+                        "viewpoint: third-person (theta1 + pi) -> first-person arm"),
+        CrossDomainTask("V-R2W", "Reacher2ThirdPerson", "Reacher2", _WALLS, {"write-C": "write-C"},
+                        "viewpoint, reach -> write the letter C"),
+        CrossDomainTask("VC-R2R", "Reacher2Camera", "Reacher2", _WALLS, _CORNERS,
+                        "viewpoint as a camera sees it: image-plane keypoints -> first-person arm"),
+        CrossDomainTask("VC-R2W", "Reacher2Camera", "Reacher2", _WALLS, {"write-C": "write-C"},
+                        "camera viewpoint, reach -> write the letter C"),
+        CrossDomainTask("M-R2R", "Reacher3", "Reacher2", _WALLS, _CORNERS,
+                        "morphology: 3-link arm -> 2-link arm"),
+        CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _ARCS,
+                        "morphology: 6-legged ant -> 4-legged ant"),
+        CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _ARCS,
+                        "morphology: 4-legged ant -> planar half-cheetah"),
         # v1: the same bodies and proxy arcs, inference tasks no proxy task is a symmetric image
-        # of; plain BCO (walking the mapped demos at the agent's pace, BCOConfig.match_pace, was
-        # measured not to raise the ceiling here: docs/headroom.md)
-        CrossDomainTask(
-            "M-A2A",
-            "Ant6",
-            "Ant4",
-            PROXY_ARCS,
-            _DETOURS,
-            "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint",
-            version=1,
-        ),
-        # v1: overshoot the goal and come back; plain BCO: on the overshoots the two experts take
-        # about as many steps (Ant4 103-106, HalfCheetah's route policy 102-105)
-        CrossDomainTask(
-            "M-A2C",
-            "Ant4",
-            "HalfCheetah",
-            PROXY_ARCS,
-            _OVERSHOOTS,
-            "morphology: 4-legged ant -> planar half-cheetah, overshoot the goal and come back",
-            version=1,
-        ),
+        # of; plain BCO (docs/headroom.md: why not BCOConfig.match_pace)
+        CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _DETOURS,
+                        "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1),
+        # v1: overshoot the goal and come back; plain BCO (the two experts take about as many
+        # steps there: docs/headroom.md)
+        CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _OVERSHOOTS,
+                        "morphology: 4-legged ant -> planar half-cheetah, overshoot the goal and come back",
+                        version=1),
         # The viewpoint dial's other levels (docs/dials.md): VC-R2R and VC-R2W through camera k.
-        *(
-            CrossDomainTask(
-                f"{name}-L{k}",
-                _camera_level(k),
-                "Reacher2",
-                _WALLS,
-                inference,
-                f"the viewpoint dial, level {k}: {what}",
-                board=False,
-            )
-            for name, inference, what in (
-                ("VC-R2R", _CORNERS, "reach the corners"),
-                ("VC-R2W", {"write-C": "write-C"}, "write the letter C"),
-            )
-            for k in range(len(CAMERA_LEVELS))
-            if k != VC_LEVEL
-        ),
+        *(CrossDomainTask(f"{name}-L{k}", _camera_level(k), "Reacher2", _WALLS, inference,
+                          f"the viewpoint dial, level {k}: {what}", board=False)
+          for name, inference, what in (("VC-R2R", _CORNERS, "reach the corners"),
+                                        ("VC-R2W", {"write-C": "write-C"}, "write the letter C"))
+          for k in range(len(CAMERA_LEVELS)) if k != VC_LEVEL),
         # The morphology dial's other levels: an expert arm of n links (n = 3 is M-R2R).
-        *(
-            CrossDomainTask(
-                f"M-R2R-N{n}",
-                expert,
-                "Reacher2",
-                _WALLS,
-                _CORNERS,
-                f"the morphology dial, level {n} links: {what}",
-                board=False,
-            )
-            for n, expert, what in (
-                (2, "Reacher2Twin", "the agent's own arm (identity solves it)"),
-                (4, "Reacher4", "4-link arm -> 2-link arm"),
-                (5, "Reacher5", "5-link arm -> 2-link arm"),
-                (6, "Reacher6", "6-link arm -> 2-link arm"),
-            )
-        ),
+        *(CrossDomainTask(f"M-R2R-N{n}", expert, "Reacher2", _WALLS, _CORNERS,
+                          f"the morphology dial, level {n} links: {what}", board=False)
+          for n, expert, what in ((2, "Reacher2Twin", "the agent's own arm (identity solves it)"),
+                                  (4, "Reacher4", "4-link arm -> 2-link arm"),
+                                  (5, "Reacher5", "5-link arm -> 2-link arm"),
+                                  (6, "Reacher6", "6-link arm -> 2-link arm"))),
     )
 }
+# fmt: on
 
 # The dials (docs/dials.md): each a tuple of task keys, easiest level first. A level that is a
 # board task (VC-R2R, VC-R2W) is that task: same id, same data.

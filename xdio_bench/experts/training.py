@@ -16,9 +16,7 @@ Command line: ``xdio-bench experts train|snapshot|select DOMAIN`` (docs/experts_
 
 from __future__ import annotations
 
-import json
 import math
-import shutil
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
@@ -31,21 +29,19 @@ import torch
 from stable_baselines3.common.callbacks import BaseCallback
 from torch import nn
 
-from xdio_bench._io import atomic_write_bytes, atomic_write_json, read_json, sha256_bytes, sha256_file
-from xdio_bench.experts import evaluate_expert
-from xdio_bench.experts.base import DEMO_NOISE_STD
-from xdio_bench.experts.locomotion import (
-    FEATURES_VERSION,
-    OBS_CLIP,
-    OBS_EPS,
-    PolicyNet,
-    features,
-    load_expert,
-    shipped_weights,
-    weights_path,
+from xdio_bench._io import atomic_write_json, read_json
+from xdio_bench.experts.candidates import record_candidate, select
+from xdio_bench.experts.checkpoints import (
+    CHECKPOINT_FILE,
+    checkpoint_policy_state,
+    export_policy,
+    load_checkpoint,
+    read_checkpoint,
+    save_checkpoint,
 )
-from xdio_bench.seeding import EXPERT_EVALUATION_SEED, EXPERT_SELECTION_SEED, EXPERT_TRAINING_STRIDE
-from xdio_bench.tasks import DOMAINS, get_domain
+from xdio_bench.experts.locomotion import OBS_CLIP, features, policy_body
+from xdio_bench.seeding import EXPERT_TRAINING_STRIDE
+from xdio_bench.tasks import get_domain
 
 
 @dataclass(frozen=True)
@@ -107,14 +103,6 @@ TRAINING: dict[str, PolicyTraining] = {
     ),
 }
 PPO = PPOSettings()
-
-
-def policy_body(name: str) -> tuple[str, bool]:
-    """The domain whose expert policy ``name`` is, and whether it is its route policy."""
-    for domain in DOMAINS.values():
-        if name in (domain.expert.policy, domain.expert.route_policy):
-            return domain.name, name == domain.expert.route_policy
-    raise ValueError(f"no PPO policy {name!r}; valid: {', '.join(TRAINING)}")
 
 
 # ``height`` charges, per step, each metre the torso rises above ``height_soft``: the ants' falls
@@ -201,153 +189,7 @@ class TrainingEnv(gymnasium.Wrapper):
         return self._features(), reward, terminated, truncated, info
 
 
-# -- export ---------------------------------------------------------------------------------
-def export_policy(
-    policy_state: dict[str, torch.Tensor], obs_mean: np.ndarray, obs_var: np.ndarray, path: Path, meta: dict[str, Any]
-) -> None:
-    """Write the actor of an SB3 PPO policy (its ``state_dict``) and the observation statistics
-    as safetensors, with ``meta`` (config, steps, seed) in a JSON sidecar beside it."""
-    from safetensors.torch import save
-
-    # SB3's actor: Linear/Tanh pairs under mlp_extractor.policy_net.<index>, then action_net;
-    # the exported net's hidden sizes are read off those weights, so it matches whatever trained.
-    indices = sorted({int(k.split(".")[2]) for k in policy_state if k.startswith("mlp_extractor.policy_net.")})
-    sources = [f"mlp_extractor.policy_net.{i}" for i in indices] + ["action_net"]
-    hidden = [int(policy_state[f"{src}.weight"].shape[0]) for src in sources[:-1]]
-    in_dim, out_dim = int(len(obs_mean)), int(policy_state["action_net.weight"].shape[0])
-    net = PolicyNet(in_dim, out_dim, hidden)
-    ours = [m for m in net.pi if isinstance(m, nn.Linear)] + [net.action]
-    with torch.no_grad():
-        for src, dst in zip(sources, ours):
-            dst.weight.copy_(policy_state[f"{src}.weight"])
-            dst.bias.copy_(policy_state[f"{src}.bias"])
-        net.obs_mean.copy_(torch.as_tensor(obs_mean))
-        net.obs_var.copy_(torch.as_tensor(obs_var))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tensors = {k: v.detach().clone().contiguous() for k, v in net.state_dict().items()}
-    payload = save(tensors)
-    digest = sha256_bytes(payload)
-    atomic_write_bytes(path, payload)
-    atomic_write_json(
-        path.with_suffix(".json"),
-        {
-            **meta,
-            "sha256": digest,
-            "in_dim": in_dim,
-            "out_dim": out_dim,
-            "hidden": hidden,
-            "activation": "tanh",
-            "obs_clip": OBS_CLIP,
-            "obs_eps": OBS_EPS,
-            "features_version": FEATURES_VERSION,
-        },
-    )
-
-
-# -- resumable training checkpoints ------------------------------------------------------------
-CHECKPOINT_FILE = "latest.safetensors"
-CHECKPOINT_FORMAT = 1
-_CHECKPOINT_KEY = "xdio_bench_checkpoint"
-
-
-def save_checkpoint(model: Any, venv: Any, path: Path) -> None:
-    """Write a resumable PPO checkpoint as one safetensors file: the policy and value networks,
-    Adam's moments and the VecNormalize statistics as tensors; the step count, seed and Adam's
-    settings as JSON in the file's header. Written to a temporary file and renamed, so a run
-    killed mid-write keeps its previous checkpoint.
-
-    SB3's ``PPO.save`` and ``VecNormalize.save`` pickle parts of what they store (spaces,
-    schedules, the wrapper itself) and loading them unpickles; the project never unpickles."""
-    from safetensors.torch import save
-
-    tensors = {f"policy/{k}": v for k, v in model.policy.state_dict().items()}
-    optim = model.policy.optimizer.state_dict()
-    for index, state in optim["state"].items():
-        for name, value in state.items():
-            tensors[f"optim/{index}/{name}"] = torch.as_tensor(value)
-    for name in ("obs_rms", "ret_rms"):
-        rms = getattr(venv, name)
-        tensors[f"vecnorm/{name}/mean"] = torch.as_tensor(np.asarray(rms.mean, dtype=np.float64))
-        tensors[f"vecnorm/{name}/var"] = torch.as_tensor(np.asarray(rms.var, dtype=np.float64))
-    tensors["vecnorm/returns"] = torch.as_tensor(np.asarray(venv.returns, dtype=np.float64))
-    header = {
-        "format": CHECKPOINT_FORMAT,
-        "num_timesteps": int(model.num_timesteps),
-        "seed": model.seed,
-        "param_groups": optim["param_groups"],
-        "obs_count": float(venv.obs_rms.count),
-        "ret_count": float(venv.ret_rms.count),
-    }
-    atomic_write_bytes(
-        path,
-        save(
-            {k: v.detach().clone().contiguous() for k, v in tensors.items()},
-            metadata={_CHECKPOINT_KEY: json.dumps(header)},
-        ),
-    )
-
-
-def read_checkpoint(path: Path) -> tuple[dict[str, torch.Tensor], dict[str, Any]]:
-    """The tensors and header of a checkpoint written by :func:`save_checkpoint`."""
-    from safetensors import SafetensorError, safe_open
-
-    try:
-        with safe_open(str(path), framework="pt") as f:
-            header = json.loads((f.metadata() or {}).get(_CHECKPOINT_KEY, "null"))
-            tensors = {k: f.get_tensor(k) for k in f.keys()}
-    except (SafetensorError, OSError, ValueError) as err:
-        raise ValueError(f"{path}: not a readable training checkpoint ({err})") from None
-    if not isinstance(header, dict) or header.get("format") != CHECKPOINT_FORMAT:
-        raise ValueError(f"{path}: not a training checkpoint of format {CHECKPOINT_FORMAT}")
-    return tensors, header
-
-
-def checkpoint_policy_state(tensors: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """The SB3 policy ``state_dict`` inside a checkpoint's tensors (their ``policy/`` entries)."""
-    return {k[len("policy/") :]: v for k, v in tensors.items() if k.startswith("policy/")}
-
-
-def load_checkpoint(model: Any, venv: Any, path: Path) -> None:
-    """Restore ``model`` (a freshly built PPO of the same configuration) and its VecNormalize
-    ``venv`` from :func:`save_checkpoint`'s file."""
-    tensors, header = read_checkpoint(path)
-    model.policy.load_state_dict(checkpoint_policy_state(tensors))
-    state: dict[int, dict[str, torch.Tensor]] = {}
-    for key, value in tensors.items():
-        if key.startswith("optim/"):
-            _, index, name = key.split("/")
-            state.setdefault(int(index), {})[name] = value
-    model.policy.optimizer.load_state_dict({"state": state, "param_groups": header["param_groups"]})
-    for name in ("obs_rms", "ret_rms"):
-        rms = getattr(venv, name)
-        rms.mean = tensors[f"vecnorm/{name}/mean"].numpy().copy()
-        rms.var = tensors[f"vecnorm/{name}/var"].numpy().copy()
-        rms.count = header[f"{name.split('_')[0]}_count"]
-    venv.returns = tensors["vecnorm/returns"].numpy().copy()
-    model.num_timesteps = int(header["num_timesteps"])
-
-
 # -- training --------------------------------------------------------------------------------
-def _evaluate_candidate(path: Path, policy: str, n_episodes: int, seed_base: int) -> dict[str, dict[str, float]]:
-    """The per-task table of the policy in ``path`` as its body's noisy demonstrator (through its
-    safety filter), on episodes ``seed_base + i``: a body's own policy on the tasks without a
-    waypoint, which it was trained for; a route policy beside the body's own, on its route tasks."""
-    body, route = policy_body(policy)
-    spec = get_domain(body)
-    tasks = [t for t, kw in spec.tasks.items() if (kw.get("via") is not None) == route]
-    if route:
-        expert = load_expert(shipped_weights(str(spec.expert.policy)), body, DEMO_NOISE_STD, route_path=path)
-    else:
-        expert = load_expert(path, body, DEMO_NOISE_STD)
-    return evaluate_expert(body, n_episodes, tasks=tasks, expert=expert, seed_base=seed_base)
-
-
-def _score(table: dict[str, dict[str, float]]) -> tuple[float, float]:
-    """Rank candidates: worst-task success first, then mean success."""
-    rates = [v["success_rate"] for v in table.values()]
-    return (min(rates), float(np.mean(rates)))
-
-
 SHAPING_FILE = "shaping.json"  # a run's shaping overrides, kept beside its checkpoints
 
 
@@ -359,17 +201,6 @@ def _stored_shaping(out: Path) -> dict[str, float]:
 def run_shaping(out: Path) -> dict[str, float]:
     """The training-reward shaping a run in ``out`` uses now: the defaults and its overrides."""
     return {**SHAPING, **_stored_shaping(out)}
-
-
-def _record_candidate(out: Path, path: Path, policy: str, quick_episodes: int) -> tuple[float, float]:
-    """Quick-evaluate the candidate in ``path`` and append its scores to ``out/evals.jsonl``."""
-    table = _evaluate_candidate(path, policy, quick_episodes, EXPERT_SELECTION_SEED)
-    score = _score(table)
-    row = {"steps": int(path.stem.split("_")[1]), "path": path.name, "min_success": score[0], "mean_success": score[1],
-           "per_task": {k: v["success_rate"] for k, v in table.items()}}  # fmt: skip
-    with open(out / "evals.jsonl", "a") as f:
-        f.write(json.dumps(row) + "\n")
-    return score
 
 
 class _Every(BaseCallback):
@@ -483,7 +314,7 @@ def train(
             model.policy.state_dict(), venv.obs_rms.mean, venv.obs_rms.var, path, {**meta, "training_steps": steps}
         )
         t = time.time()
-        score = _record_candidate(out, path, policy, quick_episodes)
+        score = record_candidate(out, path, policy, quick_episodes)
         log(
             f"[{policy}] {steps} steps: quick eval min {score[0]:.2f} mean {score[1]:.3f} "
             f"({time.time() - t:.0f} s) lr {model.lr_schedule(model._current_progress_remaining):.2e}"
@@ -515,73 +346,9 @@ def snapshot(policy: str, out_dir: str | Path | None = None, quick_episodes: int
         path,
         meta,
     )
-    score = _record_candidate(out, path, policy, quick_episodes)
+    score = record_candidate(out, path, policy, quick_episodes)
     log(f"[{policy}] snapshot {path.name}: quick eval min {score[0]:.2f} mean {score[1]:.3f}")
     return path
-
-
-def select(
-    policy: str,
-    out_dir: str | Path | None = None,
-    n_candidates: int = 2,
-    n_episodes: int = 100,
-    install: bool = True,
-    log=print,
-) -> dict[str, Any]:
-    """Evaluate the best ``n_candidates`` by quick score in full (on the selection seeds,
-    ``EXPERT_SELECTION_SEED + i``); evaluate the winner on the bar's seeds and install it in weights/."""
-    out = Path(out_dir or Path("runs") / policy)
-    evals = out / "evals.jsonl"
-    rows = [json.loads(line) for line in open(evals)] if evals.exists() else []
-    if not rows:
-        raise ValueError(f"{evals}: no candidates to select from (train further, or `experts snapshot` one)")
-    rows.sort(key=lambda r: (r["min_success"], r["mean_success"], r["steps"]), reverse=True)
-    seen, best = set(), None
-    for row in rows:
-        if row["path"] in seen or len(seen) >= n_candidates:
-            continue
-        seen.add(row["path"])
-        path = out / "candidates" / row["path"]
-        table = _evaluate_candidate(path, policy, n_episodes, EXPERT_SELECTION_SEED)
-        score = _score(table)
-        log(f"[{policy}] full eval {row['path']}: min {score[0]:.2f} mean {score[1]:.3f}")
-        if best is None or score > best[0]:
-            best = (score, path, table)
-    if best is None:
-        raise ValueError(f"{n_candidates} candidates to evaluate: at least 1 is needed")
-    score, path, selection_table = best
-    table = _evaluate_candidate(
-        path, policy, n_episodes, EXPERT_EVALUATION_SEED
-    )  # the bar's seeds, untouched by the selection
-    bar = _score(table)
-    log(f"[{policy}] {path.name} on the bar's seeds: min {bar[0]:.2f} mean {bar[1]:.3f}")
-    summary = {
-        "candidate": path.name,
-        "min_success": bar[0],
-        "mean_success": bar[1],
-        "per_task": table,
-        "selection": {
-            "seed": EXPERT_SELECTION_SEED,
-            "min_success": score[0],
-            "mean_success": score[1],
-            "per_task": selection_table,
-        },
-    }
-    atomic_write_json(out / "selected.json", summary)
-    if install:
-        weights_path(policy).parent.mkdir(parents=True, exist_ok=True)
-        meta = read_json(path.with_suffix(".json"))
-        meta["sha256"] = sha256_file(path)
-        meta["evaluation"] = {
-            "n_episodes": n_episodes,
-            "noise_std": DEMO_NOISE_STD,
-            "seed": EXPERT_EVALUATION_SEED,
-            "per_task": table,
-        }
-        shutil.copyfile(path, weights_path(policy))
-        atomic_write_json(weights_path(policy).with_suffix(".json"), meta)
-        log(f"[{policy}] installed {path.name} -> {weights_path(policy)}")
-    return summary
 
 
 def parse_shaping(items: list[str]) -> dict[str, float]:
