@@ -149,7 +149,8 @@ def test_the_graph_sees_lazy_and_relative_imports():
     "module, forbidden",
     [
         ("xdio_bench.envs.reacher", ("xdio_bench.experts", "xdio_bench.evaluation", "xdio_bench.cli")),
-        ("xdio_bench.envs.locomotion", ("xdio_bench.experts", "xdio_bench.evaluation", "xdio_bench.cli")),
+        ("xdio_bench.envs.ant", ("xdio_bench.experts", "xdio_bench.evaluation", "xdio_bench.cli")),
+        ("xdio_bench.envs.halfcheetah", ("xdio_bench.experts", "xdio_bench.evaluation", "xdio_bench.cli")),
         ("xdio_bench.evaluation.protocol", ("xdio_bench.cli", "xdio_bench.leaderboard", "xdio_bench.experiments")),
     ],
 )

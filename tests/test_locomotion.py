@@ -16,7 +16,8 @@ import pytest
 
 import xdio_bench  # noqa: F401  (registers the ids)
 from xdio_bench._io import read_json
-from xdio_bench.envs.locomotion import AntEnv, HalfCheetahEnv
+from xdio_bench.envs.ant import AntEnv
+from xdio_bench.envs.halfcheetah import HalfCheetahEnv
 from xdio_bench.tasks import DOMAINS, TASKS
 
 LOCO_DOMAINS = ("Ant4", "Ant6", "HalfCheetah")
@@ -808,3 +809,31 @@ def test_m_a2c_v1_overshoots_the_goal_and_comes_back():
     ant, cheetah = v1.make("expert").unwrapped, v1.make("agent").unwrapped
     np.testing.assert_allclose(ant.via, -2.5 * np.array([math.cos(math.radians(45)), math.sin(math.radians(45))]))
     np.testing.assert_array_equal(cheetah.via, [2.5])  # past the goal along its track
+
+
+@pytest.mark.parametrize("domain", LOCO_DOMAINS)
+def test_the_live_and_the_recorded_rules_agree_on_every_task(domain):
+    """A step's distance, fall and reward terms (computed live) and the same episode's, recomputed
+    from its recorded states (``_distances``, ``_fallen_states``, ``rewards_from_states``), agree
+    on every task of the body, waypoints and falls included (random actions)."""
+    for task in DOMAINS[domain].tasks:
+        env = make(domain, task)
+        obs, _ = env.reset(seed=3)
+        env.action_space.seed(3)
+        states, actions, rewards, distances, falls = [obs], [], [], [env.distance()], [False]
+        for _ in range(80):
+            action = env.action_space.sample()
+            obs, reward, terminated, truncated, info = env.step(action)
+            assert reward == sum(v for k, v in info.items() if k.startswith("reward_"))
+            for record, value in zip(
+                (states, actions, rewards, distances, falls), (obs, action, reward, info["distance"], info["fallen"])
+            ):
+                record.append(value)
+            if terminated or truncated:
+                break
+        states = np.array(states)
+        np.testing.assert_allclose(env._distances(states), distances, rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(env._fallen_states(states), falls)
+        recomputed, terminated_again, truncated_again = env.rewards_from_states(states, np.array(actions))
+        np.testing.assert_allclose(recomputed, rewards, rtol=0, atol=1e-9)
+        assert (terminated_again, truncated_again) == (terminated, truncated and not terminated)

@@ -194,7 +194,7 @@ def _camera_level(level: int) -> str:
 # --- the legged bodies ----------------------------------------------------------------------
 # Each task starts the body on a 2-degree arc of the 5 m circle centred at its angle, facing the
 # centre (the goal). HalfCheetah is planar: its track runs along the radius, so its tasks differ
-# only in where the track lies in the world (see xdio_bench.envs.locomotion.HalfCheetahEnv).
+# only in where the track lies in the world (see xdio_bench.envs.halfcheetah.HalfCheetahEnv).
 PROXY_ARCS = ("arc-0", "arc-90", "arc-180", "arc-270")
 INFERENCE_ARCS = ("arc-45", "arc-135", "arc-225", "arc-315")
 
@@ -229,8 +229,8 @@ CHEETAH_TASKS: Mapping[str, Mapping[str, Any]] = MappingProxyType({**LOCOMOTION_
 # reaches the self-demo bar with 400, not with 200 (docs/headroom.md)
 DETOUR_DEMOS: Mapping[str, int] = MappingProxyType({task: 2 * DEMOS_PER_FILE for task in DETOURS})
 
-_ANT = "xdio_bench.envs.locomotion:AntEnv"
-_CHEETAH = "xdio_bench.envs.locomotion:HalfCheetahEnv"
+_ANT = "xdio_bench.envs.ant:AntEnv"
+_CHEETAH = "xdio_bench.envs.halfcheetah:HalfCheetahEnv"
 
 # A table: one row a domain, kept as rows (not as the formatter would lay it out)
 # fmt: off

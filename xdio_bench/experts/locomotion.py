@@ -24,7 +24,7 @@ import torch
 from torch import nn
 
 from xdio_bench._io import read_json, sha256_bytes
-from xdio_bench.envs.locomotion import AntEnv, torso_up_z
+from xdio_bench.envs.ant import AntEnv, torso_up_z
 from xdio_bench.experts.base import DEMO_NOISE_STD
 from xdio_bench.tasks import DOMAINS, get_domain
 
