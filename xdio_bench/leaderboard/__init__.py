@@ -13,12 +13,12 @@ from xdio_bench.leaderboard.board import (
     Board,
     Submitted,
     collect,
+    headroom,
     load_entry,
     paths,
     render_markdown,
     submit,
     table_rows,
-    headroom,
     task_ids,
     untested_tasks,
 )
@@ -26,6 +26,27 @@ from xdio_bench.leaderboard.copies import shared_runs, shared_with
 from xdio_bench.leaderboard.schema import MAX_ENTRY_BYTES, Card, EntryError, check_name
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry, validate
 
-__all__ = ["Board", "Card", "Entry", "EntryError", "HEADROOM_MARGIN", "MAX_ENTRY_BYTES", "MIN_SEEDS",
-           "NO_LEARNING_REFERENCES", "Submitted", "check_name", "collect", "headroom", "load_entry", "paths",
-           "render_markdown", "shared_runs", "shared_with", "submit", "table_rows", "task_ids", "untested_tasks", "validate"]
+__all__ = [
+    "Board",
+    "Card",
+    "Entry",
+    "EntryError",
+    "HEADROOM_MARGIN",
+    "MAX_ENTRY_BYTES",
+    "MIN_SEEDS",
+    "NO_LEARNING_REFERENCES",
+    "Submitted",
+    "check_name",
+    "collect",
+    "headroom",
+    "load_entry",
+    "paths",
+    "render_markdown",
+    "shared_runs",
+    "shared_with",
+    "submit",
+    "table_rows",
+    "task_ids",
+    "untested_tasks",
+    "validate",
+]

@@ -44,11 +44,15 @@ NOT_TESTING = "the task does not test correspondence (headroom < {margin})"
 # Entry.unranked_reasons). The oracle and other-settings tables say in their titles why they
 # are not ranked.
 UNTESTED_MARK = "†"
-UNTESTED_LEGEND = ("on a task's column: the task does not test correspondence learning in that track "
-                   "(the headroom rule; the numbers under the track's table), so none of its cells is ranked "
-                   "there, and they carry no other mark")
-MARKS = {"seeds": ("‡", f"on a cell: not ranked, its seeds are not 0..N-1 with N ≥ {MIN_SEEDS}"),
-         "failed": ("¶", "on a cell: not ranked, a run of it failed (its results file and web page give the error)")}
+UNTESTED_LEGEND = (
+    "on a task's column: the task does not test correspondence learning in that track "
+    "(the headroom rule; the numbers under the track's table), so none of its cells is ranked "
+    "there, and they carry no other mark"
+)
+MARKS = {
+    "seeds": ("‡", f"on a cell: not ranked, its seeds are not 0..N-1 with N ≥ {MIN_SEEDS}"),
+    "failed": ("¶", "on a cell: not ranked, a run of it failed (its results file and web page give the error)"),
+}
 
 
 @dataclass
@@ -59,8 +63,7 @@ class Board:
     invalid: dict[str, str] = field(default_factory=dict)
     root: Path | None = None  # the folder it was collected from (its tolerance profiles)
     # headroom(self, protocol), computed once per protocol: every cell asks for its task's verdict
-    _headroom: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict, init=False, repr=False,
-                                                             compare=False)
+    _headroom: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def main(self) -> dict[str, Entry]:
@@ -73,8 +76,7 @@ class Board:
         return self.track("named")
 
     def track(self, protocol: str) -> dict[str, Entry]:
-        return {n: e for n, e in self.entries.items()
-                if e.default_setting and not e.oracle and e.protocol == protocol}
+        return {n: e for n, e in self.entries.items() if e.default_setting and not e.oracle and e.protocol == protocol}
 
     @property
     def oracles(self) -> dict[str, Entry]:
@@ -120,8 +122,13 @@ class Board:
 def legend(board: Board) -> list[tuple[str, str]]:
     """(mark, meaning) of each mark the tracks' tables carry, once each: † where a track marks a
     column, then the cells' marks in MARKS order."""
-    used = {m for p in (RANKED_PROTOCOL, "named") for e in board.track(p).values()
-            for t in task_ids() for m in board.marks(e, t)}
+    used = {
+        m
+        for p in (RANKED_PROTOCOL, "named")
+        for e in board.track(p).values()
+        for t in task_ids()
+        for m in board.marks(e, t)
+    }
     out = [(UNTESTED_MARK, UNTESTED_LEGEND)] if any(untested_tasks(board, p) for p in LEARNING_FREE) else []
     return out + [(mark, meaning) for mark, meaning in MARKS.values() if mark in used]
 
@@ -181,8 +188,9 @@ class Submitted:
     replaced: str | None  # what the entry replaced, in words
 
 
-def submit(results_file: Path, root: Path, card_file: Path | None = None, name: str | None = None,
-           replace: bool = False) -> Submitted:
+def submit(
+    results_file: Path, root: Path, card_file: Path | None = None, name: str | None = None, replace: bool = False
+) -> Submitted:
     """Validate ``results_file`` with its card and copy both onto the board under ``name``
     (default: the card's name). An existing entry of that name is replaced only with
     ``replace``, and the outcome says what it was."""
@@ -207,8 +215,9 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
             raise EntryError(f"{held}: an entry named {name!r} exists; pass --replace to replace it")
         try:
             old = validate(target, None, name)
-            replaced = (f"{name}: {old.method}, {len(old.results['runs'])} runs, created "
-                        f"{old.results.get('created', '?')}")
+            replaced = (
+                f"{name}: {old.method}, {len(old.results['runs'])} runs, created {old.results.get('created', '?')}"
+            )
         except EntryError as e:
             replaced = f"{name}: an invalid entry ({e})"
     # One entry, one set of runs (leaderboard/copies.py): the entry it replaces aside, no other
@@ -217,9 +226,11 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
     if shared:
         other, runs = next(iter(shared.items()))
         task, seed = runs[0]
-        raise EntryError(f"{results_file}: {len(runs)} of its runs are the runs of the entry {other!r} "
-                         f"(first: {task} seed {seed}); one entry, one set of runs: resubmit that entry "
-                         f"with --name {other} --replace")
+        raise EntryError(
+            f"{results_file}: {len(runs)} of its runs are the runs of the entry {other!r} "
+            f"(first: {task} seed {seed}); one entry, one set of runs: resubmit that entry "
+            f"with --name {other} --replace"
+        )
     for path in (target, card_target):
         if path.resolve().parent != (root / path.parent.name).resolve():
             raise EntryError(f"{path}: outside the board {root}")  # cannot happen for a slug; belt and braces
@@ -230,6 +241,7 @@ def submit(results_file: Path, root: Path, card_file: Path | None = None, name: 
 
 
 # --- the Markdown table ---------------------------------------------------------------------
+
 
 def headroom(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, dict[str, Any]]:
     """Per task, in ``protocol``'s track: the floor (``random``), the best learning-free entry
@@ -245,6 +257,7 @@ def headroom(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, dict[st
 
 def _headroom_rows(board: Board, protocol: str, tasks: list[str] | None = None) -> dict[str, dict[str, Any]]:
     """headroom's rows, for the board's tasks or for ``tasks`` (a dial's levels)."""
+
     def means(method: str, in_track: bool = True) -> dict[str, float]:
         out: dict[str, float] = {}
         for e in board.entries.values():
@@ -265,40 +278,54 @@ def _headroom_rows(board: Board, protocol: str, tasks: list[str] | None = None) 
             continue
         best = max(scored, key=scored.get)
         methods = [v[task] for v in paper.values() if task in v]
-        rows[task] = {"floor": floor.get(task), "best_no_learning": best, "best_no_learning_score": scored[best],
-                      "ceiling": top, "ceiling_from": CEILING_REFERENCE if task in ceiling else "self-demo",
-                      "self_demo": self_demo.get(task), "headroom": top - scored[best],
-                      # without a ceiling, self-demo only bounds it: the verdict stays open
-                      "tests_correspondence": (top - scored[best] >= HEADROOM_MARGIN) if task in ceiling else None,
-                      # only where the track ranks the task: near a ceiling that is itself near 0 is no feat
-                      "saturated": len(methods) == len(PAPER_METHODS) and task in ceiling
-                      and top - scored[best] >= HEADROOM_MARGIN
-                      and all(top - m <= SATURATION for m in methods)}
+        rows[task] = {
+            "floor": floor.get(task),
+            "best_no_learning": best,
+            "best_no_learning_score": scored[best],
+            "ceiling": top,
+            "ceiling_from": CEILING_REFERENCE if task in ceiling else "self-demo",
+            "self_demo": self_demo.get(task),
+            "headroom": top - scored[best],
+            # without a ceiling, self-demo only bounds it: the verdict stays open
+            "tests_correspondence": (top - scored[best] >= HEADROOM_MARGIN) if task in ceiling else None,
+            # only where the track ranks the task: near a ceiling that is itself near 0 is no feat
+            "saturated": len(methods) == len(PAPER_METHODS)
+            and task in ceiling
+            and top - scored[best] >= HEADROOM_MARGIN
+            and all(top - m <= SATURATION for m in methods),
+        }
     return rows
 
 
 def untested_tasks(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, str]:
     """Tasks the headroom rule says do not test correspondence in ``protocol``'s track (marked
     †, never ranked there), with the reason in words."""
-    return {task: (f"ceiling {r['ceiling']:.2f} ({r['ceiling_from']}) − `{r['best_no_learning']}` "
-                   f"{r['best_no_learning_score']:.2f} (learns nothing) = {round(r['headroom'], 2) + 0.0:.2f} "
-                   f"< {HEADROOM_MARGIN}")
-            for task, r in headroom(board, protocol).items() if r["tests_correspondence"] is False}
+    return {
+        task: (
+            f"ceiling {r['ceiling']:.2f} ({r['ceiling_from']}) − `{r['best_no_learning']}` "
+            f"{r['best_no_learning_score']:.2f} (learns nothing) = {round(r['headroom'], 2) + 0.0:.2f} "
+            f"< {HEADROOM_MARGIN}"
+        )
+        for task, r in headroom(board, protocol).items()
+        if r["tests_correspondence"] is False
+    }
 
 
 TOLERANCE_DIR = "tolerance"
-UNRECORDED_PROFILE = ("° made before profiles recorded the datasets they read: the scores recompute from "
-                      "the returns, but which files gave them is not checked.")
+UNRECORDED_PROFILE = (
+    "° made before profiles recorded the datasets they read: the scores recompute from "
+    "the returns, but which files gave them is not checked."
+)
 
 
 def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
     """The tolerance profiles under ``root/tolerance`` (``xdio-bench diagnose``): per task, each
     distortion's score (recomputed from its returns and the package's references), success and
     progress; and the files that are not valid profiles, with the reason."""
-    from xdio_bench._io import read_json
-    from xdio_bench.evaluation.diagnose import profile_rows
     from pydantic import ValidationError
 
+    from xdio_bench._io import read_json
+    from xdio_bench.evaluation.diagnose import profile_rows
     from xdio_bench.leaderboard.schema import Profile, one_line
 
     found: dict[str, dict[str, Any]] = {}
@@ -313,10 +340,13 @@ def tolerance(root: Path) -> tuple[dict[str, dict[str, Any]], dict[str, str]]:
         except (ValueError, OSError) as e:
             invalid[path.name] = str(e).splitlines()[0]
             continue
-        found[path.stem] = {"task": profile["task"], "splits": profile["splits"],
-                            "alpha": profile["config"]["alpha_iterations"],
-                            "datasets_recorded": profile["dataset_hashes"] is not None,
-                            "rows": {r["distortion"]: r for r in profile_rows(profile)}}
+        found[path.stem] = {
+            "task": profile["task"],
+            "splits": profile["splits"],
+            "alpha": profile["config"]["alpha_iterations"],
+            "datasets_recorded": profile["dataset_hashes"] is not None,
+            "rows": {r["distortion"]: r for r in profile_rows(profile)},
+        }
     return found, invalid
 
 
@@ -343,8 +373,9 @@ def _checked_profile(profile: Any, path: Path) -> dict[str, Any]:
             if split not in profile.splits or split not in task.inference_splits:
                 raise ValueError(f"{path}: distortions.{name}.{split}: not an inference split of the profile")
             if not len(row.returns) == len(row.successes) == len(row.progress):
-                raise ValueError(f"{path}: distortions.{name}.{split}: returns, successes and progress "
-                                 "differ in length")
+                raise ValueError(
+                    f"{path}: distortions.{name}.{split}: returns, successes and progress differ in length"
+                )
     return profile.model_dump()
 
 
@@ -354,15 +385,22 @@ def _tolerance_lines(root: Path) -> list[str]:
     found, invalid = tolerance(root)
     if not found and not invalid:
         return []
-    lines = ["", "Tolerance (`xdio-bench diagnose TASK`, docs/tolerance.md): self-demo through the same BCO "
-             "step with its demos distorted, seed 0 — how exact a map must be on each task. The last two "
-             "columns hand BCO no expert data, only the agent's own proxy demos (turned by the arena's "
-             "symmetry onto the inference task): learning-free maps over whole trajectories. Score "
-             "(success).", "",
-             "| profile | splits | " + " | ".join(DISTORTIONS) + " |", "|---|---|" + "---|" * len(DISTORTIONS)]
+    lines = [
+        "",
+        "Tolerance (`xdio-bench diagnose TASK`, docs/tolerance.md): self-demo through the same BCO "
+        "step with its demos distorted, seed 0 — how exact a map must be on each task. The last two "
+        "columns hand BCO no expert data, only the agent's own proxy demos (turned by the arena's "
+        "symmetry onto the inference task): learning-free maps over whole trajectories. Score "
+        "(success).",
+        "",
+        "| profile | splits | " + " | ".join(DISTORTIONS) + " |",
+        "|---|---|" + "---|" * len(DISTORTIONS),
+    ]
     for name, p in found.items():
-        cells = [f"{p['rows'][d]['score']:.2f} ({p['rows'][d]['success_rate']:.0%})" if d in p["rows"] else ""
-                 for d in DISTORTIONS]
+        cells = [
+            f"{p['rows'][d]['score']:.2f} ({p['rows'][d]['success_rate']:.0%})" if d in p["rows"] else ""
+            for d in DISTORTIONS
+        ]
         splits = "all" if len(p["splits"]) > 1 else p["splits"][0]
         lines.append(f"| {name}{'' if p['datasets_recorded'] else ' °'} | {splits} | " + " | ".join(cells) + " |")
     if not all(p["datasets_recorded"] for p in found.values()):
@@ -378,8 +416,10 @@ def cell_text(entry: Entry, task: str, marks: list[str] | tuple[str, ...] = ()) 
         return ""
     if "mean" not in row:
         return "n/a"
-    text = (f"{row['iqm']:.2f} [{row['iqm_ci_low']:.2f}, {row['iqm_ci_high']:.2f}] "
-            f"({row['success_rate']:.0%}, n={row['n_seeds']})")
+    text = (
+        f"{row['iqm']:.2f} [{row['iqm_ci_low']:.2f}, {row['iqm_ci_high']:.2f}] "
+        f"({row['success_rate']:.0%}, n={row['n_seeds']})"
+    )
     if row.get("progress") is not None:
         text += f", {row['progress']:.0%} of the way"
     if row.get("map_error") is not None:
@@ -389,9 +429,12 @@ def cell_text(entry: Entry, task: str, marks: list[str] | tuple[str, ...] = ()) 
 
 def _table(board: Board, entries: dict[str, Entry], untested: dict[str, str], label: bool) -> list[str]:
     tasks = task_ids()
-    lines = ["| entry | track | " + " | ".join(t.split("/")[1] + (f" {UNTESTED_MARK}" if t in untested else "")
-                                              for t in tasks) + " |",
-             "|---|---|" + "---|" * len(tasks)]
+    lines = [
+        "| entry | track | "
+        + " | ".join(t.split("/")[1] + (f" {UNTESTED_MARK}" if t in untested else "") for t in tasks)
+        + " |",
+        "|---|---|" + "---|" * len(tasks),
+    ]
     for name, e in entries.items():
         title = f"{name} ({e.variation})" if label and e.variation else name
         lines.append(f"| {title} | {e.track} | " + " | ".join(cell_text(e, t, board.marks(e, t)) for t in tasks) + " |")
@@ -399,10 +442,14 @@ def _table(board: Board, entries: dict[str, Entry], untested: dict[str, str], la
 
 
 TRACK_TITLES = {
-    "anonymous": ("Anonymous protocol (ranked): each method is handed both domains' body dimensions in a seeded "
-                  "order under neutral labels, without the task id (docs/specification.md §5)."),
-    "named": ("Named protocol (a track of its own, ranked apart): methods are handed the state names, the "
-              "documented order and the task id, so maps that read them count as learning-free here."),
+    "anonymous": (
+        "Anonymous protocol (ranked): each method is handed both domains' body dimensions in a seeded "
+        "order under neutral labels, without the task id (docs/specification.md §5)."
+    ),
+    "named": (
+        "Named protocol (a track of its own, ranked apart): methods are handed the state names, the "
+        "documented order and the task id, so maps that read them count as learning-free here."
+    ),
 }
 
 
@@ -415,20 +462,26 @@ def _headroom_lines(board: Board, protocol: str) -> list[str]:
         return "—" if x is None else f"{x:.2f}"
 
     verdict = {True: "yes", False: "no", None: "no ceiling yet"}
-    lines = ["", f"Headroom in the {protocol} track (mean scores), the rule of what it ranks: a task tests "
-             f"correspondence learning there where its ceiling beats that track's best learning-free map "
-             f"({', '.join(f'`{m}`' for m in LEARNING_FREE[protocol])}, the random policy) by ≥ {HEADROOM_MARGIN}; "
-             f"saturated: every paper method within {SATURATION} of the ceiling. Ceiling: `{CEILING_REFERENCE}` "
-             "(the best state map known, privileged: the exact map on the arms, a regression on hidden "
-             "time-aligned pairs on the v0 legs, a lookup into hidden agent demos on the v1 legs); "
-             "without one, self-demo only bounds it and the verdict stays open.", "",
-             "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "",
+        f"Headroom in the {protocol} track (mean scores), the rule of what it ranks: a task tests "
+        f"correspondence learning there where its ceiling beats that track's best learning-free map "
+        f"({', '.join(f'`{m}`' for m in LEARNING_FREE[protocol])}, the random policy) by ≥ {HEADROOM_MARGIN}; "
+        f"saturated: every paper method within {SATURATION} of the ceiling. Ceiling: `{CEILING_REFERENCE}` "
+        "(the best state map known, privileged: the exact map on the arms, a regression on hidden "
+        "time-aligned pairs on the v0 legs, a lookup into hidden agent demos on the v1 legs); "
+        "without one, self-demo only bounds it and the verdict stays open.",
+        "",
+        "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for task, r in room.items():
         tested = verdict[r["tests_correspondence"]] + (", saturated" if r["saturated"] else "")
-        lines.append(f"| {task.split('/')[1]} | {num(r['floor'])} | `{r['best_no_learning']}` "
-                     f"{r['best_no_learning_score']:.2f} | {r['ceiling']:.2f} ({r['ceiling_from']}) | "
-                     f"{num(r['self_demo'])} | {round(r['headroom'], 2) + 0.0:.2f} | {tested} |")
+        lines.append(
+            f"| {task.split('/')[1]} | {num(r['floor'])} | `{r['best_no_learning']}` "
+            f"{r['best_no_learning_score']:.2f} | {r['ceiling']:.2f} ({r['ceiling_from']}) | "
+            f"{num(r['self_demo'])} | {round(r['headroom'], 2) + 0.0:.2f} | {tested} |"
+        )
     return lines
 
 
@@ -438,8 +491,10 @@ def _track_lines(board: Board, protocol: str) -> list[str]:
     lines = ["", f"## {protocol.capitalize()} track", "", TRACK_TITLES[protocol], ""]
     lines += _table(board, entries, untested, label=False) if entries else ["(no entries yet)"]
     for task, why in untested.items():
-        lines.append(f"{UNTESTED_MARK} {task.split('/')[1]}: not ranked in the {protocol} track — it does not test "
-                     f"correspondence learning there: {why}.")
+        lines.append(
+            f"{UNTESTED_MARK} {task.split('/')[1]}: not ranked in the {protocol} track — it does not test "
+            f"correspondence learning there: {why}."
+        )
     return lines + _headroom_lines(board, protocol)
 
 
@@ -449,24 +504,32 @@ BACKTICK, APOSTROPHE = "`", "'"
 def render_markdown(board: Board) -> str:
     """leaderboard/README.md: the ranked (anonymous) track, the named track, the oracles, the
     other settings, invalid entries."""
-    lines = ["# Leaderboard", "",
-             "Generated by `xdio-bench leaderboard --out leaderboard/README.md` from the entries in "
-             "`results/` and `cards/`; every figure is recomputed from the per-episode returns "
-             "(`leaderboard/SCHEMA.md`). The web version: `xdio-bench leaderboard --html DIR`.", "",
-             "Cells: IQM of the normalised score over (seed, inference task) with its 95 % stratified "
-             "bootstrap interval (success rate, number of seeds), and the map's ground-truth error where "
-             "one exists (fingertip for the arms, torso for the ants). Track column: `zero-shot` methods use "
-             "the proxy tasks only, `adapted` ones also the expert's inference-task states (method card). "
-             "A cell of a track's table is ranked where its task tests correspondence learning in that track, "
-             f"with seeds 0..N-1, N ≥ {MIN_SEEDS}, and no failed run; one shown but not ranked carries one "
-             "mark per reason."]
+    lines = [
+        "# Leaderboard",
+        "",
+        "Generated by `xdio-bench leaderboard --out leaderboard/README.md` from the entries in "
+        "`results/` and `cards/`; every figure is recomputed from the per-episode returns "
+        "(`leaderboard/SCHEMA.md`). The web version: `xdio-bench leaderboard --html DIR`.",
+        "",
+        "Cells: IQM of the normalised score over (seed, inference task) with its 95 % stratified "
+        "bootstrap interval (success rate, number of seeds), and the map's ground-truth error where "
+        "one exists (fingertip for the arms, torso for the ants). Track column: `zero-shot` methods use "
+        "the proxy tasks only, `adapted` ones also the expert's inference-task states (method card). "
+        "A cell of a track's table is ranked where its task tests correspondence learning in that track, "
+        f"with seeds 0..N-1, N ≥ {MIN_SEEDS}, and no failed run; one shown but not ranked carries one "
+        "mark per reason.",
+    ]
     marks = legend(board)
     lines += ["", "Marks:", "", *(f"* {mark} {meaning}." for mark, meaning in marks)] if marks else []
     lines += _track_lines(board, RANKED_PROTOCOL)
     lines += _track_lines(board, "named")
     lines += _tolerance_lines(board.root) if board.root is not None else []
     if board.oracles:
-        lines += ["", "Oracles and ceilings (handed the agent's hidden demos, or reading both domains' physics; never ranked):", ""]
+        lines += [
+            "",
+            "Oracles and ceilings (handed the agent's hidden demos, or reading both domains' physics; never ranked):",
+            "",
+        ]
         lines += _table(board, board.oracles, {}, label=True)
     if board.other:
         lines += ["", "Other settings (the figures' variations of K and M; not ranked with the tables above):", ""]
@@ -474,7 +537,9 @@ def render_markdown(board: Board) -> str:
     if board.invalid:
         lines += ["", "Invalid entries (not shown):", ""]
         # a reason quotes the file (a method_spec, a key): shown as code, never as Markdown
-        lines += [f"* `{name}`: `{reason.replace(BACKTICK, APOSTROPHE)}`" for name, reason in sorted(board.invalid.items())]
+        lines += [
+            f"* `{name}`: `{reason.replace(BACKTICK, APOSTROPHE)}`" for name, reason in sorted(board.invalid.items())
+        ]
     return "\n".join(lines) + "\n"
 
 
@@ -487,11 +552,26 @@ def table_rows(board: Board) -> list[dict[str, Any]]:
             if not row or "mean" not in row:
                 continue
             why = board.rank_status(e, task)
-            rows.append({"entry": name, "method": e.method, "track": e.track, "protocol": e.protocol,
-                         "setting": e.variation or "default", "task": task,
-                         "iqm": row["iqm"], "iqm_ci_low": row["iqm_ci_low"], "iqm_ci_high": row["iqm_ci_high"],
-                         "mean": row["mean"], "std": row["std"], "success_rate": row["success_rate"],
-                         "progress": row.get("progress"),
-                         "map_error_m": row["map_error"], "n_seeds": row["n_seeds"], "n_failed": row["n_failed"],
-                         "ranked": why is None, "not_ranked_because": why or ""})
+            rows.append(
+                {
+                    "entry": name,
+                    "method": e.method,
+                    "track": e.track,
+                    "protocol": e.protocol,
+                    "setting": e.variation or "default",
+                    "task": task,
+                    "iqm": row["iqm"],
+                    "iqm_ci_low": row["iqm_ci_low"],
+                    "iqm_ci_high": row["iqm_ci_high"],
+                    "mean": row["mean"],
+                    "std": row["std"],
+                    "success_rate": row["success_rate"],
+                    "progress": row.get("progress"),
+                    "map_error_m": row["map_error"],
+                    "n_seeds": row["n_seeds"],
+                    "n_failed": row["n_failed"],
+                    "ranked": why is None,
+                    "not_ranked_because": why or "",
+                }
+            )
     return rows

@@ -41,8 +41,9 @@ def fingerprint(run: dict) -> np.ndarray | None:
     the run apart (not finished, or too few distinct values)."""
     if run.get("status") != "ok" or not run.get("inference"):
         return None
-    returns = np.concatenate([np.asarray(run["inference"][s]["returns"], dtype=float)
-                              for s in sorted(run["inference"])])
+    returns = np.concatenate(
+        [np.asarray(run["inference"][s]["returns"], dtype=float) for s in sorted(run["inference"])]
+    )
     distinct = len(np.unique(returns))
     return returns if distinct >= max(MIN_DISTINCT, MIN_DISTINCT_FRACTION * len(returns)) else None
 
@@ -61,8 +62,13 @@ def setting_key(entry: Entry) -> str:
     """What an entry's runs were made under, as one string: its protocol and its setting (the
     protocol's default, or the variation)."""
     s = entry.settings
-    variation = "default" if entry.default_setting else json.dumps(
-        [s.get("num_demos"), s.get("num_proxy"), s.get("alpha_iterations"), s.get("overrides")], sort_keys=True)
+    variation = (
+        "default"
+        if entry.default_setting
+        else json.dumps(
+            [s.get("num_demos"), s.get("num_proxy"), s.get("alpha_iterations"), s.get("overrides")], sort_keys=True
+        )
+    )
     return f"{entry.protocol} {variation}"
 
 
@@ -87,8 +93,9 @@ def shared_runs(a: Entry, b: Entry) -> list[tuple[str, int]]:
     return sorted(found)
 
 
-def shared_with(entry: Entry, entries: Mapping[str, Entry],
-                exclude: tuple[str, ...] = ()) -> dict[str, list[tuple[str, int]]]:
+def shared_with(
+    entry: Entry, entries: Mapping[str, Entry], exclude: tuple[str, ...] = ()
+) -> dict[str, list[tuple[str, int]]]:
     """Every other entry of ``entries`` (a board's, by name; not named ``entry.name`` or in
     ``exclude``) that holds runs of ``entry``, with those runs."""
     out = {}

@@ -27,21 +27,28 @@ dials suite runs there (``unreferenced_levels``).
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from types import MappingProxyType
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
 from xdio_bench.evaluation.anonymity import settings_protocol
-from xdio_bench.leaderboard.board import (HEADROOM_MARGIN, LEARNING_FREE, RANKED_PROTOCOL, Board,
-                                          _headroom_rows, competition_ranks)
+from xdio_bench.leaderboard.board import (
+    HEADROOM_MARGIN,
+    LEARNING_FREE,
+    RANKED_PROTOCOL,
+    Board,
+    _headroom_rows,
+    competition_ranks,
+)
 from xdio_bench.tasks import DIALS, board_tasks, dial_labels, get_task
 
 BREAK_AT = 0.5
 N_RESAMPLES = 2000
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def declared_free(protocol: str) -> Mapping[str, frozenset[str]]:
     """Per level (task id): the learning-free maps the dials suite runs there in ``protocol``
     (the shipped suite, expanded once per process: every dial table of a board reads it; read-only,
@@ -77,15 +84,26 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
     refs = _headroom_rows(board, protocol, levels)
     # A level without its ceiling, or without a run of every learning-free map the dials suite
     # declares there for this track, leaves every summary open: its axes are not drawn yet.
-    free_entries = {(e.method, t) for e in board.track(protocol).values() if e.method in LEARNING_FREE[protocol]
-                    for t in e.summary}
+    free_entries = {
+        (e.method, t) for e in board.track(protocol).values() if e.method in LEARNING_FREE[protocol] for t in e.summary
+    }
     declared = declared_free(protocol)
-    unreferenced = [t for t in levels if t not in refs
-                    or any((method, t) not in free_entries for method in declared.get(t, ()))]
+    unreferenced = [
+        t for t in levels if t not in refs or any((method, t) not in free_entries for method in declared.get(t, ()))
+    ]
     testing = [t for t in levels if t in refs and refs[t]["headroom"] >= HEADROOM_MARGIN]
-    references = {t: {"ceiling": refs[t]["ceiling"], "best_no_learning": refs[t]["best_no_learning"],
-                      "best_no_learning_score": refs[t]["best_no_learning_score"], "headroom": refs[t]["headroom"],
-                      "tests_correspondence": t in testing} if t in refs else None for t in levels}
+    references = {
+        t: {
+            "ceiling": refs[t]["ceiling"],
+            "best_no_learning": refs[t]["best_no_learning"],
+            "best_no_learning_score": refs[t]["best_no_learning_score"],
+            "headroom": refs[t]["headroom"],
+            "tests_correspondence": t in testing,
+        }
+        if t in refs
+        else None
+        for t in levels
+    }
     # A curve is an entry with runs on the dial's own levels: one on the board's task alone (an
     # ablation on M-R2R, say) is a cell of the board, not a curve.
     board_ids = {task.env_id for task in board_tasks()}
@@ -94,14 +112,27 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
     for name, entry in board.track(protocol).items():
         if entry.method in LEARNING_FREE[protocol] or not any(t in entry.per_seed for t in own):
             continue
-        per_level = {t: {k: entry.summary[t][k] for k in ("mean", "iqm", "iqm_ci_low", "iqm_ci_high", "n_seeds")}
-                     for t in levels if "mean" in entry.summary.get(t, {})}
-        retained = {t: (per_level[t]["mean"] - references[t]["best_no_learning_score"]) / references[t]["headroom"]
-                    for t in testing if t in per_level}
+        per_level = {
+            t: {k: entry.summary[t][k] for k in ("mean", "iqm", "iqm_ci_low", "iqm_ci_high", "n_seeds")}
+            for t in levels
+            if "mean" in entry.summary.get(t, {})
+        }
+        retained = {
+            t: (per_level[t]["mean"] - references[t]["best_no_learning_score"]) / references[t]["headroom"]
+            for t in testing
+            if t in per_level
+        }
         missing = [t for t in testing if t not in per_level] + unreferenced
-        curve: dict[str, Any] = {"method": entry.method, "levels": per_level, "retained": retained,
-                                 "missing": missing, "area": None, "area_ci": None,
-                                 "breaking_point": None, "breaking_point_ci": None}
+        curve: dict[str, Any] = {
+            "method": entry.method,
+            "levels": per_level,
+            "retained": retained,
+            "missing": missing,
+            "area": None,
+            "area_ci": None,
+            "breaking_point": None,
+            "breaking_point_ci": None,
+        }
         if testing and not missing:
             # Bootstrap: each level's seeds resampled with replacement, independently.
             rng = np.random.default_rng(0)
@@ -113,11 +144,18 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
                 columns.append((scores[picks].mean(axis=1) - best) / room)
             area, breaking = _summaries(np.stack(columns, axis=1))
             point_area, point_break = _summaries(np.array([[retained[t] for t in testing]]))
-            level_of = lambda i: None if i >= len(testing) else label[testing[int(i)]]
-            curve.update(area=float(point_area[0]), area_ci=[float(x) for x in np.percentile(area, [2.5, 97.5])],
-                         breaking_point=level_of(point_break[0]),
-                         breaking_point_ci=[level_of(np.percentile(breaking, q, method="lower" if q < 50 else "higher"))
-                                            for q in (2.5, 97.5)])
+
+            def level_of(i):
+                return None if i >= len(testing) else label[testing[int(i)]]
+
+            curve.update(
+                area=float(point_area[0]),
+                area_ci=[float(x) for x in np.percentile(area, [2.5, 97.5])],
+                breaking_point=level_of(point_break[0]),
+                breaking_point_ci=[
+                    level_of(np.percentile(breaking, q, method="lower" if q < 50 else "higher")) for q in (2.5, 97.5)
+                ],
+            )
         curves[name] = curve
     # Ranked by area like a task's cells by IQM (ties share a rank; no area, no rank), best
     # first; a curve without summaries after every curve with them.
@@ -125,10 +163,18 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
     for name, curve in curves.items():
         curve["rank"] = ranks.get(name)
     ranked = sorted(curves, key=lambda n: np.inf if curves[n]["area"] is None else -curves[n]["area"])
-    return {"dial": dial, "protocol": protocol, "levels": list(keys), "level_ids": levels, "labels": list(labels),
-            "testing_levels": [label[t] for t in testing], "unreferenced_levels": [label[t] for t in unreferenced],
-            "references": references,
-            "curves": {n: curves[n] for n in ranked}, "break_at": BREAK_AT}
+    return {
+        "dial": dial,
+        "protocol": protocol,
+        "levels": list(keys),
+        "level_ids": levels,
+        "labels": list(labels),
+        "testing_levels": [label[t] for t in testing],
+        "unreferenced_levels": [label[t] for t in unreferenced],
+        "references": references,
+        "curves": {n: curves[n] for n in ranked},
+        "break_at": BREAK_AT,
+    }
 
 
 def dial_tables(board: Board, protocol: str = RANKED_PROTOCOL) -> dict[str, dict[str, Any]]:
@@ -144,8 +190,10 @@ def summary_texts(curve: dict[str, Any]) -> tuple[str, str]:
     if curve["area"] is None:
         return "—", "—"
     low, high = curve["area_ci"]
-    return (f"{curve['area']:.2f} [{low:.2f}, {high:.2f}]",
-            (curve["breaking_point"] or "none") + " [" + ", ".join(b or "none" for b in curve["breaking_point_ci"]) + "]")
+    return (
+        f"{curve['area']:.2f} [{low:.2f}, {high:.2f}]",
+        (curve["breaking_point"] or "none") + " [" + ", ".join(b or "none" for b in curve["breaking_point_ci"]) + "]",
+    )
 
 
 def dial_markdown(table: dict[str, Any], figure: str | None = None) -> str:
@@ -157,31 +205,61 @@ def dial_markdown(table: dict[str, Any], figure: str | None = None) -> str:
     out = [f"### {table['dial']} ({table['protocol']} track)", ""]
     if figure:
         out += [f"![{table['dial']}]({figure})", ""]
-    out += ["Normalised score, IQM [95 % CI] (the references: their mean).", "", head, rule,
-            "| ceiling (ground-truth) | " + " | ".join(_num(refs[t]["ceiling"]) if refs[t] else "—" for t in levels) + " |",
-            "| best learning-free | " + " | ".join(
-                f"{refs[t]['best_no_learning_score']:.2f} {refs[t]['best_no_learning']}" if refs[t] else "—"
-                for t in levels) + " |"]
+    out += [
+        "Normalised score, IQM [95 % CI] (the references: their mean).",
+        "",
+        head,
+        rule,
+        "| ceiling (ground-truth) | " + " | ".join(_num(refs[t]["ceiling"]) if refs[t] else "—" for t in levels) + " |",
+        "| best learning-free | "
+        + " | ".join(
+            f"{refs[t]['best_no_learning_score']:.2f} {refs[t]['best_no_learning']}" if refs[t] else "—" for t in levels
+        )
+        + " |",
+    ]
     for name, c in curves.items():
         rows = c["levels"]
-        out.append(f"| {name} | " + " | ".join(
-            f"{rows[t]['iqm']:.2f} [{rows[t]['iqm_ci_low']:.2f}, {rows[t]['iqm_ci_high']:.2f}] ({rows[t]['n_seeds']})"
-            if t in rows else "—" for t in levels) + " |")
-    out += ["", f"Retained headroom r per level († a level a map that learns nothing solves: headroom "
-            f"< {HEADROOM_MARGIN}, not counted), its area and the breaking point (the first level with "
-            f"r < {table['break_at']}), 95 % bootstrap intervals; ranked by area.", "",
-            "| | " + " | ".join(table["labels"]) + " | area [95 % CI] | breaks [95 % CI] |",
-            "|---|" + "---|" * (len(levels) + 2),
-            "| headroom | " + " | ".join(
-                (_num(refs[t]["headroom"]) + ("" if refs[t]["tests_correspondence"] else " †")) if refs[t] else "—"
-                for t in levels) + " | | |"]
+        out.append(
+            f"| {name} | "
+            + " | ".join(
+                f"{rows[t]['iqm']:.2f} [{rows[t]['iqm_ci_low']:.2f}, {rows[t]['iqm_ci_high']:.2f}] "
+                f"({rows[t]['n_seeds']})"
+                if t in rows
+                else "—"
+                for t in levels
+            )
+            + " |"
+        )
+    out += [
+        "",
+        f"Retained headroom r per level († a level a map that learns nothing solves: headroom "
+        f"< {HEADROOM_MARGIN}, not counted), its area and the breaking point (the first level with "
+        f"r < {table['break_at']}), 95 % bootstrap intervals; ranked by area.",
+        "",
+        "| | " + " | ".join(table["labels"]) + " | area [95 % CI] | breaks [95 % CI] |",
+        "|---|" + "---|" * (len(levels) + 2),
+        "| headroom | "
+        + " | ".join(
+            (_num(refs[t]["headroom"]) + ("" if refs[t]["tests_correspondence"] else " †")) if refs[t] else "—"
+            for t in levels
+        )
+        + " | | |",
+    ]
     for name, c in curves.items():
         area, breaks = summary_texts(c)
         out.append(f"| {name} | " + " | ".join(_num(c["retained"].get(t)) for t in levels) + f" | {area} | {breaks} |")
     if table["unreferenced_levels"]:
-        out += ["", "No summaries yet: the ceiling or a learning-free map of the dials suite has no run on "
-                + ", ".join(table["unreferenced_levels"]) + "."]
+        out += [
+            "",
+            "No summaries yet: the ceiling or a learning-free map of the dials suite has no run on "
+            + ", ".join(table["unreferenced_levels"])
+            + ".",
+        ]
     elif missing := {n: c["missing"] for n, c in curves.items() if c["missing"]}:
-        out += ["", "No summaries yet for " + "; ".join(
-            f"{n} (no runs on {', '.join(get_task(m).key for m in ms)})" for n, ms in missing.items()) + "."]
+        out += [
+            "",
+            "No summaries yet for "
+            + "; ".join(f"{n} (no runs on {', '.join(get_task(m).key for m in ms)})" for n, ms in missing.items())
+            + ".",
+        ]
     return "\n".join(out) + "\n"

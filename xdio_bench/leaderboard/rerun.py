@@ -33,13 +33,13 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from xdio_bench.leaderboard.validate import Entry
-from xdio_bench.seeding import host_label
 
 RETURN_TOLERANCE = 1e-6
 FAMILY_ALPHA = 0.01
@@ -53,7 +53,7 @@ HOST_KIND = ("cpu_capability", "cpu_vendor", "cpu_model", "blas", "machine", "to
 class RerunOutcome:
     task: str
     seed: int
-    max_abs_diff: float      # over every episode of every inference task
+    max_abs_diff: float  # over every episode of every inference task
     recorded_score: float
     rerun_score: float | None
     seconds: float
@@ -88,8 +88,11 @@ def kind_difference(recorded: dict[str, Any] | None, rerun: dict[str, Any] | Non
     """Why two hosts are not known to be of one kind, in a few words."""
     if not recorded or not recorded.get("cpu_capability"):
         return "the run's host is not recorded"
-    differ = [f"{k} {recorded[k]} → {(rerun or {}).get(k)}" for k in HOST_KIND
-              if k in recorded and recorded[k] != (rerun or {}).get(k)]
+    differ = [
+        f"{k} {recorded[k]} → {(rerun or {}).get(k)}"
+        for k in HOST_KIND
+        if k in recorded and recorded[k] != (rerun or {}).get(k)
+    ]
     if differ:
         return "another host: " + ", ".join(differ)
     return "the run's host did not record its CPU vendor"
@@ -114,8 +117,12 @@ def split_spread(entry: Entry, task: str) -> dict[str, float]:
     finished seeds of ``task`` (nan with fewer than MIN_SPREAD_SEEDS seeds)."""
     runs = [r for r in entry.results["runs"] if r["task"] == task and r["status"] == "ok"]
     splits = list(runs[0]["inference"]) if runs else []
-    return {s: float(np.std([r["inference"][s]["score"] for r in runs], ddof=1))
-            if len(runs) >= MIN_SPREAD_SEEDS else math.nan for s in splits}
+    return {
+        s: float(np.std([r["inference"][s]["score"] for r in runs], ddof=1))
+        if len(runs) >= MIN_SPREAD_SEEDS
+        else math.nan
+        for s in splits
+    }
 
 
 def judge(outcomes: list[RerunOutcome]) -> list[RerunOutcome]:
@@ -131,14 +138,21 @@ def judge(outcomes: list[RerunOutcome]) -> list[RerunOutcome]:
         elif kind:
             o.verdict, o.why = DIFFERS, "a host of the run's own kind reproduces it bit for bit"
         elif not o.split_z or any(math.isnan(z) for z in o.split_z.values()):
-            o.verdict, o.why = DIFFERS, (f"no seed-to-seed spread to judge by (fewer than {MIN_SPREAD_SEEDS} "
-                                         "seeds, or every seed scores alike)")
+            o.verdict, o.why = (
+                DIFFERS,
+                (
+                    f"no seed-to-seed spread to judge by (fewer than {MIN_SPREAD_SEEDS} "
+                    "seeds, or every seed scores alike)"
+                ),
+            )
         else:
             worst = max(o.split_z, key=o.split_z.get)
             if o.split_z[worst] <= limit:
                 o.verdict = NOISE
-                o.why = (f"{kind_difference(o.recorded_host, o.rerun_host)}; max z {o.split_z[worst]:.2f} ≤ "
-                         f"{limit:.2f} (the entry's seed-to-seed spread)")
+                o.why = (
+                    f"{kind_difference(o.recorded_host, o.rerun_host)}; max z {o.split_z[worst]:.2f} ≤ "
+                    f"{limit:.2f} (the entry's seed-to-seed spread)"
+                )
             else:
                 o.verdict = DIFFERS
                 o.why = f"{worst}: z {o.split_z[worst]:.1f} > {limit:.2f} (the entry's seed-to-seed spread)"
@@ -148,8 +162,10 @@ def judge(outcomes: list[RerunOutcome]) -> list[RerunOutcome]:
     if judged and total > chi2_threshold(n_splits):
         for o in judged:
             o.verdict = DIFFERS
-            o.why = (f"each within the spread, but together the {len(judged)} rerun(s) differ: Σ z² {total:.1f} > "
-                     f"{chi2_threshold(n_splits):.1f} over {n_splits} splits")
+            o.why = (
+                f"each within the spread, but together the {len(judged)} rerun(s) differ: Σ z² {total:.1f} > "
+                f"{chi2_threshold(n_splits):.1f} over {n_splits} splits"
+            )
     return outcomes
 
 
@@ -159,8 +175,11 @@ def sample_runs(entry: Entry, k: int, seed: int = 0, task: str | None = None) ->
     from xdio_bench.tasks import get_task
 
     wanted = None if task is None else get_task(task).env_id  # M-A2A is v0, M-A2A-v1 v1
-    runs = sorted((r["task"], r["seed"]) for r in entry.results["runs"] if r["status"] == "ok"
-                  and (wanted is None or r["task"] == wanted))
+    runs = sorted(
+        (r["task"], r["seed"])
+        for r in entry.results["runs"]
+        if r["status"] == "ok" and (wanted is None or r["task"] == wanted)
+    )
     if not runs:
         raise ValueError(f"entry {entry.name!r} has no finished run" + (f" on {task}" if task else ""))
     k = min(k, len(runs))
@@ -178,9 +197,15 @@ def run_again(entry: Entry, task: str, seed: int):
 
     settings = entry.settings
     bco = {k: tuple(v) if isinstance(v, list) else v for k, v in entry.results["config"]["bco"][task].items()}
-    return run(resolve_method(entry.results["method_spec"]), task, seed, num_proxy=settings.get("num_proxy"),
-               num_demos=settings.get("num_demos"), config=BCOConfig(**bco),
-               protocol=settings_protocol(settings))
+    return run(
+        resolve_method(entry.results["method_spec"]),
+        task,
+        seed,
+        num_proxy=settings.get("num_proxy"),
+        num_demos=settings.get("num_demos"),
+        config=BCOConfig(**bco),
+        protocol=settings_protocol(settings),
+    )
 
 
 def recorded_hosts(entry: Entry) -> dict[tuple[str, int], dict[str, Any]]:
@@ -200,8 +225,9 @@ def recorded_hosts(entry: Entry) -> dict[tuple[str, int], dict[str, Any]]:
     return out
 
 
-def rerun(entry: Entry, picks: list[tuple[str, int]],
-          on_done: Callable[[RerunOutcome], None] | None = None) -> list[RerunOutcome]:
+def rerun(
+    entry: Entry, picks: list[tuple[str, int]], on_done: Callable[[RerunOutcome], None] | None = None
+) -> list[RerunOutcome]:
     """Re-run each (task, seed) of ``picks``, compare its returns with the entry's, and judge
     every outcome (``judge``); ``on_done`` sees each outcome as it comes, before the verdicts."""
     recorded = {(r["task"], r["seed"]): r for r in entry.results["runs"]}
@@ -212,16 +238,41 @@ def rerun(entry: Entry, picks: list[tuple[str, int]],
         result = run_again(entry, task, seed)
         old = recorded[(task, seed)]
         if result.status != "ok":
-            outcome = RerunOutcome(task, seed, float("inf"), old["score"], None, time.perf_counter() - start,
-                                   f"rerun {result.status}: {result.error}", hosts.get((task, seed)), result.host)
+            outcome = RerunOutcome(
+                task,
+                seed,
+                float("inf"),
+                old["score"],
+                None,
+                time.perf_counter() - start,
+                f"rerun {result.status}: {result.error}",
+                hosts.get((task, seed)),
+                result.host,
+            )
         else:
-            diffs = [np.max(np.abs(np.asarray(result.inference[s]["returns"]) - np.asarray(old["inference"][s]["returns"])))
-                     for s in old["inference"]]
+            diffs = [
+                np.max(np.abs(np.asarray(result.inference[s]["returns"]) - np.asarray(old["inference"][s]["returns"])))
+                for s in old["inference"]
+            ]
             spread = split_spread(entry, task)
-            z = {s: abs(result.inference[s]["score"] - old["inference"][s]["score"]) / (math.sqrt(2) * spread[s])
-                 if spread[s] > 0 else math.nan for s in old["inference"]}
-            outcome = RerunOutcome(task, seed, float(max(diffs)), old["score"], result.score,
-                                   time.perf_counter() - start, None, hosts.get((task, seed)), result.host, z)
+            z = {
+                s: abs(result.inference[s]["score"] - old["inference"][s]["score"]) / (math.sqrt(2) * spread[s])
+                if spread[s] > 0
+                else math.nan
+                for s in old["inference"]
+            }
+            outcome = RerunOutcome(
+                task,
+                seed,
+                float(max(diffs)),
+                old["score"],
+                result.score,
+                time.perf_counter() - start,
+                None,
+                hosts.get((task, seed)),
+                result.host,
+                z,
+            )
         outcomes.append(outcome)
         if on_done:
             on_done(outcome)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
-from typing import Annotated, Any, Literal, Optional
+from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import (
@@ -50,8 +50,9 @@ class EntryError(ResultsError):
 def check_name(name: str, what: str = "entry name") -> str:
     """``name`` if it is a safe slug (letters, digits, ``.``, ``_``, ``-``; no ``..``)."""
     if not isinstance(name, str) or not re.match(NAME_PATTERN, name) or ".." in name:
-        raise EntryError(f"{what} {name!r} is not a slug (lower-case letters, digits, '.', '_', '-'; "
-                         "at most 64, no '..' or '/')")
+        raise EntryError(
+            f"{what} {name!r} is not a slug (lower-case letters, digits, '.', '_', '-'; at most 64, no '..' or '/')"
+        )
     return name
 
 
@@ -68,17 +69,19 @@ class Split(_Model):
     success_rate: FiniteFloat = Field(ge=0.0, le=1.0)
     score: FiniteFloat
     # The graded measure per episode (recorded by every run written since it was added; absent in older runs).
-    progress: Optional[list[Annotated[FiniteFloat, Field(ge=0.0, le=1.0)]]] = None
-    mean_progress: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
+    progress: list[Annotated[FiniteFloat, Field(ge=0.0, le=1.0)]] | None = None
+    mean_progress: FiniteFloat | None = Field(default=None, ge=0.0, le=1.0)
 
 
 class Host(_Model):
     """What decides a run's last bits besides the code: the CPU capability torch dispatches its
-    kernels by, the CPU's vendor and model, the BLAS kernel family, and the numeric libraries' versions (xdio_bench.seeding.host)."""
+    kernels by, the CPU's vendor and model, the BLAS kernel family, and the numeric libraries'
+    versions (xdio_bench.seeding.host)."""
+
     cpu_capability: StrictStr = Field(max_length=40)
-    cpu_vendor: Optional[StrictStr] = Field(default=None, max_length=40)  # these two recorded since 2026-12-22
-    cpu_model: Optional[StrictStr] = Field(default=None, max_length=120)
-    blas: Optional[StrictStr] = Field(default=None, max_length=80)
+    cpu_vendor: StrictStr | None = Field(default=None, max_length=40)  # these two recorded since 2026-12-22
+    cpu_model: StrictStr | None = Field(default=None, max_length=120)
+    blas: StrictStr | None = Field(default=None, max_length=80)
     machine: StrictStr = Field(max_length=40)
     torch: StrictStr = Field(max_length=40)
     numpy: StrictStr = Field(max_length=40)
@@ -94,22 +97,22 @@ class Run(_Model):
     task: StrictStr
     seed: StrictInt = Field(ge=0)
     status: Literal["ok", "failed", "not-applicable"]
-    error: Optional[StrictStr] = None
+    error: StrictStr | None = None
     inference: dict[str, Split] = {}
-    score: Optional[FiniteFloat] = None
-    success_rate: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
-    progress: Optional[FiniteFloat] = Field(default=None, ge=0.0, le=1.0)
-    map_error: Optional[FiniteFloat] = Field(default=None, ge=0.0)
-    fit_seconds: Optional[FiniteFloat] = Field(default=None, ge=0.0)
-    total_seconds: Optional[FiniteFloat] = Field(default=None, ge=0.0)
+    score: FiniteFloat | None = None
+    success_rate: FiniteFloat | None = Field(default=None, ge=0.0, le=1.0)
+    progress: FiniteFloat | None = Field(default=None, ge=0.0, le=1.0)
+    map_error: FiniteFloat | None = Field(default=None, ge=0.0)
+    fit_seconds: FiniteFloat | None = Field(default=None, ge=0.0)
+    total_seconds: FiniteFloat | None = Field(default=None, ge=0.0)
     dataset_hashes: dict[str, str] = {}
-    hidden_data: Optional[StrictBool] = None  # recorded by the benchmark since the leaderboard v2
-    references_sha256: Optional[str] = Field(default=None, pattern=SHA256)  # ditto
+    hidden_data: StrictBool | None = None  # recorded by the benchmark since the leaderboard v2
+    references_sha256: str | None = Field(default=None, pattern=SHA256)  # ditto
     # what the method was handed, and the protocol's version (absent before version 2: named)
-    protocol: Optional[Literal["anonymous", "named"]] = None
-    protocol_version: Optional[StrictInt] = Field(default=None, ge=2)
+    protocol: Literal["anonymous", "named"] | None = None
+    protocol_version: StrictInt | None = Field(default=None, ge=2)
     # the host the run was made on (absent in runs made before runs recorded it)
-    host: Optional[Host] = None
+    host: Host | None = None
 
     @field_validator("dataset_hashes")
     @classmethod
@@ -121,11 +124,11 @@ class Run(_Model):
 
 
 class Settings(_Model):
-    num_demos: Optional[StrictInt] = Field(default=None, ge=1)
-    num_proxy: Optional[StrictInt] = Field(default=None, ge=1)
+    num_demos: StrictInt | None = Field(default=None, ge=1)
+    num_proxy: StrictInt | None = Field(default=None, ge=1)
     alpha_iterations: StrictInt = Field(default=0, ge=0)
     overrides: dict[str, Any] = {}
-    protocol: Optional[Literal["anonymous", "named"]] = None  # absent before version 2: named
+    protocol: Literal["anonymous", "named"] | None = None  # absent before version 2: named
 
 
 class Config(_Model):
@@ -135,7 +138,7 @@ class Config(_Model):
 
 class Provenance(_Model):
     package_version: StrictStr
-    git_commit: Optional[StrictStr]
+    git_commit: StrictStr | None
     references_sha256: str = Field(pattern=SHA256)
     python: StrictStr = Field(max_length=40)
     platform: StrictStr = Field(max_length=200)
@@ -143,17 +146,19 @@ class Provenance(_Model):
     torch: StrictStr = Field(max_length=40)
     mujoco: StrictStr = Field(max_length=40)
     gymnasium: StrictStr = Field(max_length=40)
-    cpu_capability: Optional[StrictStr] = Field(default=None, max_length=40)  # recorded since leaderboard v2
+    cpu_capability: StrictStr | None = Field(default=None, max_length=40)  # recorded since leaderboard v2
 
 
 class RunProvenance(_Model):
     """Which runs ran under one provenance (``collect`` writes these, ``merge`` keeps them)."""
+
     provenance: Provenance
     runs: list[tuple[StrictStr, StrictInt]]
 
 
 class MergedFrom(_Model):
     """A part ``merge`` read (the deprecated way of joining parallel evaluations)."""
+
     file: StrictStr = Field(max_length=1000)
     provenance: Provenance
 
@@ -173,8 +178,8 @@ class ResultsFile(_Model):
     runs: list[Run] = Field(min_length=1)
     summary: dict[str, dict[str, Any]] = {}  # its keys: validate.check_results (the recomputed ones)
     run_provenance: list[RunProvenance] = []
-    created: Optional[StrictStr] = Field(default=None, max_length=40)
-    updated: Optional[StrictStr] = Field(default=None, max_length=40)
+    created: StrictStr | None = Field(default=None, max_length=40)
+    updated: StrictStr | None = Field(default=None, max_length=40)
     merged_from: list[MergedFrom] = []
     dropped_stale: list[RunKey] = []
 
@@ -190,7 +195,9 @@ class Card(_Model):
     code_url: StrictStr = Field(pattern=r"^(https?://\S+|repo:[\w./-]+)$")
     commit: StrictStr = Field(pattern=r"^[0-9a-f]{7,40}$")
     licence: StrictStr = Field(min_length=1, max_length=60)
-    data: list[Literal["proxy-tasks", "expert-inference-states", "hidden-agent-demos", "privileged-physics"]] = Field(min_length=1)
+    data: list[Literal["proxy-tasks", "expert-inference-states", "hidden-agent-demos", "privileged-physics"]] = Field(
+        min_length=1
+    )
     # the protocol the entry's runs were handed (docs/specification.md §5): checked against them
     protocol: Literal["anonymous", "named"]
     description: StrictStr = Field(default="", max_length=2000)
@@ -275,7 +282,7 @@ class ProfileSplit(_Model):
     successes: list[StrictBool] = Field(min_length=1)
     progress: list[Annotated[FiniteFloat, Field(ge=0.0, le=1.0)]] = Field(min_length=1)
     # written by the profiles of the first sessions; never shown: the board recomputes each score
-    score: Optional[FiniteFloat] = None
+    score: FiniteFloat | None = None
 
 
 class Profile(_Model):
@@ -287,5 +294,5 @@ class Profile(_Model):
     config: dict[str, Any]
     distortions: dict[str, dict[str, ProfileSplit]]
     # the agent's files its episodes come from; absent in profiles made before they recorded it
-    dataset_hashes: Optional[dict[StrictStr, StrictStr]] = None
-    provenance: Optional[Provenance] = None
+    dataset_hashes: dict[StrictStr, StrictStr] | None = None
+    provenance: Provenance | None = None

@@ -22,9 +22,9 @@ from xdio_bench._io import atomic_write_bytes
 from xdio_bench.evaluation.anonymity import file_suffix
 from xdio_bench.evaluation.diagnose import DISTORTIONS
 from xdio_bench.leaderboard.board import (
-    RANKED_PROTOCOL,
     HEADROOM_MARGIN,
     LEARNING_FREE,
+    RANKED_PROTOCOL,
     SATURATION,
     UNRECORDED_PROFILE,
     UNTESTED_MARK,
@@ -67,9 +67,13 @@ def short(task: str) -> str:
 def _env():
     import jinja2
 
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(HERE / "templates"),
-                             autoescape=jinja2.select_autoescape(["html", "j2"]),
-                             undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(HERE / "templates"),
+        autoescape=jinja2.select_autoescape(["html", "j2"]),
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+    )
     env.filters["short"] = short
     env.filters["f2"] = lambda v: "" if v is None else f"{v:.2f}"
     env.filters["f3"] = lambda v: "" if v is None else f"{v:.3f}"
@@ -78,6 +82,7 @@ def _env():
 
 
 # --- figures ----------------------------------------------------------------------------------
+
 
 def _svg(fig) -> bytes:
     import matplotlib.pyplot as plt
@@ -95,13 +100,12 @@ def task_figure(board: Board, task: str) -> bytes | None:
     cells shown but not ranked hollow)."""
     import matplotlib.pyplot as plt
 
-    rows = [(n, e) for n, e in board.entries.items() if e.default_setting
-            and "mean" in e.summary.get(task, {})]
+    rows = [(n, e) for n, e in board.entries.items() if e.default_setting and "mean" in e.summary.get(task, {})]
     if not rows:
         return None
     rows.sort(key=lambda item: item[1].summary[task]["iqm"])
     fig, ax = plt.subplots(figsize=(5.5, 0.32 * len(rows) + 0.9))
-    for i, (name, e) in enumerate(rows):
+    for i, (_name, e) in enumerate(rows):
         row, colour = e.summary[task], TRACK_COLOURS[e.track]
         ax.plot([row["iqm_ci_low"], row["iqm_ci_high"]], [i, i], color=colour, lw=2)
         ranked = board.rank_status(e, task) is None
@@ -125,8 +129,10 @@ def dial_figure(table: dict[str, Any]) -> bytes | None:
         return None
     x = np.arange(len(levels))
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
-    for label, key, style in (("ceiling (ground-truth)", "ceiling", "--"),
-                              ("best learning-free map", "best_no_learning_score", ":")):
+    for label, key, style in (
+        ("ceiling (ground-truth)", "ceiling", "--"),
+        ("best learning-free map", "best_no_learning_score", ":"),
+    ):
         ys = [refs[t][key] if refs[t] else np.nan for t in levels]
         ax.plot(x, ys, style, color="#444", lw=1.2, label=label)
     for name, curve in table["curves"].items():
@@ -186,11 +192,17 @@ def probability_of_improvement(x: np.ndarray, y: np.ndarray) -> float:
 def improvement_matrix(tasks: list[str], entries: dict[str, Entry]) -> dict[str, dict[str, float]]:
     """Average over tasks of P(row > column) on the per-seed task scores (rliable's
     probability of improvement)."""
+
     def seeds(e: Entry, t: str) -> np.ndarray:
         return np.array([np.mean(v) for v in e.per_seed[t].values()])
 
-    return {a: {b: float(np.mean([probability_of_improvement(seeds(ea, t), seeds(eb, t)) for t in tasks]))
-                for b, eb in entries.items()} for a, ea in entries.items()}
+    return {
+        a: {
+            b: float(np.mean([probability_of_improvement(seeds(ea, t), seeds(eb, t)) for t in tasks]))
+            for b, eb in entries.items()
+        }
+        for a, ea in entries.items()
+    }
 
 
 def improvement_figure(tasks: list[str], entries: dict[str, Entry]) -> bytes | None:
@@ -262,6 +274,7 @@ def sweep_figure(board: Board, key: str, full: int, label: str) -> bytes | None:
 
 # --- pages ------------------------------------------------------------------------------------
 
+
 def _media(name: str, media: Path | None, out: Path) -> list[dict[str, str]]:
     """Copy ``media/<name>/*`` renders onto the site; their links (nothing if there are none)."""
     if media is None or not (Path(media) / name).is_dir():
@@ -273,8 +286,13 @@ def _media(name: str, media: Path | None, out: Path) -> list[dict[str, str]]:
             dest = out / "media" / name / src.name
             dest.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(src, dest)
-            found.append({"href": f"../media/{name}/{src.name}", "name": src.name,
-                          "kind": "video" if src.suffix.lower() in (".mp4", ".webm") else "image"})
+            found.append(
+                {
+                    "href": f"../media/{name}/{src.name}",
+                    "name": src.name,
+                    "kind": "video" if src.suffix.lower() in (".mp4", ".webm") else "image",
+                }
+            )
     return found
 
 
@@ -284,8 +302,13 @@ def _cell(board: Board, e: Entry, task: str, ranks: dict[tuple[str, str], int]) 
         return None
     if "mean" not in row:
         return {"na": True}
-    return {"na": False, "row": row, "rank": ranks.get((e.name, task)), "why": board.rank_status(e, task),
-            "marks": board.marks(e, task)}
+    return {
+        "na": False,
+        "row": row,
+        "rank": ranks.get((e.name, task)),
+        "why": board.rank_status(e, task),
+        "marks": board.marks(e, task),
+    }
 
 
 def _level_cell(e: Entry, level: str) -> dict[str, Any]:
@@ -325,25 +348,44 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
         if svg:
             path = f"figures/task-{short(task)}.svg"
             atomic_write_bytes(out / path, svg)
-            figures.append({"src": path, "caption": f"{short(task)}: IQM and 95 % CI per entry (protocol setting; "
-                                                    "hollow: shown, not ranked; grey: oracle)"})
+            figures.append(
+                {
+                    "src": path,
+                    "caption": f"{short(task)}: IQM and 95 % CI per entry (protocol setting; "
+                    "hollow: shown, not ranked; grey: oracle)",
+                }
+            )
     aggregates, compared = [], {}
     for protocol in (RANKED_PROTOCOL, "named"):
         agg_tasks, agg_entries = compared[protocol] = comparable(board, protocol)
         suffix = file_suffix(protocol)
         aggregates += [
-            (f"profile{suffix}", profile_figure(agg_tasks, agg_entries),
-             f"{protocol.capitalize()} track: performance profiles over the tasks that test correspondence "
-             "learning there and have entries: " + ", ".join(short(t) for t in agg_tasks)),
-            (f"improvement{suffix}", improvement_figure(agg_tasks, agg_entries),
-             f"{protocol.capitalize()} track: probability of improvement P(row > column) over the same tasks")]
+            (
+                f"profile{suffix}",
+                profile_figure(agg_tasks, agg_entries),
+                f"{protocol.capitalize()} track: performance profiles over the tasks that test correspondence "
+                "learning there and have entries: " + ", ".join(short(t) for t in agg_tasks),
+            ),
+            (
+                f"improvement{suffix}",
+                improvement_figure(agg_tasks, agg_entries),
+                f"{protocol.capitalize()} track: probability of improvement P(row > column) over the same tasks",
+            ),
+        ]
     agg_tasks = compared[RANKED_PROTOCOL][0]
     for name, svg, caption in (
-            *aggregates,
-            ("score-vs-K", sweep_figure(board, "num_demos", 200, "inference demos K"),
-             "Score against the number of inference demos K"),
-            ("score-vs-M", sweep_figure(board, "num_proxy", 4, "proxy tasks M"),
-             "Score against the number of proxy tasks M")):
+        *aggregates,
+        (
+            "score-vs-K",
+            sweep_figure(board, "num_demos", 200, "inference demos K"),
+            "Score against the number of inference demos K",
+        ),
+        (
+            "score-vs-M",
+            sweep_figure(board, "num_proxy", 4, "proxy tasks M"),
+            "Score against the number of proxy tasks M",
+        ),
+    ):
         if svg:
             atomic_write_bytes(out / f"figures/{name}.svg", svg)
             figures.append({"src": f"figures/{name}.svg", "caption": caption})
@@ -356,8 +398,14 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
             svg, src = dial_figure(dial), f"figures/dial-{name}{file_suffix(protocol)}.svg"
             if svg:
                 atomic_write_bytes(out / src, svg)
-            dials.append({"table": dial, "src": src if svg else None, "levels": dial["level_ids"],
-                          "ranks": {n: c["rank"] for n, c in dial["curves"].items()}})
+            dials.append(
+                {
+                    "table": dial,
+                    "src": src if svg else None,
+                    "levels": dial["level_ids"],
+                    "ranks": {n: c["rank"] for n, c in dial["curves"].items()},
+                }
+            )
 
     rows = table_rows(board)
     atomic_write_bytes(out / "leaderboard.json", (json.dumps(rows, indent=1) + "\n").encode())
@@ -369,25 +417,42 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     for asset in ("board.js", "board.css"):
         atomic_write_bytes(out / asset, (HERE / "static" / asset).read_bytes())
 
-    groups = [("main", "Anonymous protocol (ranked)", board.main), ("named", "Named protocol (ranked apart)", board.named),
-              ("oracle", "Oracles and ceilings (hidden data or privileged physics; never ranked)", board.oracles),
-              ("other", "Other settings (not ranked)", board.other)]
+    groups = [
+        ("main", "Anonymous protocol (ranked)", board.main),
+        ("named", "Named protocol (ranked apart)", board.named),
+        ("oracle", "Oracles and ceilings (hidden data or privileged physics; never ranked)", board.oracles),
+        ("other", "Other settings (not ranked)", board.other),
+    ]
     table = []
     for group, _, entries in groups:
         for name, e in entries.items():
-            table.append({"name": name, "e": e, "group": group,
-                          "cells": [_cell(board, e, t, ranks) for t in tasks]})
+            table.append({"name": name, "e": e, "group": group, "cells": [_cell(board, e, t, ranks) for t in tasks]})
     profiles, bad_profiles = tolerance(board.root) if board.root is not None else ({}, {})
     untested_by = {p: untested_tasks(board, p) for p in LEARNING_FREE}
     # one header for both tracks' rows: its † names the tracks the task does not test correspondence in
     untested_in = {t: [p for p, marked in untested_by.items() if t in marked] for t in tasks}
     index = env.get_template("index.html.j2").render(
-        tasks=tasks, untested_in=untested_in, untested_mark=UNTESTED_MARK, legend=legend(board), table=table,
-        figures=figures, invalid=board.invalid,
-        min_seeds=MIN_SEEDS, comparable_tasks=agg_tasks, margin=HEADROOM_MARGIN, saturation=SATURATION,
-        headrooms={p: headroom(board, p) for p in LEARNING_FREE}, learning_free=LEARNING_FREE,
-        untested_by=untested_by, dials=dials, break_at=BREAK_AT,
-        profiles=profiles, bad_profiles=bad_profiles, distortions=DISTORTIONS, unrecorded_profile=UNRECORDED_PROFILE)
+        tasks=tasks,
+        untested_in=untested_in,
+        untested_mark=UNTESTED_MARK,
+        legend=legend(board),
+        table=table,
+        figures=figures,
+        invalid=board.invalid,
+        min_seeds=MIN_SEEDS,
+        comparable_tasks=agg_tasks,
+        margin=HEADROOM_MARGIN,
+        saturation=SATURATION,
+        headrooms={p: headroom(board, p) for p in LEARNING_FREE},
+        learning_free=LEARNING_FREE,
+        untested_by=untested_by,
+        dials=dials,
+        break_at=BREAK_AT,
+        profiles=profiles,
+        bad_profiles=bad_profiles,
+        distortions=DISTORTIONS,
+        unrecorded_profile=UNRECORDED_PROFILE,
+    )
     atomic_write_bytes(out / "index.html", index.encode())
 
     page = env.get_template("entry.html.j2")
@@ -396,11 +461,22 @@ def write_site(board: Board, out: Path, media: Path | None = None) -> Path:
     for name, e in board.entries.items():
         shown = [t for t in tasks + levels if t in e.summary]
         seeds = {t: sorted(e.per_seed[t].items()) for t in shown if t in e.per_seed}
-        splits = {t: list(next(r["inference"] for r in e.results["runs"] if r["task"] == t and r["status"] == "ok"))
-                  for t in seeds}
+        splits = {
+            t: list(next(r["inference"] for r in e.results["runs"] if r["task"] == t and r["status"] == "ok"))
+            for t in seeds
+        }
         failed = [r for r in e.results["runs"] if r["status"] != "ok"]
         cells = {t: _cell(board, e, t, ranks) for t in tasks} | {t: _level_cell(e, t) for t in shown if t in levels}
-        html = page.render(e=e, name=name, tasks=shown, seeds=seeds, splits=splits, cells=cells, failed=failed,
-                           media=_media(name, media, out), provenance=e.results["provenance"])
+        html = page.render(
+            e=e,
+            name=name,
+            tasks=shown,
+            seeds=seeds,
+            splits=splits,
+            cells=cells,
+            failed=failed,
+            media=_media(name, media, out),
+            provenance=e.results["provenance"],
+        )
         atomic_write_bytes(out / "entries" / f"{name}.html", html.encode())
     return out / "index.html"

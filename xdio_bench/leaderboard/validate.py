@@ -54,7 +54,7 @@ class Entry:
     results: dict[str, Any]
     card: Card | None
     oracle: bool
-    summary: dict[str, dict[str, Any]]          # task id -> recomputed statistics
+    summary: dict[str, dict[str, Any]]  # task id -> recomputed statistics
     per_seed: dict[str, dict[int, list[float]]]  # task id -> seed -> per-split scores
     notes: list[str] = field(default_factory=list)
 
@@ -76,8 +76,12 @@ class Entry:
     def default_setting(self) -> bool:
         """The protocol's own setting: every demo, every proxy task, plain BCO, no overrides."""
         s = self.settings
-        return (s.get("num_demos") in DEFAULT_DEMOS and s.get("num_proxy") in DEFAULT_PROXY
-                and not s.get("alpha_iterations") and not s.get("overrides"))
+        return (
+            s.get("num_demos") in DEFAULT_DEMOS
+            and s.get("num_proxy") in DEFAULT_PROXY
+            and not s.get("alpha_iterations")
+            and not s.get("overrides")
+        )
 
     @property
     def track(self) -> str:
@@ -90,9 +94,11 @@ class Entry:
     def variation(self) -> str:
         """What differs from the protocol's setting, e.g. ``K=5`` or ``overrides lr=...``."""
         s = self.settings
-        parts = [f"{label}={s[key]}" for key, label in
-                 (("num_demos", "K"), ("num_proxy", "M"), ("alpha_iterations", "BCO(α)"))
-                 if s.get(key) not in (None, 0, 200) and not (key == "num_proxy" and s[key] == 4)]
+        parts = [
+            f"{label}={s[key]}"
+            for key, label in (("num_demos", "K"), ("num_proxy", "M"), ("alpha_iterations", "BCO(α)"))
+            if s.get(key) not in (None, 0, 200) and not (key == "num_proxy" and s[key] == 4)
+        ]
         if s.get("overrides"):
             parts.append("overrides " + ", ".join(f"{k}={v}" for k, v in sorted(s["overrides"].items())))
         return ", ".join(parts)
@@ -152,12 +158,15 @@ def method_is_oracle(method_spec: str, method: str, where: str) -> bool:
     try:
         resolved = resolve_method(method_spec)
     except Exception as e:  # the method's own import may raise anything: report, do not crash
-        raise EntryError(f"{where}: method_spec {method_spec!r} cannot be resolved here "
-                         f"({type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}); install "
-                         "the method: the benchmark resolves it to tell oracles and to re-run it") from None
+        raise EntryError(
+            f"{where}: method_spec {method_spec!r} cannot be resolved here "
+            f"({type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}); install "
+            "the method: the benchmark resolves it to tell oracles and to re-run it"
+        ) from None
     if resolved.name != method:
-        raise EntryError(f"{where}: method_spec {method_spec!r} resolves to method {resolved.name!r}, "
-                         f"the file says {method!r}")
+        raise EntryError(
+            f"{where}: method_spec {method_spec!r} resolves to method {resolved.name!r}, the file says {method!r}"
+        )
     return reads_hidden_data(resolved)
 
 
@@ -165,8 +174,10 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
     """Every check past the shape; returns the entry (without card) or raises EntryError."""
     where = str(path)
     if model.provenance.package_version != xdio_bench.__version__:
-        raise EntryError(f"{where}: provenance.package_version {model.provenance.package_version!r} is "
-                         f"not this benchmark's {xdio_bench.__version__!r}")
+        raise EntryError(
+            f"{where}: provenance.package_version {model.provenance.package_version!r} is "
+            f"not this benchmark's {xdio_bench.__version__!r}"
+        )
     shipped = shipped_hashes()
     references = shipped_references()["tasks"]
     notes = []
@@ -194,22 +205,27 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
             raise EntryError(f"{at}: duplicated run: {run.task} seed {run.seed} appears twice")
         seen.add((run.task, run.seed))
         if settings.get("num_proxy") is not None and settings["num_proxy"] > len(task.proxy):
-            raise EntryError(f"{where}: config.settings.num_proxy {settings['num_proxy']} > {len(task.proxy)} on {run.task}")
+            raise EntryError(
+                f"{where}: config.settings.num_proxy {settings['num_proxy']} > {len(task.proxy)} on {run.task}"
+            )
         if run.task not in raw["config"]["bco"]:
             raise EntryError(f"{where}: config.bco has no entry for {run.task}")
         bco = normalise(raw["config"]["bco"][run.task])
         want = expected_bco(task, settings, where)
         if bco != want:
             diff = sorted(k for k in set(bco) | set(want) if bco.get(k) != want.get(k))
-            raise EntryError(f"{where}: config.bco.{run.task}.{diff[0]} is {bco.get(diff[0])!r}, but "
-                             f"config.settings imply {want.get(diff[0])!r} (settings must state every override)")
+            raise EntryError(
+                f"{where}: config.bco.{run.task}.{diff[0]} is {bco.get(diff[0])!r}, but "
+                f"config.settings imply {want.get(diff[0])!r} (settings must state every override)"
+            )
         for key, digest in run.dataset_hashes.items():
             if shipped.get(key) != digest:
-                raise EntryError(f"{at}: was built from a {key} that is not the one this benchmark "
-                                 "ships (rerun it)")
+                raise EntryError(f"{at}: was built from a {key} that is not the one this benchmark ships (rerun it)")
         if run.references_sha256 is not None and run.references_sha256 != reference_digest(references[run.task]):
-            raise EntryError(f"{at}: was scored with other reference returns (sha256 {run.references_sha256[:12]}…) "
-                             "than the ones this benchmark ships (an override data root?)")
+            raise EntryError(
+                f"{at}: was scored with other reference returns (sha256 {run.references_sha256[:12]}…) "
+                "than the ones this benchmark ships (an override data root?)"
+            )
         handed = run.protocol or "named"  # runs before the field were handed the named problem
         if handed != settings_protocol(settings) and not (handed == "named" and privileged):
             raise EntryError(f"{at}: protocol {handed!r} is not the settings' {settings_protocol(settings)!r}")
@@ -231,34 +247,50 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
         for split, row in run.inference.items():
             here = f"{at}: inference.{split}"
             if len(row.returns) != n_episodes or len(row.successes) != n_episodes:
-                raise EntryError(f"{here}: {len(row.returns)} returns and {len(row.successes)} successes, "
-                                 f"the configuration evaluates {n_episodes} episodes")
+                raise EntryError(
+                    f"{here}: {len(row.returns)} returns and {len(row.successes)} successes, "
+                    f"the configuration evaluates {n_episodes} episodes"
+                )
             mean_return = float(np.mean(row.returns))
             ref = references[run.task][split]
             score = normalised_score(mean_return, ref["random"]["mean_return"], ref["expert"]["mean_return"])
             if not _close(row.mean_return, mean_return):
-                raise EntryError(f"{here}.mean_return {row.mean_return!r} is not the mean of its returns ({mean_return!r})")
+                raise EntryError(
+                    f"{here}.mean_return {row.mean_return!r} is not the mean of its returns ({mean_return!r})"
+                )
             if not _close(row.score, score):
-                raise EntryError(f"{here}.score {row.score!r} does not follow from its returns and the shipped "
-                                 f"reference returns ({score!r})")
+                raise EntryError(
+                    f"{here}.score {row.score!r} does not follow from its returns and the shipped "
+                    f"reference returns ({score!r})"
+                )
             if not _close(row.success_rate, float(np.mean(row.successes))):
-                raise EntryError(f"{here}.success_rate {row.success_rate!r} is not the rate of its successes "
-                                 f"({float(np.mean(row.successes))!r})")
-            if (row.progress is None) != (run.progress is None) or (row.progress is None) != (row.mean_progress is None):
+                raise EntryError(
+                    f"{here}.success_rate {row.success_rate!r} is not the rate of its successes "
+                    f"({float(np.mean(row.successes))!r})"
+                )
+            if (row.progress is None) != (run.progress is None) or (row.progress is None) != (
+                row.mean_progress is None
+            ):
                 raise EntryError(f"{here}: progress, mean_progress and the run's progress come together or not at all")
             if row.progress is not None:
                 if len(row.progress) != n_episodes:
-                    raise EntryError(f"{here}: {len(row.progress)} progress values, the configuration "
-                                     f"evaluates {n_episodes} episodes")
+                    raise EntryError(
+                        f"{here}: {len(row.progress)} progress values, the configuration "
+                        f"evaluates {n_episodes} episodes"
+                    )
                 if not _close(row.mean_progress, float(np.mean(row.progress))):
-                    raise EntryError(f"{here}.mean_progress {row.mean_progress!r} is not the mean of its "
-                                     f"progress ({float(np.mean(row.progress))!r})")
+                    raise EntryError(
+                        f"{here}.mean_progress {row.mean_progress!r} is not the mean of its "
+                        f"progress ({float(np.mean(row.progress))!r})"
+                    )
         split_scores = [r.score for r in run.inference.values()]
         if not _close(run.score, float(np.mean(split_scores))):
             raise EntryError(f"{at}: score {run.score!r} is not the mean of its splits' scores")
         if not _close(run.success_rate, float(np.mean([r.success_rate for r in run.inference.values()]))):
             raise EntryError(f"{at}: success_rate {run.success_rate!r} is not the mean of its splits'")
-        if run.progress is not None and not _close(run.progress, float(np.mean([r.mean_progress for r in run.inference.values()]))):
+        if run.progress is not None and not _close(
+            run.progress, float(np.mean([r.mean_progress for r in run.inference.values()]))
+        ):
             raise EntryError(f"{at}: progress {run.progress!r} is not the mean of its splits'")
     oracle = privileged
     if any(r.hidden_data for r in model.runs):
@@ -279,17 +311,24 @@ def check_results(path: Path, raw: dict[str, Any], model: ResultsFile) -> Entry:
             if key.endswith("seconds"):
                 continue  # timings: informative, machine-dependent, not a result
             got = claimed[task_id].get(key, "missing")
-            ok = got == value if isinstance(value, int) or value is None else \
-                isinstance(got, (int, float)) and _close(float(got), value)
+            ok = (
+                got == value
+                if isinstance(value, int) or value is None
+                else isinstance(got, (int, float)) and _close(float(got), value)
+            )
             if not ok:
-                raise EntryError(f"{where}: summary of {task_id} does not follow from its runs "
-                                 f"({key}: file says {got!r}, runs give {value!r})")
+                raise EntryError(
+                    f"{where}: summary of {task_id} does not follow from its runs "
+                    f"({key}: file says {got!r}, runs give {value!r})"
+                )
     per_seed: dict[str, dict[int, list[float]]] = {}
     for r in raw["runs"]:
         if r["status"] == "ok":
             per_seed.setdefault(r["task"], {})[r["seed"]] = [s["score"] for s in r["inference"].values()]
     for task_id, row in recomputed.items():
-        row["n_not_applicable"] = sum(1 for r in raw["runs"] if r["task"] == task_id and r["status"] == "not-applicable")
+        row["n_not_applicable"] = sum(
+            1 for r in raw["runs"] if r["task"] == task_id and r["status"] == "not-applicable"
+        )
         row["n_failed"] -= row["n_not_applicable"]
     return Entry(path.stem, raw, None, oracle, recomputed, per_seed, notes)
 
@@ -308,12 +347,16 @@ def validate(path: Path, card_path: Path | None = None, name: str | None = None)
             raise EntryError(f"{card_path}: method: {card.method!r} is not the results' method {entry.method!r}")
         commit = (entry.results["provenance"].get("git_commit") or "").removesuffix("-dirty")
         if card.code_url.startswith("repo:") and not commit.startswith(card.commit):
-            raise EntryError(f"{card_path}: commit: {card.commit!r} is not the commit this benchmark's code "
-                             f"ran at ({commit or 'none recorded'}); code in this repository is named by that commit")
+            raise EntryError(
+                f"{card_path}: commit: {card.commit!r} is not the commit this benchmark's code "
+                f"ran at ({commit or 'none recorded'}); code in this repository is named by that commit"
+            )
         entry.card = card
         if card.track == "oracle":
             entry.oracle = True  # the card says it reads hidden data: never ranked either way
         if card.protocol != entry.protocol:
-            raise EntryError(f"{card_path}: protocol: {card.protocol!r}, but the entry's runs were handed the "
-                             f"{entry.protocol} problem")
+            raise EntryError(
+                f"{card_path}: protocol: {card.protocol!r}, but the entry's runs were handed the "
+                f"{entry.protocol} problem"
+            )
     return entry
