@@ -382,11 +382,11 @@ def test_a_task_is_saturated_only_where_every_paper_method_is_near_its_ranked_ce
         "ground-truth": _entry("ground-truth", "ground-truth", {vc: 1.0, m: 0.03}, True),
         **{n: _entry(n, n, near) for n in ("xdio", "cca", "if")},
     }
-    assert not headroom(Board(dict(entries)))[vc]["saturated"]  # cyclegan not run yet: open
+    assert not headroom(Board(dict(entries)))[vc].saturated  # cyclegan not run yet: open
     entries["cyclegan"] = _entry("cyclegan", "cyclegan", near)
     room = headroom(Board(dict(entries)))
-    assert room[vc]["saturated"] and not room[m]["saturated"]  # M-A2A: near a ceiling of 0.03 is no feat
+    assert room[vc].saturated and not room[m].saturated  # M-A2A: near a ceiling of 0.03 is no feat
     entries["cyclegan"] = _entry("cyclegan", "cyclegan", {vc: 0.9})
-    assert not headroom(Board(dict(entries)))[vc]["saturated"]
+    assert not headroom(Board(dict(entries)))[vc].saturated
     # each track on its own: the named track has none of these entries
-    assert not headroom(Board(dict(entries)), "named")[vc]["saturated"]
+    assert not headroom(Board(dict(entries)), "named")[vc].saturated

@@ -263,7 +263,7 @@ def test_the_board_recomputes_a_tolerance_profile_and_lists_a_bad_one(tmp_path):
 
     from xdio_bench.data.store import load_references
     from xdio_bench.evaluation.scoring import normalised_score
-    from xdio_bench.leaderboard.board import tolerance
+    from xdio_bench.leaderboard.tolerance import tolerance
 
     folder = tmp_path / "tolerance"
     folder.mkdir()
@@ -299,7 +299,7 @@ def test_the_board_checks_the_datasets_a_profile_records(tmp_path):
     on a rebuilt file, or naming too few, is listed as invalid."""
     import json
 
-    from xdio_bench.leaderboard.board import UNRECORDED_PROFILE, _tolerance_lines, tolerance
+    from xdio_bench.leaderboard.tolerance import UNRECORDED_PROFILE, _tolerance_lines, tolerance
 
     hashes = _shipped_profile_hashes()
     # the agent's (Reacher2's) inference and proxy files, not the expert's
@@ -378,7 +378,7 @@ def test_the_shipped_board_says_which_tasks_test_correspondence():
     from xdio_bench.leaderboard.board import collect, headroom
 
     room = headroom(collect(Path(__file__).parent.parent / "leaderboard"), "named")
-    verdict = {task.split("/")[1].removesuffix("-v0"): row["tests_correspondence"] for task, row in room.items()}
+    verdict = {task.split("/")[1].removesuffix("-v0"): row.tests_correspondence for task, row in room.items()}
     # named track: the maps that read names close VC-R2R's and M-R2R's headroom (issue 30)
     assert verdict == {
         "D-R2R": False,
@@ -392,15 +392,15 @@ def test_the_shipped_board_says_which_tasks_test_correspondence():
         "M-A2A-v1": True,
         "M-A2C-v1": True,
     }
-    assert all(room[t]["ceiling_from"] == "ground-truth" for t in room)
-    assert room["xDIO/M-R2R-v0"]["best_no_learning"] == "joint-reading"
+    assert all(room[t].ceiling_from == "ground-truth" for t in room)
+    assert room["xDIO/M-R2R-v0"].best_no_learning == "joint-reading"
     # anonymous track: the relabelling tasks are let back in (identity, moment-matching shuffled)
     anonymous = headroom(collect(Path(__file__).parent.parent / "leaderboard"), "anonymous")
-    assert all(anonymous[f"xDIO/{t}-v0"]["tests_correspondence"] for t in ("D-R2R", "V-R2R", "V-R2W"))
-    assert room["xDIO/M-A2A-v0"]["ceiling"] < 0.3 and room["xDIO/M-A2C-v0"]["ceiling"] < 0.3
-    assert room["xDIO/M-A2A-v1"]["ceiling"] >= 0.8 and room["xDIO/M-A2C-v1"]["ceiling"] >= 0.8
-    assert room["xDIO/M-A2C-v1"]["best_no_learning"] == "proxy-replay"  # the cheetah's forward runs
-    assert sum(row["tests_correspondence"] for row in room.values()) == 3  # VC-R2W and the v1 legs
+    assert all(anonymous[f"xDIO/{t}-v0"].tests_correspondence for t in ("D-R2R", "V-R2R", "V-R2W"))
+    assert room["xDIO/M-A2A-v0"].ceiling < 0.3 and room["xDIO/M-A2C-v0"].ceiling < 0.3
+    assert room["xDIO/M-A2A-v1"].ceiling >= 0.8 and room["xDIO/M-A2C-v1"].ceiling >= 0.8
+    assert room["xDIO/M-A2C-v1"].best_no_learning == "proxy-replay"  # the cheetah's forward runs
+    assert sum(row.tests_correspondence for row in room.values()) == 3  # VC-R2W and the v1 legs
 
 
 @pytest.mark.slow

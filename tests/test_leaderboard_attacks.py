@@ -771,7 +771,7 @@ def test_an_invalid_entry_s_reason_is_shown_as_code_not_markdown(tmp_path, base)
 
 
 def test_a_tolerance_profile_with_an_unknown_key_or_a_link_is_invalid(tmp_path):
-    from xdio_bench.leaderboard.board import tolerance
+    from xdio_bench.leaderboard.tolerance import tolerance
 
     folder = tmp_path / "board" / "tolerance"
     folder.mkdir(parents=True)

@@ -2,7 +2,7 @@
 per-seed scores like every other figure it shows.
 
 Per dial (``xdio_bench.tasks.DIALS``), per track, and per level: the ceiling (``ground-truth``)
-and the best learning-free map of that track (the headroom rule's, ``board._headroom_rows``).
+and the best learning-free map of that track (the headroom rule's, ``headroom.headroom_rows``).
 Per method entry of the track with runs on the dial's own levels (default settings; the
 learning-free maps are the reference, not curves; an entry on the board's task alone is not a
 curve): its mean score per level, IQM with 95 % interval, and its *retained headroom*
@@ -34,14 +34,9 @@ from typing import Any
 import numpy as np
 
 from xdio_bench.evaluation.anonymity import settings_protocol
-from xdio_bench.leaderboard.board import (
-    HEADROOM_MARGIN,
-    LEARNING_FREE,
-    RANKED_PROTOCOL,
-    Board,
-    _headroom_rows,
-    competition_ranks,
-)
+from xdio_bench.leaderboard.board import Board
+from xdio_bench.leaderboard.headroom import HEADROOM_MARGIN, LEARNING_FREE, RANKED_PROTOCOL, headroom_rows
+from xdio_bench.leaderboard.markdown import competition_ranks
 from xdio_bench.tasks import DIALS, board_tasks, dial_labels, get_task
 
 BREAK_AT = 0.5
@@ -81,7 +76,7 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
     keys, labels = DIALS[dial], dial_labels(dial)
     levels = [get_task(k).env_id for k in keys]
     label = dict(zip(levels, labels))
-    refs = _headroom_rows(board, protocol, levels)
+    refs = headroom_rows(board.entries.values(), protocol, levels)
     # A level without its ceiling, or without a run of every learning-free map the dials suite
     # declares there for this track, leaves every summary open: its axes are not drawn yet.
     free_entries = {
@@ -91,13 +86,13 @@ def dial_table(board: Board, dial: str, protocol: str = RANKED_PROTOCOL) -> dict
     unreferenced = [
         t for t in levels if t not in refs or any((method, t) not in free_entries for method in declared.get(t, ()))
     ]
-    testing = [t for t in levels if t in refs and refs[t]["headroom"] >= HEADROOM_MARGIN]
-    references = {
+    testing = [t for t in levels if t in refs and refs[t].headroom >= HEADROOM_MARGIN]
+    references: dict[str, Any] = {
         t: {
-            "ceiling": refs[t]["ceiling"],
-            "best_no_learning": refs[t]["best_no_learning"],
-            "best_no_learning_score": refs[t]["best_no_learning_score"],
-            "headroom": refs[t]["headroom"],
+            "ceiling": refs[t].ceiling,
+            "best_no_learning": refs[t].best_no_learning,
+            "best_no_learning_score": refs[t].best_no_learning_score,
+            "headroom": refs[t].headroom,
             "tests_correspondence": t in testing,
         }
         if t in refs

@@ -21,23 +21,11 @@ import numpy as np
 from xdio_bench._io import atomic_write_bytes
 from xdio_bench.evaluation.anonymity import file_suffix
 from xdio_bench.evaluation.diagnose import DISTORTIONS
-from xdio_bench.leaderboard.board import (
-    HEADROOM_MARGIN,
-    LEARNING_FREE,
-    RANKED_PROTOCOL,
-    SATURATION,
-    UNRECORDED_PROFILE,
-    UNTESTED_MARK,
-    Board,
-    competition_ranks,
-    headroom,
-    legend,
-    table_rows,
-    task_ids,
-    tolerance,
-    untested_tasks,
-)
+from xdio_bench.leaderboard.board import UNTESTED_MARK, Board, headroom, task_ids, untested_tasks
 from xdio_bench.leaderboard.dials import BREAK_AT, dial_tables
+from xdio_bench.leaderboard.headroom import HEADROOM_MARGIN, LEARNING_FREE, RANKED_PROTOCOL, SATURATION
+from xdio_bench.leaderboard.markdown import competition_ranks, legend, table_rows
+from xdio_bench.leaderboard.tolerance import UNRECORDED_PROFILE, tolerance
 from xdio_bench.leaderboard.validate import MIN_SEEDS, Entry
 from xdio_bench.tasks import DIALS, get_task
 
