@@ -35,7 +35,16 @@ LAYERS: list[tuple[str, tuple[str, ...]]] = [
     ("data", ("xdio_bench.data",)),
     ("evaluation", ("xdio_bench.evaluation",)),
     ("consumers", ("xdio_bench.leaderboard", "xdio_bench.experiments", "xdio_bench.render")),
-    ("cli", ("xdio_bench.cli", "xdio_bench.cli_base", "xdio_bench.cli_experiments")),
+    (
+        "cli",
+        (
+            "xdio_bench.cli",
+            "xdio_bench.cli_base",
+            "xdio_bench.cli_board",
+            "xdio_bench.cli_data",
+            "xdio_bench.cli_experiments",
+        ),
+    ),
 ]
 
 

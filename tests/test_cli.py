@@ -194,25 +194,6 @@ def _tiny_sweep(tmp_path, *args: str) -> list[str]:
     return ["sweep", *args, "--task", "D-R2R", "--config", _tiny_config(tmp_path), "--out-dir", str(tmp_path)]
 
 
-def test_merge_drop_stale_leaves_out_the_runs_of_rebuilt_data(tmp_path):
-    import json
-
-    out = _tiny_results(tmp_path)
-    results = json.loads(out.read_text())
-    key = next(iter(results["runs"][1]["dataset_hashes"]))
-    results["runs"][1]["dataset_hashes"][key] = "0" * 64  # as if built before the file was rebuilt
-    out.write_text(json.dumps(results))
-    kept, dropped = tmp_path / "kept.json", tmp_path / "dropped.json"
-    assert runner.invoke(app, ["merge", str(out), "--out", str(kept)]).exit_code == 0
-    assert _submit(kept, tmp_path).exit_code == 2  # the stale run stays
-    result = runner.invoke(app, ["merge", str(out), "--drop-stale", "--out", str(dropped)], env={"COLUMNS": "300"})
-    assert result.exit_code == 0 and "left out 1 stale run(s)" in result.output and "V-R2R-v0 seed 1" in result.output
-    merged = json.loads(dropped.read_text())
-    assert [r["seed"] for r in merged["runs"]] == [0] and merged["summary"]["xDIO/V-R2R-v0"]["n_seeds"] == 1
-    assert merged["dropped_stale"] == [{"task": "xDIO/V-R2R-v0", "seed": 1}]
-    assert _submit(dropped, tmp_path).exit_code == 0
-
-
 def test_sweep_writes_one_file_per_method_and_resumes(tmp_path):
     args = _tiny_sweep(tmp_path, "--method", "identity", "--method", "random", "--seeds", "1")
     assert runner.invoke(app, args).exit_code == 0

@@ -335,59 +335,6 @@ def test_resume_reruns_a_run_whose_dataset_was_rebuilt(tmp_path):
     assert len(runs) == 1 and runs[0]["score"] != -123.0 and runs[0]["dataset_hashes"][key] != "0" * 64
 
 
-def test_merge_joins_the_runs_of_parallel_processes_and_refuses_other_settings(tmp_path):
-    (tmp_path / "tiny.yaml").write_text(TINY_YAML)
-    base = ["eval", "identity", "--task", "D-R2R", "--config", str(tmp_path / "tiny.yaml"), "--seeds", "1"]
-    a, b, c, merged = (tmp_path / f"{n}.json" for n in "abcm")
-    assert runner.invoke(app, base + ["--out", str(a)]).exit_code == 0
-    assert runner.invoke(app, base + ["--seed-start", "1", "--out", str(b)]).exit_code == 0
-    result = runner.invoke(app, ["merge", str(a), str(b), "--out", str(merged)])
-    assert result.exit_code == 0, result.output
-    m = json.loads(merged.read_text())
-    assert [r["seed"] for r in m["runs"]] == [0, 1] and m["summary"]["xDIO/D-R2R-v0"]["n_seeds"] == 2
-    assert runner.invoke(app, base + ["--num-demos", "5", "--out", str(c)]).exit_code == 0
-    result = runner.invoke(app, ["merge", str(a), str(c), "--out", str(merged)])
-    assert result.exit_code != 0 and "c.json: settings" in result.output
-    rerun = json.loads(b.read_text())
-    rerun["runs"][0]["score"] = 0.5  # a rerun of seed 1 that came out differently
-    b.write_text(json.dumps(rerun))
-    assert runner.invoke(app, ["merge", str(merged), str(b), "--out", str(merged)]).exit_code != 0
-    assert runner.invoke(app, ["merge", str(merged), str(b), "--later-wins", "--out", str(merged)]).exit_code == 0
-    assert [r["score"] for r in json.loads(merged.read_text())["runs"] if r["seed"] == 1] == [0.5]
-
-
-def test_merge_keeps_each_runs_own_provenance(tmp_path):
-    """``collect`` records which host ran each run (``run_provenance``); a merge keeps it per run,
-    the later part's for a run ``--later-wins`` replaces, and refuses a malformed record in one line."""
-    from xdio_bench.evaluation.results import provenance_by_run
-
-    (tmp_path / "tiny.yaml").write_text(TINY_YAML)
-    base = ["eval", "identity", "--task", "D-R2R", "--config", str(tmp_path / "tiny.yaml"), "--seeds", "1"]
-    a, b, merged = (tmp_path / f"{n}.json" for n in "abm")
-    assert runner.invoke(app, base + ["--out", str(a)]).exit_code == 0
-    assert runner.invoke(app, base + ["--seed-start", "1", "--out", str(b)]).exit_code == 0
-    task = "xDIO/D-R2R-v0"
-    for path, host, seeds in ((a, "AVX512", [0]), (b, "AVX2", [1])):
-        part = json.loads(path.read_text())
-        part["run_provenance"] = [{"provenance": {"cpu_capability": host}, "runs": [[task, s] for s in seeds]}]
-        path.write_text(json.dumps(part))
-    assert runner.invoke(app, ["merge", str(a), str(b), "--out", str(merged)]).exit_code == 0
-    by_run = provenance_by_run(json.loads(merged.read_text()))
-    assert {k: p["cpu_capability"] for k, p in by_run.items()} == {(task, 0): "AVX512", (task, 1): "AVX2"}
-    rerun = json.loads(a.read_text())  # seed 0 again, on another host, without a record of it
-    del rerun["run_provenance"]
-    rerun["runs"][0]["score"] = 0.5
-    a.write_text(json.dumps(rerun))
-    assert runner.invoke(app, ["merge", str(merged), str(a), "--later-wins", "--out", str(merged)]).exit_code == 0
-    assert set(provenance_by_run(json.loads(merged.read_text()))) == {(task, 1)}  # seed 0's host now unknown
-    rerun["run_provenance"] = [{"provenance": {}, "runs": [[task]]}]
-    a.write_text(json.dumps(rerun))
-    before = merged.read_bytes()
-    result = runner.invoke(app, ["merge", str(merged), str(a), "--later-wins", "--out", str(merged)])
-    assert result.exit_code != 0 and "a.json: run_provenance is not" in result.output, result.output
-    assert merged.read_bytes() == before
-
-
 def test_bco_alpha_rounds_run_and_extend_the_inverse_models_data():
     from dataclasses import replace
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
-from pydantic import ValidationError
 from rich.table import Table
 
 from xdio_bench.cli_base import (
@@ -21,7 +20,7 @@ from xdio_bench.cli_base import (
     print_summary,
     user_errors,
 )
-from xdio_bench.evaluation.config import check_option, load_overrides
+from xdio_bench.evaluation.config import load_overrides
 
 
 def _entries(board: Path | None) -> Path:
@@ -85,47 +84,17 @@ def sweep(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from xdio_bench.evaluation.results import load_results
-    from xdio_bench.experiments import suites as S
-    from xdio_bench.experiments.collect import collect
+    from xdio_bench.experiments.collect import CollectError, collect
     from xdio_bench.experiments.executor import run_units
     from xdio_bench.experiments.store import RunStore
-    from xdio_bench.methods import resolve_method
+    from xdio_bench.experiments.sweep import plan_sweep
 
     if suite in ("", "list"):
         _print_suites()
         return
     overrides = load_overrides(config) if config else {}
-    check_option("--seed-start", seed_start, 0)
-    check_option("--alpha", alpha, 0)
-    if seeds is not None:
-        check_option("--seeds", seeds, 1)
-    seed_list = list(range(seed_start, seed_start + seeds)) if seeds is not None else None
-    if suite is not None and seed_start and seeds is None:
-        raise UserError("--seed-start with --suite needs --seeds (how many from there)")
-    tasks = task
-    if suite is None:
-        if not method:
-            raise UserError("give --suite NAME (`--suite list` lists them) or --method")
-        from xdio_bench.data.store import available_tasks
-
-        tasks = task or [t.key for t in available_tasks()]
-        seed_list = seed_list or list(range(seed_start, seed_start + 10))
-    try:
-        setting = S.Setting(num_demos=num_demos, num_proxy=num_proxy, alpha_iterations=alpha, protocol=protocol)
-    except ValidationError as e:
-        options = {"alpha_iterations": "--alpha"}  # the others are named as their fields
-        raise UserError(
-            "; ".join(
-                f"{options.get(str(err['loc'][0]), '--' + str(err['loc'][0]).replace('_', '-'))}: {err['msg']}"
-                for err in e.errors()
-            )
-        ) from None
-    chosen = S.plan(suite, method or None, tasks, seed_list, setting, overrides)
+    chosen = plan_sweep(suite, method, task, seeds, seed_start, num_demos, num_proxy, alpha, protocol, overrides)
     units = chosen.units
-    if not units:
-        raise UserError("the grid is empty (no group of the suite takes --method, or --task matches none)")
-    for name in sorted({u.method for u in units}):
-        resolve_method(name)  # an unknown method fails here, before anything runs
     run_store = RunStore(store or out_dir / "store")
 
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
@@ -151,8 +120,6 @@ def sweep(
         report = run_units(units, run_store, workers=workers, address=address, on_start=started, on_done=done)
     if report.stale:
         err_console.print(f"{len(report.stale)} stored run(s) were built from datasets since rebuilt: ran them again")
-    from xdio_bench.experiments.collect import CollectError
-
     try:
         built = collect(run_store, out_dir, chosen.entries, any_task=chosen.any_task)
     except CollectError as e:

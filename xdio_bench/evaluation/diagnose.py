@@ -21,9 +21,11 @@ such an interface would leave a task any headroom.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -55,6 +57,10 @@ _PATTERN = re.compile(r"^(as-is|single-demo|own-proxy|own-proxy-rotated|tempo-(\
 
 class DistortionError(ValueError):
     """A distortion name that is not one of the forms above."""
+
+
+class ProfileError(ValueError):
+    """A tolerance profile file that a run cannot resume (unreadable, or of another setting)."""
 
 
 def check_distortion(name: str) -> str:
@@ -199,6 +205,37 @@ def tolerance_profile(
                 on_done(name, split)
         profile["distortions"][name] = rows
     return profile
+
+
+def resume_profile(
+    target: Path, task: CrossDomainTask, seed: int, config: BCOConfig, splits: list[str] | None
+) -> tuple[dict[str, Any], list[str] | None]:
+    """The distortions a profile file ``target`` already holds, and its splits, where it is a
+    profile of the same task, seed, configuration, splits and datasets (a run resumes there);
+    ``({}, splits)`` where there is no file; ProfileError (one line, naming the file) where
+    it is unreadable or of another setting."""
+    if not target.exists():
+        return {}, splits
+    from xdio_bench._io import read_json
+    from xdio_bench.data.store import installed_hashes
+
+    try:
+        held = read_json(target, strict=True)
+    except (OSError, ValueError) as e:
+        raise ProfileError(f"{target}: not a readable tolerance profile ({e}); pass another --out") from None
+    if not isinstance(held, dict) or not isinstance(held.get("distortions"), dict):
+        raise ProfileError(f"{target}: not a tolerance profile (no distortions); pass another --out")
+    as_stored = json.loads(json.dumps(config.to_dict()))  # tuples read back as lists
+    same = (held.get("task"), held.get("seed"), held.get("config")) == (task.env_id, seed, as_stored)
+    if not same or (splits and held.get("splits") != list(splits)):
+        raise ProfileError(f"{target}: holds a profile of another setting; pass another --out")
+    installed = installed_hashes()
+    if held.get("dataset_hashes") != {k: installed.get(k) for k in sorted(profile_dataset_keys(task, seed))}:
+        raise ProfileError(
+            f"{target}: was made on other datasets than this data root's (or before profiles "
+            "recorded theirs); pass another --out"
+        )
+    return held["distortions"], held["splits"]
 
 
 def profile_rows(profile: dict[str, Any]) -> list[dict[str, Any]]:
