@@ -47,7 +47,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from xdio_baselines.common import LearnedMap, mlp
+from xdio_baselines.common import LearnedMap, PerPair, grouped_mlp, mlp
 from xdio_bench.methods import AlignmentProblem, StateMap
 from xdio_bench.references import proxy_moments
 from xdio_bench.seeding import SALT_XDIO, stream
@@ -159,54 +159,8 @@ class TemporalPairs:
 
 
 # ---------------------------------------------------------------------------------------------
-# Networks
+# Networks (the grouped building blocks, one group a task: baselines/common.py)
 # ---------------------------------------------------------------------------------------------
-
-
-class GroupedLinear(nn.Module):
-    """``groups`` independent linear layers applied at once: input (G, B, n_in) -> (G, B, n_out).
-
-    Every per-task network of the paper (D_A^j, D_E^j, q^j, P^j, P_z^T) is one group of a grouped
-    MLP, so one batched matmul serves all tasks: on a CPU the cost of a small network is Python
-    and dispatch overhead, and J separate networks cost J times as much.
-    With ``spectral``, each group's weight is divided by its largest singular value, estimated
-    by one power iteration per training forward (as torch.nn.utils.spectral_norm does).
-    """
-
-    def __init__(self, groups: int, n_in: int, n_out: int, *, spectral: bool = False):
-        super().__init__()
-        bound = 1.0 / np.sqrt(n_in)  # nn.Linear's default initialisation
-        self.weight = nn.Parameter(torch.empty(groups, n_in, n_out).uniform_(-bound, bound))
-        self.bias = nn.Parameter(torch.empty(groups, 1, n_out).uniform_(-bound, bound))
-        self.spectral = spectral
-        if spectral:
-            self.register_buffer("u", F.normalize(torch.randn(groups, n_out), dim=1))
-
-    def effective_weight(self) -> torch.Tensor:
-        if not self.spectral:
-            return self.weight
-        w = self.weight
-        with torch.no_grad():
-            v = F.normalize(torch.bmm(w, self.u.unsqueeze(2)).squeeze(2), dim=1)
-            if self.training:
-                self.u.copy_(F.normalize(torch.bmm(v.unsqueeze(1), w).squeeze(1), dim=1))
-        # σ = vᵀ W u with u, v constants (clone: a later forward updates u in place).
-        sigma = torch.bmm(torch.bmm(v.unsqueeze(1), w), self.u.clone().unsqueeze(2))  # (G, 1, 1)
-        return w / sigma
-
-    def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return torch.baddbmm(self.bias, x, self.effective_weight())
-
-
-def grouped_mlp(groups: int, n_in: int, n_out: int, hidden: Sequence[int], *, spectral: bool = False) -> nn.Sequential:
-    """``groups`` independent MLPs (one per task); ``spectral`` for the discriminators, where a
-    Lipschitz critic keeps the adversarial game from exploding (the paper's spectral norm)."""
-    layers: list[nn.Module] = []
-    for width in hidden:
-        layers += [GroupedLinear(groups, n_in, width, spectral=spectral), nn.LeakyReLU(0.2)]
-        n_in = width
-    layers.append(GroupedLinear(groups, n_in, n_out, spectral=spectral))
-    return nn.Sequential(*layers)
 
 
 class StateMapNets(nn.Module):
@@ -260,18 +214,6 @@ def fit_position_estimators(
             states = t.pairs.flatten(0, 1).expand(len(transitions), -1, -1)
             t.estimate = net(states)[g].unflatten(0, (len(t.pairs), 2))
     return estimator
-
-
-class PerPair(nn.Module):
-    """Apply a grouped per-state network to (G, B, 2, d) transitions -> (G, B, 2, out)."""
-
-    def __init__(self, net: nn.Module):
-        super().__init__()
-        self.net = net
-
-    def forward(self, pairs: torch.Tensor) -> torch.Tensor:
-        g, b = pairs.shape[:2]
-        return self.net(pairs.flatten(1, 2)).unflatten(1, (b, 2))
 
 
 # ---------------------------------------------------------------------------------------------

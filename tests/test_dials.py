@@ -216,7 +216,7 @@ def test_the_results_doc_prints_each_curve_its_summaries_and_what_is_missing():
 
 def test_a_dial_figure_is_the_same_bytes_each_time():
     from xdio_bench.leaderboard.dials import dial_table
-    from xdio_bench.leaderboard.site import dial_figure
+    from xdio_bench.leaderboard.figures import dial_figure
 
     board, _ = _morphology_board()
     table = dial_table(board, "morphology")

@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 from xdio_bench.leaderboard import collect
-from xdio_bench.leaderboard.site import probability_of_improvement, write_site
+from xdio_bench.leaderboard.figures import probability_of_improvement
+from xdio_bench.leaderboard.site import write_site
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -52,7 +53,7 @@ def test_the_site_has_every_page_figure_and_download(site):
     for name in ("score-vs-K", "score-vs-M", "task-M-R2R-v0"):
         assert (out / "figures" / f"{name}.svg").stat().st_size > 1000, name
     # each track's aggregate figures, where the track has entries on its comparable tasks
-    from xdio_bench.leaderboard.site import comparable
+    from xdio_bench.leaderboard.figures import comparable
 
     drawn = [suffix for protocol, suffix in (("anonymous", ""), ("named", "-named")) if comparable(board, protocol)[1]]
     assert drawn
