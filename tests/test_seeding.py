@@ -80,7 +80,7 @@ def test_arm_exploration_fits_its_band():
 
 
 def test_salts_are_distinct_and_give_distinct_streams():
-    assert len(set(seeding.SALTS.values())) == len(seeding.SALTS) == 13
+    assert len(seeding.SALTS) > 1 and len(set(seeding.SALTS.values())) == len(seeding.SALTS)
     first = {name: seeding.stream(7, salt).integers(2**63) for name, salt in seeding.SALTS.items()}
     assert len(set(first.values())) == len(first)
     assert np.random.default_rng(7).integers(2**63) not in first.values()

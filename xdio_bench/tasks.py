@@ -104,6 +104,10 @@ class CrossDomainTask:
     # False for a level of a dial (DIALS) that is not a board task of its own: the board's
     # columns, `eval`'s and the suites' default task lists leave it out; naming it runs it.
     board: bool = True
+    # Which ceiling (evaluation/ceilings.py; docs/headroom.md) bounds it: the exact kinematic map
+    # (arms), a regression on hidden time-aligned pairs (the v0 legs), a lookup into hidden agent
+    # demos (the v1 legs).
+    ceiling: Literal["kinematic", "aligned-regression", "aligned-lookup"] = "kinematic"
 
     @property
     def env_id(self) -> str:
@@ -297,18 +301,19 @@ TASKS: dict[str, CrossDomainTask] = {
         CrossDomainTask("M-R2R", "Reacher3", "Reacher2", _WALLS, _CORNERS,
                         "morphology: 3-link arm -> 2-link arm"),
         CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _ARCS,
-                        "morphology: 6-legged ant -> 4-legged ant"),
+                        "morphology: 6-legged ant -> 4-legged ant", ceiling="aligned-regression"),
         CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _ARCS,
-                        "morphology: 4-legged ant -> planar half-cheetah"),
+                        "morphology: 4-legged ant -> planar half-cheetah", ceiling="aligned-regression"),
         # v1: the same bodies and proxy arcs, inference tasks no proxy task is a symmetric image
         # of; plain BCO (docs/headroom.md: why not BCOConfig.match_pace)
         CrossDomainTask("M-A2A", "Ant6", "Ant4", PROXY_ARCS, _DETOURS,
-                        "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1),
+                        "morphology: 6-legged ant -> 4-legged ant, detours round a waypoint", version=1,
+                        ceiling="aligned-lookup"),
         # v1: overshoot the goal and come back; plain BCO (the two experts take about as many
         # steps there: docs/headroom.md)
         CrossDomainTask("M-A2C", "Ant4", "HalfCheetah", PROXY_ARCS, _OVERSHOOTS,
                         "morphology: 4-legged ant -> planar half-cheetah, overshoot the goal and come back",
-                        version=1),
+                        version=1, ceiling="aligned-lookup"),
         # The viewpoint dial's other levels (docs/dials.md): VC-R2R and VC-R2W through camera k.
         *(CrossDomainTask(f"{name}-L{k}", _camera_level(k), "Reacher2", _WALLS, inference,
                           f"the viewpoint dial, level {k}: {what}", board=False)

@@ -42,6 +42,8 @@ class GroundTruthMap:
       same rank by length, stretched to the expert demo's length (:func:`time_aligned_lookup`):
       it hands BCO the agent's own demos in the expert's time course.
 
+    Which of these a task gets is its row's ``ceiling`` (``xdio_bench.tasks.TASKS``).
+
     Privileged: it reads both domains' physics or hidden data, which no method may; its entry is
     shown apart from the ranked ones, as the best a state map can do under the protocol."""
 
@@ -50,9 +52,9 @@ class GroundTruthMap:
 
     def fit(self, problem: AlignmentProblem, *, seed: int) -> StateMap:
         task = get_task(problem.task)
-        if task.domain("agent").family == "locomotion":
-            if task.version >= 1:
-                return time_aligned_lookup(task, problem)
+        if task.ceiling == "aligned-lookup":
+            return time_aligned_lookup(task, problem)
+        if task.ceiling == "aligned-regression":
             return time_aligned_regression(task, problem, seed)
         expert, agent = task.domain("expert").make(), task.domain("agent").make()
         if not all(hasattr(env, "joint_states") for env in (expert, agent)):
