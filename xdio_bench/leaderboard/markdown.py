@@ -101,8 +101,7 @@ def _headroom_lines(board: Board, protocol: str) -> list[str]:
         f"correspondence learning there where its ceiling beats that track's best learning-free map "
         f"({', '.join(f'`{m}`' for m in LEARNING_FREE[protocol])}, the random policy) by ≥ {HEADROOM_MARGIN}; "
         f"saturated: every paper method within {SATURATION} of the ceiling. Ceiling: `{CEILING_REFERENCE}` "
-        "(the best state map known, privileged: the exact map on the arms, a regression on hidden "
-        "time-aligned pairs on the v0 legs, a lookup into hidden agent demos on the v1 legs); "
+        "(the best state map known, privileged; how it is built on each task: docs/headroom.md); "
         "without one, self-demo only bounds it and the verdict stays open.",
         "",
         "| task | floor (random) | best learning-free | ceiling | self-demo | headroom | tests correspondence |",
