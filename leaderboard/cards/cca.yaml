@@ -5,7 +5,7 @@ version: 0.1.0
 authors:
 - xdio_bench maintainers
 code_url: repo:baselines/cca.py
-commit: 4db73d5b2f45757f8eea9700c330d8ff5ee6e18d
+commit: cbc1eccdcca3f47e139b72896f610e5e275243bb
 licence: MIT
 data:
 - proxy-tasks

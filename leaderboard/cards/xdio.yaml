@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Raychaudhuri, Paul, van Baar, Roy-Chowdhury (ICML 2021)'
 code_url: repo:baselines/xdio.py
-commit: 4db73d5b2f45757f8eea9700c330d8ff5ee6e18d
+commit: cbc1eccdcca3f47e139b72896f610e5e275243bb
 licence: MIT
 data:
 - proxy-tasks
