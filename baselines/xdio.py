@@ -37,7 +37,6 @@ it is set):
 
 from __future__ import annotations
 
-import dataclasses
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -471,24 +470,3 @@ class XDIO:
                 terms = " ".join(f"{k}={float(v):.4f}" for k, v in log.items())
                 print(f"[{self.name}] step {i + 1} ({time.perf_counter() - start:.0f}s) {terms}", flush=True)
         return trainer.state_map()
-
-
-# ---------------------------------------------------------------------------------------------
-# Table 2's ablations, as entries of their own (`xdio-bench eval xdio-no-mi`, ...)
-# ---------------------------------------------------------------------------------------------
-
-
-def _ablation(entry_name: str, switch: str, doc: str) -> type[XDIO]:
-    config_class = dataclasses.make_dataclass(
-        f"XDIOConfig_{switch}", [(switch, bool, dataclasses.field(default=False))], bases=(XDIOConfig,)
-    )
-    return type(f"XDIO_{switch}", (XDIO,), {"name": entry_name, "config_class": config_class, "__doc__": doc})
-
-
-XDIOWithoutAdaptation = _ablation(
-    "xdio-no-adaptation", "inference_adaptation", "xDIO without inference-task adaptation (Table 2)."
-)
-XDIOWithoutMI = _ablation("xdio-no-mi", "mutual_information", "xDIO without the L_MI term (Table 2).")
-XDIOWithoutTemporal = _ablation(
-    "xdio-no-temporal", "temporal_preservation", "xDIO without temporal position preservation (Table 2)."
-)

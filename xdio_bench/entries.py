@@ -55,9 +55,9 @@ ENTRIES: tuple[EntrySpec, ...] = (
     EntrySpec("cyclegan", "xdio_baselines.cyclegan:CycleGAN", "paper"),
     EntrySpec("gw", "xdio_baselines.gw:GW", "later"),
     EntrySpec("tcc", "xdio_baselines.tcc:TCC", "later"),
-    EntrySpec("xdio-no-adaptation", "xdio_baselines.xdio:XDIOWithoutAdaptation", "ablation"),
-    EntrySpec("xdio-no-mi", "xdio_baselines.xdio:XDIOWithoutMI", "ablation"),
-    EntrySpec("xdio-no-temporal", "xdio_baselines.xdio:XDIOWithoutTemporal", "ablation"),
+    EntrySpec("xdio-no-adaptation", "xdio_baselines.xdio_ablations:XDIOWithoutAdaptation", "ablation"),
+    EntrySpec("xdio-no-mi", "xdio_baselines.xdio_ablations:XDIOWithoutMI", "ablation"),
+    EntrySpec("xdio-no-temporal", "xdio_baselines.xdio_ablations:XDIOWithoutTemporal", "ablation"),
 )
 BY_NAME: dict[str, EntrySpec] = {e.name: e for e in ENTRIES}
 
