@@ -107,6 +107,15 @@ def test_a_suite_may_say_all_tasks(tmp_path):
     assert [u.task for u in expand(load_suite(path))] == [t.key for t in board_tasks()]
 
 
+def test_a_kind_stands_for_the_registrys_entries_of_that_kind(tmp_path):
+    from xdio_bench import entries
+
+    path = tmp_path / "mine.yaml"
+    path.write_text("name: mine\ngroups:\n  - methods: [kind:paper, random]\n    tasks: [V-R2R]\n    seeds: 1\n")
+    assert [u.method for u in expand(load_suite(path))] == [*entries.names("paper"), "random"]
+    assert ["xdio", "cca", "if", "cyclegan"] in [g.methods for g in load_suite("table1").groups]
+
+
 def test_suites_lists_what_ships():
     for args in (["suites"], ["sweep", "--suite", "list"]):
         result = runner.invoke(app, args, env={"COLUMNS": "200"})
@@ -150,6 +159,7 @@ MALFORMED = {
         "groups.0.settings.0.alpha_iterations: Input should be a valid integer",
     ),
     "seeds as a float": ("groups:\n  - methods: [identity]\n    seeds: 2.0\n", "groups.0.seeds"),
+    "an unknown kind": ("groups:\n  - methods: [kind:papers]\n", "'kind:papers': no such kind; valid: learning-free"),
 }
 
 

@@ -13,11 +13,12 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError, field_validator
 
+from xdio_bench import entries
 from xdio_bench._io import sha256_bytes, sha256_json
 from xdio_bench.evaluation.anonymity import file_suffix, protocol_setting, settings_protocol
 from xdio_bench.evaluation.config import yaml_problem
@@ -53,6 +54,22 @@ class Group(BaseModel):
     bco: dict[str, Any] = Field(default_factory=dict)
     entry: str = "{method}{suffix}"
     new_methods: bool = True  # False: a reference group (self-demo) that --method leaves out
+
+    @field_validator("methods")
+    @classmethod
+    def _methods(cls, v: list[str]) -> list[str]:
+        """``kind:K`` stands for every entry of kind K in xdio_bench/entries.py, in its order
+        (``kind:paper`` is xdio, cca, if, cyclegan)."""
+        out: list[str] = []
+        for name in v:
+            if name.startswith("kind:"):
+                kind = name.removeprefix("kind:")
+                if kind not in get_args(entries.Kind):
+                    raise ValueError(f"{name!r}: no such kind; valid: {', '.join(get_args(entries.Kind))}")
+                out += entries.names(kind)  # type: ignore[arg-type]
+            else:
+                out.append(name)
+        return out
 
     @field_validator("seeds")
     @classmethod

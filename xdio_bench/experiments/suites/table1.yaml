@@ -9,7 +9,7 @@ groups:
     tasks: [V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R, M-R2R]
     seeds: 10
   - description: the paper's method and baselines on its six tasks, the two camera tasks and the two v1 legged tasks
-    methods: [xdio, cca, if, cyclegan]
+    methods: [kind:paper]  # xdio, cca, if, cyclegan (xdio_bench/entries.py)
     tasks: [V-R2R, V-R2W, VC-R2R, VC-R2W, D-R2R, M-R2R, M-A2A, M-A2C, M-A2A-v1, M-A2C-v1]
     seeds: 10
   - description: "copy the dimensions both bodies name alike (only the two ants share names); named track"
