@@ -11,7 +11,7 @@ from xdio_bench import entries as registry
 from xdio_bench.leaderboard.validate import Entry
 
 RANKED_PROTOCOL = "anonymous"
-# Per protocol, the entries that learn nothing (xdio_bench/registry.py), ``random`` (the floor)
+# Per protocol, the entries that learn nothing (xdio_bench/entries.py), ``random`` (the floor)
 # among them: in the anonymous protocol what a method can build without names (identity and
 # moment-matching act on the shuffled columns there); in the named one also the maps that read
 # state names, the documented meaning of each dimension and the task id.
