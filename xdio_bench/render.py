@@ -109,7 +109,8 @@ def bco_config(source: RenderSource, task: CrossDomainTask) -> BCOConfig:
     ``xdio-bench eval`` would use with the same settings."""
     recorded = (source.results or {}).get("config", {}).get("bco", {}).get(task.env_id)
     if recorded:
-        return BCOConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in recorded.items()})
+        fields: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in recorded.items()}
+        return BCOConfig(**fields)
     return task_config(task, **{"alpha_iterations": source.alpha_iterations, **source.overrides})
 
 

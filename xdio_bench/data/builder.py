@@ -51,7 +51,7 @@ def generate(
         attempts += 1
         noise = np.random.default_rng(child)
         reset_seed = int(child.generate_state(1)[0] & 0x7FFFFFFF)
-        episode = run_episode(env, lambda obs, noise=noise: expert.act(env.unwrapped, noise), reset_seed)
+        episode = run_episode(env, _acting(expert, env, noise), reset_seed)
         if episode.success:
             kept.append(episode)
             if progress:
@@ -112,6 +112,20 @@ def _locked(path: Path):
             fcntl.flock(lock, fcntl.LOCK_UN)
 
 
+def _setter(section: str, key: str, value: Any) -> Callable[[dict], None]:
+    """An update of a JSON table: ``table[section][key] = value``."""
+
+    def update(table: dict) -> None:
+        table[section][key] = value
+
+    return update
+
+
+def _acting(expert: Any, env: Any, noise: np.random.Generator) -> Callable[[Any], np.ndarray]:
+    """The expert as a policy of ``env``, drawing its action noise from ``noise``."""
+    return lambda obs: expert.act(env.unwrapped, noise)
+
+
 def _update_json(path: Path, update: Callable[[dict], None], default: dict) -> None:
     with _locked(path):
         table = read_json(path) if path.exists() else default
@@ -134,7 +148,7 @@ def build_files(
         atomic_write_bytes(root / key, payload)
         _update_json(
             root / MANIFEST,
-            lambda m, key=key, entry=entry: m["files"].__setitem__(key, entry),
+            _setter("files", key, entry),
             {"format": "xdio-bench-manifest-v1", "files": {}},
         )
         written[key] = entry
@@ -189,7 +203,7 @@ def build_references(task_names: Iterable[str], root: Path | None = None) -> Non
         refs = {split: reference_returns(name, split) for split in TASKS[name].inference_splits}
         _update_json(
             root / REFERENCES,
-            lambda r, name=name, refs=refs: r["tasks"].__setitem__(TASKS[name].env_id, refs),
+            _setter("tasks", TASKS[name].env_id, refs),
             {"format": "xdio-bench-references-v1", "tasks": {}},
         )
         pin_references(root)

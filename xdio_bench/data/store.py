@@ -189,7 +189,7 @@ def verify_all(root: Path | None = None) -> list[tuple[str, str | None]]:
     ``(key, error or None)`` per file."""
     root = root or data_root()
     manifest = load_manifest(root)
-    report = []
+    report: list[tuple[str, str | None]] = []
     for key in sorted(manifest["files"]):
         domain, task = key[: -len(".npz")].split("/")
         try:
@@ -209,7 +209,7 @@ def required_files(domain: str | None = None) -> list[tuple[str, str]]:
     """Every (domain, domain task) some cross-domain task uses, in both roles and all splits."""
     from xdio_bench.tasks import TASKS
 
-    needed = set()
+    needed: set[tuple[str, str]] = set()
     for task in TASKS.values():
         for role in (task.expert, task.agent):
             needed.update((role, t) for t in task.splits.values())

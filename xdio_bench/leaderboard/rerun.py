@@ -146,7 +146,7 @@ def judge(outcomes: list[RerunOutcome]) -> list[RerunOutcome]:
                 ),
             )
         else:
-            worst = max(o.split_z, key=o.split_z.get)
+            worst = max(o.split_z, key=lambda s: o.split_z[s])
             if o.split_z[worst] <= limit:
                 o.verdict = NOISE
                 o.why = (
@@ -196,7 +196,9 @@ def run_again(entry: Entry, task: str, seed: int):
     from xdio_bench.methods import resolve_method
 
     settings = entry.settings
-    bco = {k: tuple(v) if isinstance(v, list) else v for k, v in entry.results["config"]["bco"][task].items()}
+    bco: dict[str, Any] = {
+        k: tuple(v) if isinstance(v, list) else v for k, v in entry.results["config"]["bco"][task].items()
+    }
     return run(
         resolve_method(entry.results["method_spec"]),
         task,
