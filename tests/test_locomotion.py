@@ -837,3 +837,13 @@ def test_the_live_and_the_recorded_rules_agree_on_every_task(domain):
         recomputed, terminated_again, truncated_again = env.rewards_from_states(states, np.array(actions))
         np.testing.assert_allclose(recomputed, rewards, rtol=0, atol=1e-9)
         assert (terminated_again, truncated_again) == (terminated, truncated and not terminated)
+
+
+def test_every_policy_a_domain_names_has_its_training_row_and_nothing_else_does():
+    from xdio_bench.experts.training import TRAINING, policy_body
+
+    named = {p for d in DOMAINS.values() for p in (d.expert.policy, d.expert.route_policy) if p is not None}
+    assert set(TRAINING) == named
+    assert policy_body("HalfCheetah-routes") == ("HalfCheetah", True) and policy_body("Ant6") == ("Ant6", False)
+    with pytest.raises(ValueError, match="no PPO policy 'Reacher2'"):
+        policy_body("Reacher2")

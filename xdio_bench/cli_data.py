@@ -137,6 +137,13 @@ def data_export_minari(
     console.print(f"{len(ids)} Minari datasets under {out} (load with MINARI_DATASETS_PATH={out})")
 
 
+def _policies() -> list[str]:
+    """The PPO policies the domains' ExpertSpecs name (each one `experts train` trains)."""
+    from xdio_bench.tasks import DOMAINS
+
+    return [p for d in DOMAINS.values() for p in (d.expert.policy, d.expert.route_policy) if p is not None]
+
+
 def _log(msg: str) -> None:
     import time
 
@@ -146,7 +153,7 @@ def _log(msg: str) -> None:
 @experts_app.command("train")
 @user_errors
 def experts_train(
-    domain: str = typer.Argument(..., help="a PPO policy (Ant4, Ant6, HalfCheetah, HalfCheetah-routes) or a domain"),
+    domain: str = typer.Argument(..., help=f"a PPO policy ({', '.join(_policies())}) or a domain"),
     total_steps: int | None = typer.Option(
         None, "--total-steps", "--steps", help="RL steps in all (default: the policy's experts.training.TRAINING)"
     ),
