@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from xdio_bench import entries as registry
 from xdio_bench.leaderboard.board import Board, task_ids
 from xdio_bench.leaderboard.headroom import RANKED_PROTOCOL
 from xdio_bench.leaderboard.validate import Entry
@@ -56,6 +57,14 @@ def task_figure(board: Board, task: str) -> bytes | None:
     return _svg(fig)
 
 
+def method_colours(names: list[str]) -> dict[str, str]:
+    """A colour per method that is the same in every figure: the benchmark's methods by their
+    place in xdio_bench/entries.py, any other in order after them (matplotlib's C0..C9)."""
+    known = registry.names("paper", "later", "ablation")
+    others = [n for n in names if n not in known]
+    return {n: f"C{(known.index(n) if n in known else len(known) + others.index(n)) % 10}" for n in names}
+
+
 def dial_figure(table: dict[str, Any]) -> bytes | None:
     """One line per method (mean score per level, IQM interval shaded), the ceiling and the best
     learning-free map drawn: the web board's figure of a dial."""
@@ -66,6 +75,7 @@ def dial_figure(table: dict[str, Any]) -> bytes | None:
     if not table["curves"] and not any(refs.values()):
         return None
     x = np.arange(len(levels))
+    colours = method_colours(list(table["curves"]))
     fig, ax = plt.subplots(figsize=(6.5, 3.6))
     for label, key, style in (
         ("ceiling (ground-truth)", "ceiling", "--"),
@@ -78,8 +88,8 @@ def dial_figure(table: dict[str, Any]) -> bytes | None:
         mean = [rows[t]["mean"] if t in rows else np.nan for t in levels]
         low = [rows[t]["iqm_ci_low"] if t in rows else np.nan for t in levels]
         high = [rows[t]["iqm_ci_high"] if t in rows else np.nan for t in levels]
-        (line,) = ax.plot(x, mean, "o-", lw=1.5, ms=3, label=name)
-        ax.fill_between(x, low, high, color=line.get_color(), alpha=0.15, lw=0)
+        ax.plot(x, mean, "o-", lw=1.5, ms=3, label=name, color=colours[name])
+        ax.fill_between(x, low, high, color=colours[name], alpha=0.15, lw=0)
     ax.set_xticks(x, [f"{lab}\n{key}" for lab, key in zip(table["labels"], table["levels"])], fontsize=6)
     ax.set_ylabel("normalised score (mean; IQM 95 % CI shaded)", fontsize=8)
     ax.set_title(f"{table['dial']} ({table['protocol']} track)", fontsize=10)
