@@ -59,14 +59,20 @@ def test_the_paper_suite_names_every_shipped_entry_with_its_method_and_settings(
     """`paper` in the named protocol declares exactly the leaderboard's named entries (the
     ceilings and self-demo among them), each with the entry's method spec and settings, on the
     tasks its runs cover and at least the seeds they hold; every anonymous entry is one of
-    `paper`'s own (anonymous) entries, with its settings, on seeds it declares (their reruns are
-    under way, so an anonymous entry may cover fewer tasks: docs/headroom.md)."""
+    `paper`'s or `after-paper`'s own (anonymous) entries, with its settings, on seeds it declares
+    (an anonymous entry may cover fewer tasks while its runs are under way: docs/headroom.md)."""
     from xdio_bench.experiments.suites import in_protocol
 
     # the dials suite declares the runs an entry holds on the dials' own levels (docs/dials.md)
     named = expand(in_protocol(load_suite("paper"), "named"))
-    anonymous = expand(load_suite("paper"))
-    dials = expand(load_suite("dials"))
+    # the later methods' entries come from after-paper, their dial curves from the dials suite
+    # with --method (gw at 5 seeds: a run takes over two minutes here)
+    anonymous = expand(load_suite("paper")) + expand(load_suite("after-paper"))
+    dials = (
+        expand(load_suite("dials"))
+        + expand(load_suite("dials"), methods=["tcc"])
+        + expand(load_suite("dials"), methods=["gw"], seeds=list(range(5)))
+    )
     board = {p.stem: p for p in BOARD.glob("*.json")}
     is_named = {n: "protocol" not in json.loads(p.read_text())["config"]["settings"] for n, p in board.items()}
     assert {u.entry for u in named} == {n for n, named_entry in is_named.items() if named_entry}

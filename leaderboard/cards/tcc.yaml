@@ -1,0 +1,16 @@
+# Method card of the leaderboard entry tcc (leaderboard/SCHEMA.md)
+name: tcc
+method: tcc
+version: 0.1.0
+authors:
+- xdio_bench maintainers
+- 'method: Dwibedi, Aytar, Tompson, Sermanet, Zisserman (CVPR 2019); across embodiments: Zakka et al. (XIRL, CoRL 2021)'
+code_url: repo:baselines/tcc.py
+commit: 401349ee80c500b68dacd7499c3229a564c0ab52
+licence: MIT
+data:
+- proxy-tasks
+description: 'Temporal cycle-consistency (Dwibedi et al., CVPR 2019; XIRL, Zakka et al., CoRL 2021), reimplemented:
+  per-domain encoders trained with the cycle-back regression loss on pairs of proxy trajectories of the same task,
+  states paired by nearest neighbours in the embedding, the map fitted on those pairs (docs/baselines.md).'
+protocol: anonymous
