@@ -18,6 +18,7 @@ from xdio_bench.cli_base import (
     experts_app,
     user_errors,
 )
+from xdio_bench.tasks import expert_policies
 
 
 @data_app.command("verify")
@@ -137,13 +138,6 @@ def data_export_minari(
     console.print(f"{len(ids)} Minari datasets under {out} (load with MINARI_DATASETS_PATH={out})")
 
 
-def _policies() -> list[str]:
-    """The PPO policies the domains' ExpertSpecs name (each one `experts train` trains)."""
-    from xdio_bench.tasks import DOMAINS
-
-    return [p for d in DOMAINS.values() for p in (d.expert.policy, d.expert.route_policy) if p is not None]
-
-
 def _log(msg: str) -> None:
     import time
 
@@ -153,7 +147,7 @@ def _log(msg: str) -> None:
 @experts_app.command("train")
 @user_errors
 def experts_train(
-    domain: str = typer.Argument(..., help=f"a PPO policy ({', '.join(_policies())}) or a domain"),
+    domain: str = typer.Argument(..., help=f"a PPO policy ({', '.join(expert_policies())}) or a domain"),
     total_steps: int | None = typer.Option(
         None, "--total-steps", "--steps", help="RL steps in all (default: the policy's experts.training.TRAINING)"
     ),

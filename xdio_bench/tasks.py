@@ -364,6 +364,11 @@ def get_task(name: str) -> CrossDomainTask:
     raise ValueError(f"unknown task {name!r}; valid: {', '.join(TASKS)}")
 
 
+def expert_policies() -> list[str]:
+    """The PPO policies the domains' ExpertSpecs name (their own and their route policies)."""
+    return [p for d in DOMAINS.values() for p in (d.expert.policy, d.expert.route_policy) if p is not None]
+
+
 def get_domain(name: str) -> Domain:
     if name not in DOMAINS:
         raise ValueError(f"unknown domain {name!r}; valid: {', '.join(DOMAINS)}")

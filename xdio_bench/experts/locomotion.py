@@ -26,7 +26,7 @@ from torch import nn
 from xdio_bench._io import read_json, sha256_bytes
 from xdio_bench.envs.ant import AntEnv, torso_up_z
 from xdio_bench.experts.base import DEMO_NOISE_STD
-from xdio_bench.tasks import DOMAINS, get_domain
+from xdio_bench.tasks import DOMAINS, expert_policies, get_domain
 
 WEIGHTS_DIR = Path(__file__).parent / "weights"
 FEATURES_VERSION = 1
@@ -147,8 +147,7 @@ def policy_body(name: str) -> tuple[str, bool]:
     for domain in DOMAINS.values():
         if name in (domain.expert.policy, domain.expert.route_policy):
             return domain.name, name == domain.expert.route_policy
-    valid = [n for d in DOMAINS.values() for n in (d.expert.policy, d.expert.route_policy) if n is not None]
-    raise ValueError(f"no PPO policy {name!r}; valid: {', '.join(valid)}")
+    raise ValueError(f"no PPO policy {name!r}; valid: {', '.join(expert_policies())}")
 
 
 def weights_path(domain: str) -> Path:
