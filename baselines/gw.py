@@ -63,9 +63,9 @@ def thin(trajectory: np.ndarray, max_states: int) -> np.ndarray:
     return trajectory[np.rint(np.linspace(0, len(trajectory) - 1, max_states)).astype(int)]
 
 
-def gw_pairs(expert: np.ndarray, agent: np.ndarray, cfg: GWConfig) -> np.ndarray:
-    """The barycentric projection (len(expert), d_A) of ``expert`` onto ``agent`` under their
-    entropic GW coupling (both standardised body-state trajectories)."""
+def gw_coupling(expert: np.ndarray, agent: np.ndarray, cfg: GWConfig) -> np.ndarray:
+    """The entropic GW coupling (len(expert), len(agent)) of two standardised body-state
+    trajectories, NaNs (where Sinkhorn underflowed) read as no mass."""
     c_e, c_a = cdist(expert, expert), cdist(agent, agent)
     c_e, c_a = c_e / max(c_e.max(), 1e-12), c_a / max(c_a.max(), 1e-12)
     p, q = ot.unif(len(expert)), ot.unif(len(agent))
@@ -80,7 +80,13 @@ def gw_pairs(expert: np.ndarray, agent: np.ndarray, cfg: GWConfig) -> np.ndarray
         tol=cfg.tol,
         numItermax=cfg.sinkhorn_iterations,
     )
-    coupling = np.nan_to_num(np.asarray(coupling, np.float64))
+    return np.nan_to_num(np.asarray(coupling, np.float64))
+
+
+def gw_pairs(expert: np.ndarray, agent: np.ndarray, cfg: GWConfig) -> np.ndarray:
+    """The barycentric projection (len(expert), d_A) of ``expert`` onto ``agent`` under their
+    entropic GW coupling (both standardised body-state trajectories)."""
+    coupling = gw_coupling(expert, agent, cfg)
     # A row with no mass (Sinkhorn underflowed there) keeps no pair: marked NaN, dropped by fit.
     mass = coupling.sum(1, keepdims=True)
     with np.errstate(invalid="ignore", divide="ignore"):
