@@ -30,11 +30,17 @@ from xdio_bench.tasks import DIALS, get_task
 ARM_TASKS = ["D-R2R", "V-R2R", "V-R2W", "VC-R2R", "VC-R2W", "M-R2R"]
 
 
-def distance_correlation(key: str, seed: int = 0) -> float:
+def seed_problem(key: str, seed: int):
+    """The task's problem at ``seed``, its correct map and each domain's proxy moments."""
     problem, _hidden = build_problem(get_task(key), seed=seed)
     state_map = GroundTruthMap().fit(problem, seed=seed)
-    mean_e, std_e = proxy_moments(problem.expert_proxy, problem.expert_structure.body)
-    mean_a, std_a = proxy_moments(problem.agent_proxy, problem.agent_structure.body)
+    expert = proxy_moments(problem.expert_proxy, problem.expert_structure.body)
+    agent = proxy_moments(problem.agent_proxy, problem.agent_structure.body)
+    return problem, state_map, expert, agent
+
+
+def distance_correlation(key: str, seed: int = 0) -> float:
+    problem, state_map, (mean_e, std_e), (mean_a, std_a) = seed_problem(key, seed)
     max_states = GWConfig().max_states
     correlations = []
     for split in problem.proxy_splits:
@@ -48,10 +54,7 @@ def distance_correlation(key: str, seed: int = 0) -> float:
 
 def coupling_quality(key: str, pairs_per_task: int = 3, seed: int = 0) -> tuple[float, int, int, float]:
     """(median time-index correlation, couplings reversed, couplings, median pair error)."""
-    problem, _hidden = build_problem(get_task(key), seed=seed)
-    state_map = GroundTruthMap().fit(problem, seed=seed)
-    mean_e, std_e = proxy_moments(problem.expert_proxy, problem.expert_structure.body)
-    mean_a, std_a = proxy_moments(problem.agent_proxy, problem.agent_structure.body)
+    problem, state_map, (mean_e, std_e), (mean_a, std_a) = seed_problem(key, seed)
     cfg, rng = GWConfig(), np.random.default_rng(seed)
     correlations, errors = [], []
     for split in problem.proxy_splits:
