@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Dwibedi, Aytar, Tompson, Sermanet, Zisserman (CVPR 2019); across embodiments: Zakka et al. (XIRL, CoRL 2021)'
 code_url: repo:baselines/tcc.py
-commit: 401349ee80c500b68dacd7499c3229a564c0ab52
+commit: ed5beb3549fad4130c5455f48c7da30765e1fc8d
 licence: MIT
 data:
 - proxy-tasks
