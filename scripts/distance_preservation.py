@@ -10,7 +10,7 @@ at the right pairs. Seed 0's problem; a few seconds a task:
 dial level).
 
 With `--couplings` it also solves GW's couplings as `gw` does (3 random trajectory pairs per proxy
-task, seeded; about 25 s a task) and prints what they get right: the median correlation of each
+task, drawn from gw's own seed stream; about 25 s a task) and prints what they get right: the median correlation of each
 expert state's time index with its barycentre's on the agent trajectory (1: the order kept; < 0:
 reversed, the count given), and the median RMS distance of the barycentres from the correct
 states, in agent standard deviations (nonzero even for a perfect coupling: the two trajectories
@@ -25,6 +25,7 @@ from xdio_baselines.gw import GWConfig, gw_coupling, thin
 from xdio_bench.evaluation.ceilings import GroundTruthMap
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.references import proxy_moments
+from xdio_bench.seeding import SALT_GW, stream
 from xdio_bench.tasks import DIALS, get_task
 
 ARM_TASKS = ["D-R2R", "V-R2R", "V-R2W", "VC-R2R", "VC-R2W", "M-R2R"]
@@ -55,7 +56,7 @@ def distance_correlation(key: str, seed: int = 0) -> float:
 def coupling_quality(key: str, pairs_per_task: int = 3, seed: int = 0) -> tuple[float, int, int, float]:
     """(median time-index correlation, couplings reversed, couplings, median pair error)."""
     problem, state_map, (mean_e, std_e), (mean_a, std_a) = seed_problem(key, seed)
-    cfg, rng = GWConfig(), np.random.default_rng(seed)
+    cfg, rng = GWConfig(), stream(seed, SALT_GW)
     correlations, errors = [], []
     for split in problem.proxy_splits:
         experts = problem.expert_body(problem.expert_proxy[split])
