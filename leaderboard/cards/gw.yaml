@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Fickinger, Cohen, Russell, Amos (GWIL, "Cross-Domain Imitation Learning via Optimal Transport", ICLR 2022)'
 code_url: repo:baselines/gw.py
-commit: 53dff4e3a769cbb53398c496f8af477702fb6f03
+commit: 628be4d683a365effef7094b8592ec5e384d08cf
 licence: MIT
 data:
 - proxy-tasks
