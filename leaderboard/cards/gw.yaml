@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Fickinger, Cohen, Russell, Amos (GWIL, "Cross-Domain Imitation Learning via Optimal Transport", ICLR 2022)'
 code_url: repo:baselines/gw.py
-commit: 628be4d683a365effef7094b8592ec5e384d08cf
+commit: 7e3e47db0acd1bdc1fe9ce04c9c3246e3d29023a
 licence: MIT
 data:
 - proxy-tasks
