@@ -86,11 +86,15 @@ def gw_coupling(expert: np.ndarray, agent: np.ndarray, cfg: GWConfig) -> np.ndar
 def gw_pairs(expert: np.ndarray, agent: np.ndarray, cfg: GWConfig) -> np.ndarray:
     """The barycentric projection (len(expert), d_A) of ``expert`` onto ``agent`` under their
     entropic GW coupling (both standardised body-state trajectories)."""
-    coupling = gw_coupling(expert, agent, cfg)
+    return barycentres(gw_coupling(expert, agent, cfg), agent)
+
+
+def barycentres(coupling: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Each row's coupling-weighted mean of ``values`` (one row per coupled state)."""
     # A row with no mass (Sinkhorn underflowed there) keeps no pair: marked NaN, dropped by fit.
     mass = coupling.sum(1, keepdims=True)
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(mass > 1e-300, coupling @ agent / mass, np.nan)
+        return np.where(mass > 1e-300, coupling @ values / mass, np.nan)
 
 
 class GW:

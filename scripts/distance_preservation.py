@@ -21,7 +21,7 @@ import sys
 import numpy as np
 from scipy.spatial.distance import pdist
 
-from xdio_baselines.gw import GWConfig, gw_coupling, thin
+from xdio_baselines.gw import GWConfig, barycentres, gw_coupling, thin
 from xdio_bench.evaluation.ceilings import GroundTruthMap
 from xdio_bench.evaluation.problem import build_problem
 from xdio_bench.references import proxy_moments
@@ -40,8 +40,8 @@ def seed_problem(key: str, seed: int):
     return problem, state_map, expert, agent
 
 
-def distance_correlation(key: str, seed: int = 0) -> float:
-    problem, state_map, (mean_e, std_e), (mean_a, std_a) = seed_problem(key, seed)
+def distance_correlation(setup) -> float:
+    problem, state_map, (mean_e, std_e), (mean_a, std_a) = setup
     max_states = GWConfig().max_states
     correlations = []
     for split in problem.proxy_splits:
@@ -53,9 +53,9 @@ def distance_correlation(key: str, seed: int = 0) -> float:
     return float(np.median(correlations))
 
 
-def coupling_quality(key: str, pairs_per_task: int = 3, seed: int = 0) -> tuple[float, int, int, float]:
+def coupling_quality(setup, seed: int = 0, pairs_per_task: int = 3) -> tuple[float, int, int, float]:
     """(median time-index correlation, couplings reversed, couplings, median pair error)."""
-    problem, state_map, (mean_e, std_e), (mean_a, std_a) = seed_problem(key, seed)
+    problem, state_map, (mean_e, std_e), (mean_a, std_a) = setup
     cfg, rng = GWConfig(), stream(seed, SALT_GW)
     correlations, errors = [], []
     for split in problem.proxy_splits:
@@ -65,12 +65,11 @@ def coupling_quality(key: str, pairs_per_task: int = 3, seed: int = 0) -> tuple[
             x = thin(np.asarray(experts[rng.integers(len(experts))], np.float64), cfg.max_states)
             y = thin(np.asarray(agents[rng.integers(len(agents))], np.float64), cfg.max_states)
             coupling = gw_coupling((x - mean_e) / std_e, (y - mean_a) / std_a, cfg)
-            mass = coupling.sum(1)
-            kept = mass > 1e-300
-            time_y = (coupling @ np.linspace(0, 1, len(y)))[kept] / mass[kept]
-            correlations.append(np.corrcoef(np.linspace(0, 1, len(x))[kept], time_y)[0, 1])
-            barycentres = (coupling @ y)[kept] / mass[kept, None]
-            errors.append(np.sqrt(np.mean(((barycentres - state_map(x)[kept]) / std_a) ** 2)))
+            # the barycentre of each expert state: its agent state and, last column, its time
+            projected = barycentres(coupling, np.column_stack([y, np.linspace(0, 1, len(y))]))
+            kept = np.isfinite(projected).all(1)
+            correlations.append(np.corrcoef(np.linspace(0, 1, len(x))[kept], projected[kept, -1])[0, 1])
+            errors.append(np.sqrt(np.mean(((projected[kept, :-1] - state_map(x)[kept]) / std_a) ** 2)))
     reversed_ = sum(c < 0 for c in correlations)
     return float(np.median(correlations)), reversed_, len(correlations), float(np.median(errors))
 
@@ -80,8 +79,9 @@ if __name__ == "__main__":
     keys = [a for a in sys.argv[1:] if a != "--couplings"]
     keys = keys or ARM_TASKS + [k for levels in DIALS.values() for k in levels]
     for key in keys:
-        line = f"{get_task(key).key:<12} {distance_correlation(key):.3f}"
+        setup = seed_problem(key, seed=0)
+        line = f"{get_task(key).key:<12} {distance_correlation(setup):.3f}"
         if couplings:
-            order, reversed_, n, error = coupling_quality(key)
+            order, reversed_, n, error = coupling_quality(setup, seed=0)
             line += f"   time order {order:.3f} ({reversed_} of {n} reversed), pair error {error:.2f}"
         print(line)
