@@ -612,3 +612,59 @@ def test_sweep_with_address_runs_on_a_running_cluster(tmp_path):
     for unit in _units([0, 1]):
         assert on_cluster.get(unit).run["inference"] == local.get(unit).run["inference"]
     assert list((store / "inverse" / "Reacher2").glob("seed-*.safetensors"))  # the workers shared it
+
+
+def test_store_prune_removes_exactly_the_runs_a_landed_file_holds(tmp_path):
+    """After landing, `store-prune FILE` removes the store's copies of the file's runs and nothing
+    else; a run of the same key with other contents (a rerun elsewhere) is named, kept, exit 1;
+    `--dry-run` removes nothing."""
+    store = tmp_path / "store"
+    import_results([BOARD / "cca-k5-named.json", BOARD / "cca-k20-named.json"], RunStore(store))
+    before = _stored(store)  # k20's runs are another entry's (other settings): they stay
+    held = _held_paths(store, BOARD / "cca-k5-named.json")
+    victim = store / sorted(held)[0]
+    record = json.loads(victim.read_text())
+    record["run"]["fit_seconds"] += 1.0
+    victim.write_text(json.dumps(record))
+
+    result = runner.invoke(
+        app,
+        ["store-prune", str(BOARD / "cca-k5-named.json"), "--store", str(store), "--dry-run"],
+        env={"COLUMNS": "400"},
+    )
+    assert result.exit_code == 1 and f"kept {victim}" in result.output and "9 run(s) would be removed" in result.output
+    assert len(_stored(store)) == len(before)
+
+    result = runner.invoke(
+        app, ["store-prune", str(BOARD / "cca-k5-named.json"), "--store", str(store)], env={"COLUMNS": "400"}
+    )
+    assert result.exit_code == 1 and "9 run(s) removed, 1 kept apart" in result.output, result.output
+    after = _stored(store)
+    assert set(after) == (set(before) - held) | {str(victim.relative_to(store))}
+    assert all(after[k] == before[k] for k in after if k != str(victim.relative_to(store)))
+    assert all(any(d.iterdir()) for d in store.glob("runs/**/") if d.is_dir())  # no empty folders left
+
+
+def _held_paths(store: Path, path: Path) -> set[str]:
+    """Where in ``store`` a results file's runs are kept, relative to it."""
+    from xdio_bench.experiments.store import _results_runs
+
+    return {str(RunStore(store).path(unit).relative_to(store)) for unit, _, _ in _results_runs([path])}
+
+
+@pytest.mark.parametrize("bad", ["truncated", "not-results", "missing"])
+def test_store_prune_with_a_bad_results_file_removes_nothing(tmp_path, bad):
+    store = tmp_path / "store"
+    import_results([BOARD / "cca-k5-named.json"], RunStore(store))
+    before = _stored(store)
+    path = tmp_path / "bad.json"
+    if bad == "truncated":
+        path.write_text((BOARD / "cca-k5-named.json").read_text()[:500])
+    elif bad == "not-results":
+        path.write_text('{"runs": []}')
+    result = runner.invoke(
+        app, ["store-prune", str(BOARD / "cca-k5-named.json"), str(path), "--store", str(store)], env={"COLUMNS": "400"}
+    )
+    assert result.exit_code == 2 and "bad.json" in result.output and "Traceback" not in result.output, result.output
+    assert len(result.output.strip().splitlines()) == 1
+    assert _stored(store) == before

@@ -291,7 +291,7 @@ def diagnose(
 
 # The other commands register themselves on `app`: the data and experts subcommands, the
 # board's (submit, leaderboard, dials, verify) and the experiments' (sweep, suites, collect,
-# store-import, report).
+# store-import, store-prune, report).
 import xdio_bench.cli_board  # noqa: E402,F401
 import xdio_bench.cli_data  # noqa: E402,F401
 import xdio_bench.cli_experiments  # noqa: E402,F401

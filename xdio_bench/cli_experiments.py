@@ -1,5 +1,5 @@
 """The experiment commands of ``xdio-bench`` (``sweep``, ``suites``, ``collect``, ``store-import``,
-``report``): thin typer wrappers over :mod:`xdio_bench.experiments`; registered on the app by
+``store-prune``, ``report``): thin typer wrappers over :mod:`xdio_bench.experiments`; registered on the app by
 ``xdio_bench.cli`` (imported at its end)."""
 
 from __future__ import annotations
@@ -206,6 +206,34 @@ def store_import(
     except ResultsError as e:
         raise UserError(str(e)) from None
     console.print(f"{added} run(s) stored, {kept} already there: {store}")
+
+
+@app.command("store-prune")
+@user_errors
+def store_prune(
+    files: list[Path] = typer.Argument(
+        ..., help="results files whose runs are landed (e.g. leaderboard/results/gw.json)"
+    ),
+    store: Path = typer.Option(..., help="the run store"),
+    dry_run: bool = typer.Option(False, help="list what would be removed; remove nothing"),
+) -> None:
+    """Remove from a run store the runs these results files hold, each only if it is the file's run
+    field for field (after landing an entry, so the store keeps only what the board lacks)."""
+    from xdio_bench.evaluation.results import ResultsError
+    from xdio_bench.experiments.store import RunStore, prune_held
+
+    try:
+        removed, differ = prune_held(files, RunStore(store), dry_run)
+    except ResultsError as e:
+        raise UserError(str(e)) from None
+    for path in differ:
+        err_console.print(
+            f"kept {path}: a run of a key these files hold, with other contents", highlight=False, soft_wrap=True
+        )
+    verb = "would be removed" if dry_run else "removed"
+    console.print(f"{len(removed)} run(s) {verb}, {len(differ)} kept apart: {store}", highlight=False)
+    if differ:
+        raise typer.Exit(1)
 
 
 report_app = typer.Typer(help="docs/results.md, its figures and the leaderboard table, from the entries.")

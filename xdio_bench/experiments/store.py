@@ -173,25 +173,51 @@ class RunStore:
         return stored
 
 
-def import_results(paths: list[Path], store: RunStore, overwrite: bool = False) -> tuple[int, int]:
-    """Put the runs of results files (e.g. the shipped leaderboard entries) into ``store``, each
-    with its file's BCO config and provenance; return (stored, already there)."""
+def _results_runs(paths: list[Path]) -> Iterator[tuple[Unit, dict[str, Any], dict[str, Any]]]:
+    """(unit, run, results file) for every run of results files, keyed as a sweep keys it."""
     from xdio_bench.evaluation.results import load_results
     from xdio_bench.tasks import get_task
 
-    added = kept = 0
     for path in paths:
         results = load_results(path)
         settings = results["config"].get("settings")
         if not isinstance(settings, dict):
             raise StoreError(f"{path}: no config.settings (not written by eval or sweep)")
         for run in results["runs"]:
-            unit = make_unit(results["method_spec"], get_task(run["task"]).key, run["seed"], settings)
-            if not overwrite and store.path(unit).exists():
-                kept += 1
-                continue
-            store.put(
-                unit, run, results["method"], results["config"]["bco"].get(run["task"], {}), results["provenance"]
-            )
-            added += 1
+            yield make_unit(results["method_spec"], get_task(run["task"]).key, run["seed"], settings), run, results
+
+
+def import_results(paths: list[Path], store: RunStore, overwrite: bool = False) -> tuple[int, int]:
+    """Put the runs of results files (e.g. the shipped leaderboard entries) into ``store``, each
+    with its file's BCO config and provenance; return (stored, already there)."""
+    added = kept = 0
+    for unit, run, results in _results_runs(paths):
+        if not overwrite and store.path(unit).exists():
+            kept += 1
+            continue
+        store.put(unit, run, results["method"], results["config"]["bco"].get(run["task"], {}), results["provenance"])
+        added += 1
     return added, kept
+
+
+def prune_held(paths: list[Path], store: RunStore, dry_run: bool = False) -> tuple[list[Path], list[Path]]:
+    """Remove from ``store`` the runs that results files hold (a landed entry's runs, once it is
+    on the board); return (removed, kept apart). A stored run is removed only if it is the file's
+    run field for field; one of the same key that differs (a rerun on another host) is kept and
+    returned, for its owner to look at. Every file is read before anything is removed, so a file
+    that cannot be read removes nothing."""
+    held = list(_results_runs(paths))
+    removed: list[Path] = []
+    differ: list[Path] = []
+    for unit, run, _ in held:
+        stored = store.get(unit)
+        if stored is None:
+            continue
+        (removed if stored.run == run else differ).append(stored.path)
+    if not dry_run:
+        for path in removed:
+            path.unlink()
+            for folder in (path.parent, path.parent.parent, path.parent.parent.parent):
+                if not any(folder.iterdir()):
+                    folder.rmdir()
+    return removed, differ
