@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Fickinger, Cohen, Russell, Amos (GWIL, "Cross-Domain Imitation Learning via Optimal Transport", ICLR 2022)'
 code_url: repo:baselines/gw.py
-commit: 7e3e47db0acd1bdc1fe9ce04c9c3246e3d29023a
+commit: d7ef4ec7c3fa8fc065306ba6ee1695d27ab7147c
 licence: MIT
 data:
 - proxy-tasks
