@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Fickinger, Cohen, Russell, Amos (GWIL, "Cross-Domain Imitation Learning via Optimal Transport", ICLR 2022)'
 code_url: repo:baselines/gw.py
-commit: d7ef4ec7c3fa8fc065306ba6ee1695d27ab7147c
+commit: cebb1ac3676054b298c278359bed1dd3bd3b4817
 licence: MIT
 data:
 - proxy-tasks
