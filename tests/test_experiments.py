@@ -635,9 +635,8 @@ def test_store_prune_removes_exactly_the_runs_a_landed_file_holds(tmp_path):
     assert result.exit_code == 1 and f"kept {victim}" in result.output and "9 run(s) would be removed" in result.output
     assert len(_stored(store)) == len(before)
 
-    result = runner.invoke(
-        app, ["store-prune", str(BOARD / "cca-k5-named.json"), "--store", str(store)], env={"COLUMNS": "400"}
-    )
+    twice = [str(BOARD / "cca-k5-named.json")] * 2  # one key named by two files is removed once
+    result = runner.invoke(app, ["store-prune", *twice, "--store", str(store)], env={"COLUMNS": "400"})
     assert result.exit_code == 1 and "9 run(s) removed, 1 kept apart" in result.output, result.output
     after = _stored(store)
     assert set(after) == (set(before) - held) | {str(victim.relative_to(store))}

@@ -213,7 +213,8 @@ def prune_held(paths: list[Path], store: RunStore, dry_run: bool = False) -> tup
         stored = store.get(unit)
         if stored is None:
             continue
-        (removed if stored.run == run else differ).append(stored.path)
+        if stored.path not in removed and stored.path not in differ:  # two files may hold one key
+            (removed if stored.run == run else differ).append(stored.path)
     if not dry_run:
         for path in removed:
             path.unlink()
