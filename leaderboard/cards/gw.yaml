@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Fickinger, Cohen, Russell, Amos (GWIL, "Cross-Domain Imitation Learning via Optimal Transport", ICLR 2022)'
 code_url: repo:baselines/gw.py
-commit: cebb1ac3676054b298c278359bed1dd3bd3b4817
+commit: 97db4b250b3fbe937cc1a3f443e90360f0ab6afd
 licence: MIT
 data:
 - proxy-tasks
