@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Fickinger, Cohen, Russell, Amos (GWIL, "Cross-Domain Imitation Learning via Optimal Transport", ICLR 2022)'
 code_url: repo:baselines/gw.py
-commit: 97db4b250b3fbe937cc1a3f443e90360f0ab6afd
+commit: 4da7a666adfe0b736761d48a988a43d1c7705b38
 licence: MIT
 data:
 - proxy-tasks
