@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Fickinger, Cohen, Russell, Amos (GWIL, "Cross-Domain Imitation Learning via Optimal Transport", ICLR 2022)'
 code_url: repo:baselines/gw.py
-commit: 4da7a666adfe0b736761d48a988a43d1c7705b38
+commit: 85c29e3585d401a20ac22d17f2f738248c3a65c4
 licence: MIT
 data:
 - proxy-tasks
