@@ -6,7 +6,7 @@ authors:
 - xdio_bench maintainers
 - 'method: Fickinger, Cohen, Russell, Amos (GWIL, "Cross-Domain Imitation Learning via Optimal Transport", ICLR 2022)'
 code_url: repo:baselines/gw.py
-commit: 85c29e3585d401a20ac22d17f2f738248c3a65c4
+commit: d20198028f68c5f4b0cad026c241b6020d3a5dc2
 licence: MIT
 data:
 - proxy-tasks
